@@ -1,0 +1,234 @@
+"""Parameter files (TOML, DESIGN.md section 6).
+
+A file may hold the tables ``[vehicle]``, ``[nonlinear]``, ``[road]`` and
+``[study]``. A table that is absent keeps the paper case. Within
+``[vehicle]``, ``m1``, ``m2``, ``k1``, ``k2`` and ``c2`` are required; within
+``[road]``, exactly one of ``class`` and ``sd0``. Every other key is optional
+and defaults to the paper case. Unknown keys, wrong types and non-physical
+values are errors that name the file, the key, its line, and what is expected.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+import tomllib
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from .errors import InputFileError, ParameterError
+from .parameters import (
+    NonlinearParams,
+    Params,
+    Road,
+    Study,
+    Vehicle,
+    field_names,
+    paper_case,
+)
+
+__all__ = ["load_params", "params_from_dict"]
+
+_REQUIRED_VEHICLE = ("m1", "m2", "k1", "k2", "c2")
+_ROAD_KEYS = (
+    "class",
+    "sd0",
+    "waviness",
+    "wavelength_min",
+    "wavelength_max",
+    "band_hz",
+    "length",
+    "seed",
+)
+_TABLES: dict[str, list[str]] = {
+    "vehicle": field_names(Vehicle),
+    "nonlinear": field_names(NonlinearParams),
+    "road": list(_ROAD_KEYS),
+    "study": field_names(Study),
+}
+_FLOAT_KEYS = {"inf", "nan"}
+
+
+def load_params(path: str | Path) -> Params:
+    """Read a TOML parameter file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    Params
+        The paper case with the file's values in place.
+
+    Raises
+    ------
+    InputFileError
+        If the file is missing, unreadable or not valid TOML.
+    ParameterError
+        If a key is unknown, missing, of the wrong type or non-physical.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputFileError(f"{p}: parameter file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputFileError(f"{p}: cannot read parameter file ({exc})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputFileError(f"{p}: invalid TOML: {exc}") from None
+    return params_from_dict(data, source=str(p), text=text)
+
+
+def _line_of(text: str | None, table: str, key: str) -> str:
+    """' (line N)' for ``key`` inside ``[table]`` of ``text``, or ''."""
+    if not text:
+        return ""
+    current = None
+    for n, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        m = re.match(r"^\[\s*([A-Za-z0-9_.-]+)\s*\]", stripped)
+        if m:
+            current = m.group(1)
+            continue
+        if current == table and re.match(rf"^{re.escape(key)}\s*=", stripped):
+            return f" (line {n})"
+    return ""
+
+
+def params_from_dict(
+    data: dict[str, Any], source: str = "<dict>", text: str | None = None
+) -> Params:
+    """Build :class:`Params` from a dictionary shaped like the TOML file.
+
+    Parameters
+    ----------
+    data : dict
+        Tables ``vehicle``, ``nonlinear``, ``road``, ``study``.
+    source : str
+        Name shown in error messages.
+    text : str, optional
+        The file's text, to give line numbers in error messages.
+    """
+    if not isinstance(data, dict):
+        raise ParameterError(f"{source}: expected tables [vehicle], [nonlinear], [road], [study]")
+    for table, value in data.items():
+        if table not in _TABLES:
+            raise ParameterError(
+                f"{source}: unknown table [{table}]{_suggest(table, list(_TABLES))}; "
+                f"expected one of {', '.join('[' + t + ']' for t in _TABLES)}"
+            )
+        if not isinstance(value, dict):
+            raise ParameterError(f"{source}: {table} must be a table [{table}]")
+        for key in value:
+            if key not in _TABLES[table]:
+                raise ParameterError(
+                    f"{source}: unknown key {table}.{key}{_line_of(text, table, key)}"
+                    f"{_suggest(key, _TABLES[table])}; expected one of "
+                    f"{', '.join(_TABLES[table])}"
+                )
+
+    base = paper_case()
+
+    def build(table: str, make):
+        try:
+            return make()
+        except ParameterError as exc:
+            msg = str(exc)
+            key = msg.split(" ", 1)[0].split(".", 1)[-1].split("[", 1)[0]
+            raise ParameterError(f"{source}: {msg}{_line_of(text, table, key)}") from None
+        except TypeError as exc:
+            raise ParameterError(f"{source}: [{table}]: {exc}") from None
+
+    vehicle = base.vehicle
+    if "vehicle" in data:
+        tab = data["vehicle"]
+        missing = [k for k in _REQUIRED_VEHICLE if k not in tab]
+        if missing:
+            raise ParameterError(
+                f"{source}: missing required key vehicle.{missing[0]} "
+                f"(the [vehicle] table needs {', '.join(_REQUIRED_VEHICLE)})"
+            )
+        vehicle = build("vehicle", lambda: Vehicle(**_numbers(tab, "vehicle", source, text)))
+
+    nonlinear = base.nonlinear
+    if "nonlinear" in data:
+        tab = dict(data["nonlinear"])
+        nonlinear = build(
+            "nonlinear",
+            lambda: replace(base.nonlinear, **_numbers(tab, "nonlinear", source, text)),
+        )
+
+    road = base.road
+    if "road" in data:
+        tab = dict(data["road"])
+        has_class, has_sd0 = "class" in tab, "sd0" in tab
+        if has_class == has_sd0:
+            raise ParameterError(
+                f"{source}: [road] needs exactly one of road.class (an ISO class A-H) "
+                "and road.sd0 (S_d(Omega0) in m^3/rad)"
+            )
+        kwargs = _numbers({k: v for k, v in tab.items() if k != "class"}, "road", source, text)
+        if "seed" in kwargs:
+            kwargs["seed"] = _integer(tab["seed"], "road", "seed", source, text)
+        if has_class:
+            cls = tab["class"]
+            if not isinstance(cls, str):
+                raise ParameterError(
+                    f"{source}: road.class{_line_of(text, 'road', 'class')} must be a string "
+                    f"'A'..'H', got {cls!r}"
+                )
+            road = build("road", lambda: Road.iso(cls, **kwargs))
+        else:
+            road = build("road", lambda: Road(**kwargs))
+
+    study = base.study
+    if "study" in data:
+        tab = dict(data["study"])
+        study = build("study", lambda: replace(base.study, **tab))
+
+    try:
+        return Params(vehicle=vehicle, nonlinear=nonlinear, road=road, study=study)
+    except ParameterError as exc:
+        raise ParameterError(f"{source}: {exc}") from None
+
+
+def _numbers(tab: dict[str, Any], table: str, source: str, text: str | None) -> dict:
+    """Check that scalar values are numbers (not strings or booleans)."""
+    out: dict[str, Any] = {}
+    for key, value in tab.items():
+        if isinstance(value, list):
+            out[key] = value
+            continue
+        if isinstance(value, str) and value.strip().lower() in _FLOAT_KEYS:
+            value = float(value)
+        if key == "seed":
+            out[key] = value
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(
+                f"{source}: {table}.{key}{_line_of(text, table, key)} must be a number, "
+                f"got {value!r}"
+            )
+        out[key] = float(value)
+    return out
+
+
+def _integer(value: Any, table: str, key: str, source: str, text: str | None) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        if isinstance(value, float) and math.isfinite(value) and value.is_integer():
+            return int(value)
+        raise ParameterError(
+            f"{source}: {table}.{key}{_line_of(text, table, key)} must be an integer, got {value!r}"
+        )
+    return value
+
+
+def _suggest(word: str, choices: list[str]) -> str:
+    close = difflib.get_close_matches(word, choices, n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""

@@ -1,0 +1,442 @@
+"""Parameters: vehicle, non-linear characteristics, road and study settings.
+
+All parameters are frozen dataclasses in SI units (speeds in km/h, as the
+paper), validated on construction. :func:`paper_case` returns the case of
+Lozia & Zdanowicz (2016), the front suspension of an Isuzu D-Max; the values
+that the paper's text lost and that DESIGN.md supplies are listed in
+:data:`ASSUMED` and marked *assumed* wherever they are shown.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+from typing import Any
+
+from .errors import ParameterError
+
+__all__ = [
+    "ASSUMED",
+    "ISO_CLASSES",
+    "Vehicle",
+    "NonlinearParams",
+    "Road",
+    "Study",
+    "Params",
+    "paper_case",
+]
+
+#: ISO 8608 road classes: ``S_d(Omega0)`` in m^3/rad at ``Omega0 = 1 rad/m``
+#: (the geometric mean of each class). *Assumed*: the paper's values were lost
+#: in extraction; these are ISO 8608's class means converted to Omega0 = 1 rad/m.
+ISO_CLASSES: dict[str, float] = {
+    "A": 1e-6,
+    "B": 4e-6,
+    "C": 16e-6,
+    "D": 64e-6,
+    "E": 256e-6,
+    "F": 1024e-6,
+    "G": 4096e-6,
+    "H": 16384e-6,
+}
+
+#: The paper-case values that are assumed (DESIGN.md section 5), with a reason.
+ASSUMED: dict[str, str] = {
+    "vehicle.k1": "40 000 N/m, chosen so the linear optimum matches the paper's 0.31/0.32",
+    "vehicle.k2": "200 000 N/m, chosen with k1 to match the paper's linear optimum",
+    "vehicle.contact_length": "2 l_op = 0.20 m",
+    "road.sd0": "ISO 8608 class geometric means at Omega0 = 1 rad/m (B 4e-6, C 16e-6, D 64e-6)",
+    "nonlinear.spring_coeffs": "a2..a5 = 0, 1.0e6 N/m^3, 0, 4.0e8 N/m^5",
+    "nonlinear.tyre_b3": "1.0e6 N/m^3",
+    "nonlinear.tyre_static_deflection": "delta0 = 0.035 m",
+    "nonlinear.friction": "F_T = 150 N, chosen so the friction shift matches the paper",
+    "nonlinear.friction_smoothing": "v_eps = 0.01 m/s",
+    "nonlinear.damper": "symmetric and linear (kappa_c = kappa_r = rho = 1)",
+    "criteria.WP": "WP = 100 % - sigma_u + min sigma_u (signs of eq. 10-11 lost)",
+}
+
+
+def _check_positive(obj: object, *names: str, allow_inf: bool = False) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        _check_real(obj, name, value)
+        if not (value > 0) or (math.isinf(value) and not allow_inf):
+            raise ParameterError(
+                f"{_qual(obj, name)} must be a positive finite number, got {value!r}"
+            )
+
+
+def _check_nonnegative(obj: object, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        _check_real(obj, name, value)
+        if not (value >= 0) or math.isinf(value):
+            raise ParameterError(
+                f"{_qual(obj, name)} must be a non-negative finite number, got {value!r}"
+            )
+
+
+def _check_real(obj: object, name: str, value: Any) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f"{_qual(obj, name)} must be a number, got {value!r}")
+    if math.isnan(value):
+        raise ParameterError(f"{_qual(obj, name)} must be a number, got NaN")
+
+
+def _qual(obj: object, name: str) -> str:
+    section = getattr(obj, "_section", type(obj).__name__)
+    return f"{section}.{name}"
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Quarter-car vehicle parameters (linear part).
+
+    Parameters
+    ----------
+    m1 : float
+        Sprung mass [kg].
+    m2 : float
+        Unsprung mass [kg].
+    k1 : float
+        Suspension stiffness [N/m].
+    k2 : float
+        Tyre radial stiffness [N/m].
+    c2 : float
+        Tyre damping [N s/m] (may be zero).
+    contact_length : float
+        Tyre contact-patch length ``2 l_op`` [m] of the fixed-footprint
+        enveloping filter; zero switches the filter off.
+    g : float
+        Gravitational acceleration [m/s^2].
+    """
+
+    m1: float
+    m2: float
+    k1: float
+    k2: float
+    c2: float
+    contact_length: float = 0.20
+    g: float = 9.81
+    _section = "vehicle"
+
+    def __post_init__(self) -> None:
+        _check_positive(self, "m1", "m2", "k1", "k2", "g")
+        _check_nonnegative(self, "c2", "contact_length")
+
+    @property
+    def l_op(self) -> float:
+        """Half the contact-patch length [m]."""
+        return 0.5 * self.contact_length
+
+
+@dataclass(frozen=True)
+class NonlinearParams:
+    """Characteristics of the non-linear quarter-car (DESIGN.md section 2).
+
+    Parameters
+    ----------
+    spring_coeffs : tuple of float
+        ``(a2, a3, a4, a5)`` of the suspension spring
+        ``Fs1(s) = m1 g + k1 s + a2 s^2 + a3 s^3 + a4 s^4 + a5 s^5``, in
+        N/m^2, N/m^3, N/m^4, N/m^5; ``s = z2 - z1`` is the compression [m].
+    tyre_b3 : float
+        Cubic tyre coefficient ``b3`` [N/m^3]; ``b1`` and ``b2`` follow from
+        the static load and the tyre stiffness ``k2`` at ``delta0``.
+    tyre_static_deflection : float
+        Static tyre deflection ``delta0`` [m].
+    friction : float
+        Dry sliding friction force ``F_T`` [N] (zero switches it off).
+    friction_smoothing : float
+        ``v_eps`` [m/s] of the smoothed sign ``tanh(sdot / v_eps)``.
+    damper_knee : float
+        Knee velocity ``v_k`` [m/s] of the broken-line damper.
+    damper_post_knee_ratio : float
+        Slope ratio ``rho`` beyond the knee [-].
+    compression_factor : float
+        Factor ``kappa_c`` on the damper force in compression [-].
+    rebound_factor : float
+        Factor ``kappa_r`` on the damper force in rebound [-].
+    damper_smoothing : float
+        Width [m/s] over which the damper's corners (knee and the
+        compression/rebound switch) are rounded.
+    contact_smoothing : float
+        Width [m] over which the tyre's contact switch (lift-off) is rounded;
+        zero gives a hard switch.
+    """
+
+    spring_coeffs: tuple[float, float, float, float] = (0.0, 1.0e6, 0.0, 4.0e8)
+    tyre_b3: float = 1.0e6
+    tyre_static_deflection: float = 0.035
+    friction: float = 150.0
+    friction_smoothing: float = 0.01
+    damper_knee: float = 0.3
+    damper_post_knee_ratio: float = 1.0
+    compression_factor: float = 1.0
+    rebound_factor: float = 1.0
+    damper_smoothing: float = 0.01
+    contact_smoothing: float = 1e-4
+    _section = "nonlinear"
+
+    def __post_init__(self) -> None:
+        coeffs = self.spring_coeffs
+        if not isinstance(coeffs, (tuple, list)) or len(coeffs) != 4:
+            raise ParameterError(
+                "nonlinear.spring_coeffs must be a list of 4 numbers [a2, a3, a4, a5], "
+                f"got {coeffs!r}"
+            )
+        for i, c in enumerate(coeffs):
+            if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
+                raise ParameterError(
+                    f"nonlinear.spring_coeffs[{i}] must be a finite number, got {c!r}"
+                )
+        object.__setattr__(self, "spring_coeffs", tuple(float(c) for c in coeffs))
+        _check_real(self, "tyre_b3", self.tyre_b3)
+        if not math.isfinite(self.tyre_b3):
+            raise ParameterError(f"nonlinear.tyre_b3 must be finite, got {self.tyre_b3!r}")
+        _check_positive(self, "tyre_static_deflection", "friction_smoothing", "damper_knee")
+        _check_positive(self, "damper_post_knee_ratio", "compression_factor", "rebound_factor")
+        _check_nonnegative(self, "friction", "damper_smoothing", "contact_smoothing")
+
+    def tyre_coeffs(self, vehicle: Vehicle) -> tuple[float, float, float]:
+        """Return ``(b1, b2, b3)`` of ``Fs2(delta) = b1 d + b2 d^2 + b3 d^3``.
+
+        ``b1`` and ``b2`` are fixed by ``Fs2(delta0) = (m1 + m2) g`` and
+        ``Fs2'(delta0) = k2``.
+
+        Raises
+        ------
+        ParameterError
+            If the resulting tyre characteristic is not increasing on
+            ``[0, delta0]`` (no physical tyre).
+        """
+        d0 = self.tyre_static_deflection
+        load = (vehicle.m1 + vehicle.m2) * vehicle.g
+        b3 = self.tyre_b3
+        b2 = (vehicle.k2 * d0 - load - 2.0 * b3 * d0**3) / d0**2
+        b1 = vehicle.k2 - 2.0 * b2 * d0 - 3.0 * b3 * d0**2
+        # the stiffness b1 + 2 b2 d + 3 b3 d^2 must stay positive on [0, delta0]
+        stiff = [b1 + 2 * b2 * d + 3 * b3 * d * d for d in (0.0, 0.5 * d0, d0)]
+        if min(stiff) <= 0:
+            raise ParameterError(
+                "nonlinear.tyre_static_deflection and nonlinear.tyre_b3 give a tyre whose "
+                f"stiffness is not positive on [0, delta0] (b1={b1:.4g}, b2={b2:.4g}); "
+                "expected delta0 close to (m1+m2) g / k2"
+            )
+        return b1, b2, b3
+
+    @classmethod
+    def linear_limit(cls, vehicle: Vehicle) -> NonlinearParams:
+        """Non-linear parameters that reduce the model to the linear one."""
+        return cls(
+            spring_coeffs=(0.0, 0.0, 0.0, 0.0),
+            tyre_b3=0.0,
+            tyre_static_deflection=(vehicle.m1 + vehicle.m2) * vehicle.g / vehicle.k2,
+            friction=0.0,
+            damper_post_knee_ratio=1.0,
+            compression_factor=1.0,
+            rebound_factor=1.0,
+            damper_smoothing=0.0,
+            contact_smoothing=0.0,
+        )
+
+
+@dataclass(frozen=True)
+class Road:
+    """A random road per ISO 8608, ``S_d(Omega) = sd0 (Omega/Omega0)^-w``.
+
+    Parameters
+    ----------
+    sd0 : float
+        Roughness ``S_d(Omega0)`` [m^3/rad] at ``Omega0 = 1 rad/m``, one-sided.
+    name : str
+        ISO class letter, or ``"custom"``.
+    waviness : float
+        Exponent ``w`` [-].
+    wavelength_min, wavelength_max : float
+        Wavelength band [m]; ``0`` and ``inf`` remove the limits.
+    band_hz : float
+        Upper frequency limit of the analysis [Hz]; ``inf`` removes it.
+    length : float
+        Length [m] of a time-domain road realisation.
+    seed : int
+        Seed of the realisation's random phases.
+    """
+
+    sd0: float
+    name: str = "custom"
+    waviness: float = 2.0
+    wavelength_min: float = 0.1
+    wavelength_max: float = 100.0
+    band_hz: float = 80.0
+    length: float = 2000.0
+    seed: int = 1
+    _section = "road"
+
+    def __post_init__(self) -> None:
+        _check_positive(self, "sd0", "waviness", "length")
+        _check_nonnegative(self, "wavelength_min")
+        _check_positive(self, "wavelength_max", "band_hz", allow_inf=True)
+        if not self.wavelength_max > self.wavelength_min:
+            raise ParameterError(
+                "road.wavelength_max must be greater than road.wavelength_min, got "
+                f"{self.wavelength_max!r} <= {self.wavelength_min!r}"
+            )
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ParameterError(f"road.seed must be a non-negative integer, got {self.seed!r}")
+        if not isinstance(self.name, str) or not self.name:
+            raise ParameterError(f"road.name must be a non-empty string, got {self.name!r}")
+
+    @classmethod
+    def iso(cls, road_class: str, **kwargs: Any) -> Road:
+        """Road of ISO 8608 class ``road_class`` ("A" to "H")."""
+        key = road_class.upper() if isinstance(road_class, str) else road_class
+        if key not in ISO_CLASSES:
+            raise ParameterError(
+                f"road class must be one of {', '.join(ISO_CLASSES)}, got {road_class!r}"
+            )
+        return cls(sd0=ISO_CLASSES[key], name=key, **kwargs)
+
+    def with_class(self, road_class: str) -> Road:
+        """This road's band and realisation settings with another ISO class."""
+        other = Road.iso(road_class)
+        return replace(self, sd0=other.sd0, name=other.name)
+
+
+@dataclass(frozen=True)
+class Study:
+    """Settings of a damping study (paper sections 6-7).
+
+    Parameters
+    ----------
+    speeds_kmh : tuple of float
+        Vehicle speeds V [km/h].
+    roads : tuple of str
+        ISO classes of the roads studied.
+    gamma_min, gamma_max, gamma_step : float
+        Grid of relative damping ``gamma = c1 / c1kr`` [-].
+    weights : tuple of (float, float)
+        Weight sets ``(w_k, w_b)`` for comfort and safety, each in [0, 1],
+        not both zero.
+    travel_limit : float
+        Suspension displacement limit ``r_zg`` [m]; the constraint is
+        ``6 sigma_uz <= r_zg``.
+    """
+
+    speeds_kmh: tuple[float, ...] = (30.0, 60.0, 90.0, 120.0)
+    roads: tuple[str, ...] = ("B", "C", "D")
+    gamma_min: float = 0.10
+    gamma_max: float = 0.60
+    gamma_step: float = 0.02
+    weights: tuple[tuple[float, float], ...] = ((0.5, 0.5), (0.4, 0.6))
+    travel_limit: float = 0.12
+    _section = "study"
+
+    def __post_init__(self) -> None:
+        speeds = _as_tuple(self, "speeds_kmh", self.speeds_kmh)
+        if not speeds:
+            raise ParameterError("study.speeds_kmh must hold at least one speed [km/h]")
+        for v in speeds:
+            if (
+                isinstance(v, bool)
+                or not isinstance(v, (int, float))
+                or not (math.isfinite(v) and v > 0)
+            ):
+                raise ParameterError(
+                    f"study.speeds_kmh must hold positive finite speeds [km/h], got {v!r}"
+                )
+        object.__setattr__(self, "speeds_kmh", tuple(float(v) for v in speeds))
+        roads = _as_tuple(self, "roads", self.roads)
+        if not roads:
+            raise ParameterError("study.roads must hold at least one ISO class")
+        for r in roads:
+            if not isinstance(r, str) or r.upper() not in ISO_CLASSES:
+                raise ParameterError(
+                    f"study.roads must hold ISO classes {', '.join(ISO_CLASSES)}, got {r!r}"
+                )
+        object.__setattr__(self, "roads", tuple(r.upper() for r in roads))
+        _check_positive(self, "gamma_min", "gamma_max", "gamma_step", "travel_limit")
+        if not self.gamma_max > self.gamma_min:
+            raise ParameterError(
+                "study.gamma_max must be greater than study.gamma_min, got "
+                f"gamma_min={self.gamma_min!r}, gamma_max={self.gamma_max!r}"
+            )
+        if self.gamma_step > self.gamma_max - self.gamma_min:
+            raise ParameterError(
+                f"study.gamma_step must not exceed gamma_max - gamma_min, got {self.gamma_step!r}"
+            )
+        weights = _as_tuple(self, "weights", self.weights)
+        if not weights:
+            raise ParameterError("study.weights must hold at least one pair [w_k, w_b]")
+        checked = []
+        for pair in weights:
+            if not isinstance(pair, (tuple, list)) or len(pair) != 2:
+                raise ParameterError(f"study.weights must hold pairs [w_k, w_b], got {pair!r}")
+            for w in pair:
+                if isinstance(w, bool) or not isinstance(w, (int, float)) or not (0.0 <= w <= 1.0):
+                    raise ParameterError(
+                        f"study.weights: each weight must lie in [0, 1], got {pair!r}"
+                    )
+            if pair[0] == 0 and pair[1] == 0:
+                raise ParameterError("study.weights: w_k and w_b must not both be zero")
+            checked.append((float(pair[0]), float(pair[1])))
+        object.__setattr__(self, "weights", tuple(checked))
+
+    @property
+    def gammas(self) -> tuple[float, ...]:
+        """The grid of relative damping, ``gamma_min`` to ``gamma_max`` inclusive."""
+        n = math.floor((self.gamma_max - self.gamma_min) / self.gamma_step + 1e-9)
+        grid = [round(self.gamma_min + i * self.gamma_step, 12) for i in range(n + 1)]
+        if self.gamma_max - grid[-1] > 1e-9 * self.gamma_step:
+            grid.append(self.gamma_max)
+        return tuple(grid)
+
+
+def _as_tuple(obj: object, name: str, value: Any) -> tuple:
+    if isinstance(value, (tuple, list)):
+        return tuple(value)
+    raise ParameterError(f"{_qual(obj, name)} must be a list, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Params:
+    """Everything a run needs: vehicle, non-linear characteristics, road, study."""
+
+    vehicle: Vehicle
+    nonlinear: NonlinearParams = field(default_factory=NonlinearParams)
+    road: Road = field(default_factory=lambda: Road.iso("C"))
+    study: Study = field(default_factory=Study)
+
+    def __post_init__(self) -> None:
+        for name, cls in (
+            ("vehicle", Vehicle),
+            ("nonlinear", NonlinearParams),
+            ("road", Road),
+            ("study", Study),
+        ):
+            if not isinstance(getattr(self, name), cls):
+                raise ParameterError(f"Params.{name} must be a {cls.__name__}")
+        # the tyre characteristic must exist for this vehicle
+        self.nonlinear.tyre_coeffs(self.vehicle)
+
+
+def paper_case() -> Params:
+    """The paper case: Isuzu D-Max front suspension (DESIGN.md section 5).
+
+    m1 = 578 kg, m2 = 69.5 kg, c2 = 150 N s/m, r_zg = 0.12 m and g = 9.81 m/s^2
+    are the paper's. The rest is **assumed** (see :data:`ASSUMED`): k1 =
+    40 000 N/m, k2 = 200 000 N/m, 2 l_op = 0.20 m, the ISO class values, a2..a5
+    = (0, 1e6, 0, 4e8), b3 = 1e6 N/m^3, delta0 = 0.035 m, F_T = 150 N,
+    v_eps = 0.01 m/s and a symmetric linear damper.
+    """
+    return Params(
+        vehicle=Vehicle(m1=578.0, m2=69.5, k1=40_000.0, k2=200_000.0, c2=150.0),
+        nonlinear=NonlinearParams(),
+        road=Road.iso("C"),
+        study=Study(),
+    )
+
+
+def field_names(cls: type) -> list[str]:
+    """Public field names of a parameter dataclass."""
+    return [f.name for f in fields(cls) if not f.name.startswith("_")]

@@ -1,0 +1,199 @@
+r"""Spectral statistics of the linear model (paper section 6.1).
+
+For each output ``y`` in (body acceleration, dynamic tyre force, suspension
+deflection),
+
+.. math::
+
+    \sigma_y^2 = \int_{\omega_{lo}}^{\omega_{hi}} S_\zeta(\omega)\,
+                 |H_y(i\omega)|^2 \, d\omega ,
+
+with the one-sided, tyre-filtered temporal road PSD ``S_zeta``
+(:func:`quartercar.roads.temporal_psd`) and the band
+``omega_lo = v Omega_min``, ``omega_hi = min(v Omega_max, 2 pi band_hz)``.
+
+Quadrature: composite Gauss-Legendre in ``log omega`` over the band, with
+``n_panels`` equal panels of ``n_gauss`` nodes each. The band's end points
+are smooth functions of the parameters, so the integral is differentiable
+with respect to every parameter, speed included. With the defaults the
+relative error of each sigma is below 1e-6 for relative damping
+``gamma >= 0.05`` on the paper case (``tests/test_spectral.py`` checks this
+by refinement, and against the Lyapunov closed form).
+
+The statistics are CasADi Functions of ``gamma`` (or ``c1``) and the
+parameter vector ``p`` (:data:`SPECTRAL_PARAMS`), so that Ipopt gets exact
+derivatives.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from .errors import ParameterError
+from .models.linear import LINEAR_PARAMS, critical_damping, linear_model
+from .parameters import Road, Vehicle
+from .roads import temporal_psd
+
+__all__ = [
+    "SPECTRAL_PARAMS",
+    "SpectralSettings",
+    "spectral_params",
+    "sigma_function",
+    "spectral_sigmas",
+]
+
+#: Names, in order, of the parameter vector of the spectral Functions. Speed
+#: is in m/s, ``Omega_min``/``Omega_max`` in rad/m, ``band_omega`` in rad/s.
+SPECTRAL_PARAMS: tuple[str, ...] = LINEAR_PARAMS + (
+    "contact_length",
+    "sd0",
+    "waviness",
+    "speed",
+    "Omega_min",
+    "Omega_max",
+    "band_omega",
+)
+
+
+@dataclass(frozen=True)
+class SpectralSettings:
+    """Quadrature settings of the spectral statistics.
+
+    Parameters
+    ----------
+    n_panels : int
+        Number of equal panels in ``log omega``.
+    n_gauss : int
+        Gauss-Legendre nodes per panel.
+    omega_floor, omega_ceiling : float
+        Integration limits [rad/s] used where the road sets none (wavelength
+        limits 0 or inf and no frequency band), e.g. for the white-noise check.
+    """
+
+    n_panels: int = 160
+    n_gauss: int = 8
+    omega_floor: float = 1e-3
+    omega_ceiling: float = 1e5
+
+    def __post_init__(self) -> None:
+        for name in ("n_panels", "n_gauss"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise ParameterError(
+                    f"SpectralSettings.{name} must be a positive integer, got {v!r}"
+                )
+        if not (0 < self.omega_floor < self.omega_ceiling < math.inf):
+            raise ParameterError(
+                "SpectralSettings needs 0 < omega_floor < omega_ceiling < inf [rad/s]"
+            )
+
+    def nodes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Nodes and weights on [0, 1] of the composite rule."""
+        x, w = np.polynomial.legendre.leggauss(self.n_gauss)
+        edges = np.linspace(0.0, 1.0, self.n_panels + 1)
+        half = 0.5 * np.diff(edges)
+        mid = 0.5 * (edges[:-1] + edges[1:])
+        s = (mid[:, None] + half[:, None] * x[None, :]).ravel()
+        ws = (half[:, None] * w[None, :]).ravel()
+        return s, ws
+
+
+def spectral_params(vehicle: Vehicle, road: Road, speed: float) -> np.ndarray:
+    """Parameter vector (:data:`SPECTRAL_PARAMS`) for a vehicle, road and speed.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    road : Road
+    speed : float
+        Vehicle speed ``v`` [m/s].
+    """
+    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
+        raise ParameterError(f"speed must be a positive finite number [m/s], got {speed!r}")
+    omega_min = 2 * math.pi / road.wavelength_max if math.isfinite(road.wavelength_max) else 0.0
+    omega_max = 2 * math.pi / road.wavelength_min if road.wavelength_min > 0 else math.inf
+    return np.array(
+        [getattr(vehicle, n) for n in LINEAR_PARAMS]
+        + [
+            vehicle.contact_length,
+            road.sd0,
+            road.waviness,
+            float(speed),
+            omega_min,
+            omega_max,
+            2 * math.pi * road.band_hz,
+        ],
+        dtype=float,
+    )
+
+
+@lru_cache(maxsize=8)
+def sigma_function(settings: SpectralSettings = SpectralSettings()) -> ca.Function:
+    """The Function ``sigma(gamma, p) -> [sigma_a, sigma_F, sigma_uz]``.
+
+    ``gamma = c1 / c1kr`` [-] with ``c1kr = 2 m1 omega01`` of the parameters;
+    outputs in m/s^2, N and m. Built once per settings.
+    """
+    model = linear_model()
+    n_p = len(SPECTRAL_PARAMS)
+    s = ca.SX.sym("s")
+    gamma = ca.SX.sym("gamma")
+    p = ca.SX.sym("p", n_p)
+    m1, m2, k1, k2 = p[0], p[1], p[2], p[3]
+    lp = p[: len(LINEAR_PARAMS)]
+    contact_length, sd0, waviness, speed, om_min, om_max, band = (
+        p[i] for i in range(len(LINEAR_PARAMS), n_p)
+    )
+    c1 = gamma * critical_damping(m1, m2, k1, k2)
+    lo = ca.log(ca.fmax(speed * om_min, settings.omega_floor))
+    hi = ca.log(ca.fmin(ca.fmin(speed * om_max, band), settings.omega_ceiling))
+    log_w = lo + s * (hi - lo)
+    w = ca.exp(log_w)
+    psd = temporal_psd(w, speed, sd0, waviness, contact_length)
+    # d(omega) = omega d(log omega) = omega (hi - lo) ds
+    integrand = (hi - lo) * w * psd * model.frequency_response(w, c1, lp)
+    node = ca.Function("spectral_node", [s, gamma, p], [integrand])
+
+    nodes, weights = settings.nodes()
+    g_mx = ca.MX.sym("gamma")
+    p_mx = ca.MX.sym("p", n_p)
+    values = node.map(len(nodes), "serial")(ca.DM(nodes).T, g_mx, p_mx)
+    variances = ca.mtimes(values, ca.DM(weights))
+    return ca.Function("sigma", [g_mx, p_mx], [ca.sqrt(variances)], ["gamma", "p"], ["sigma"])
+
+
+def spectral_sigmas(
+    vehicle: Vehicle,
+    road: Road,
+    speed: float,
+    gammas: np.ndarray | list[float] | float,
+    settings: SpectralSettings = SpectralSettings(),
+) -> np.ndarray:
+    """Spectral ``sigma_a`` [m/s^2], ``sigma_F`` [N], ``sigma_uz`` [m].
+
+    Parameters
+    ----------
+    vehicle, road : Vehicle, Road
+    speed : float
+        Vehicle speed [m/s].
+    gammas : array_like
+        Relative damping values [-].
+    settings : SpectralSettings
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(gammas), 3)``: columns sigma_a, sigma_F, sigma_uz.
+    """
+    g = np.atleast_1d(np.asarray(gammas, dtype=float))
+    if g.ndim != 1 or not np.all(np.isfinite(g)) or np.any(g <= 0):
+        raise ParameterError(f"gamma must be positive finite values, got {gammas!r}")
+    p = spectral_params(vehicle, road, speed)
+    fn = sigma_function(settings)
+    out = np.asarray(fn.map(len(g))(g[None, :], p[:, None]))
+    return out.T
