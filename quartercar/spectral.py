@@ -75,7 +75,7 @@ class SpectralSettings:
         limits 0 or inf and no frequency band), e.g. for the white-noise check.
     """
 
-    n_panels: int = 160
+    n_panels: int = 64
     n_gauss: int = 8
     omega_floor: float = 1e-3
     omega_ceiling: float = 1e5
@@ -164,7 +164,10 @@ def sigma_function(settings: SpectralSettings = SpectralSettings()) -> ca.Functi
     p_mx = ca.MX.sym("p", n_p)
     values = node.map(len(nodes), "serial")(ca.DM(nodes).T, g_mx, p_mx)
     variances = ca.mtimes(values, ca.DM(weights))
-    return ca.Function("sigma", [g_mx, p_mx], [ca.sqrt(variances)], ["gamma", "p"], ["sigma"])
+    fn = ca.Function("sigma", [g_mx, p_mx], [ca.sqrt(variances)], ["gamma", "p"], ["sigma"])
+    # expanded to scalar operations: the SX virtual machine evaluates this
+    # (and the derivatives Ipopt asks for) several times faster than MX
+    return fn.expand()
 
 
 def spectral_sigmas(

@@ -1,0 +1,488 @@
+"""The ``quartercar`` command-line tool: a thin layer over the Python API.
+
+Sub-commands: ``sweep``, ``optimize``, ``simulate``, ``paper``,
+``sensitivity``. Speeds are in km/h, everything else in SI units. ``--json``
+prints one JSON object on stdout.
+
+Exit status: 0 on success, 2 for bad input or a reported failure (one line
+on stderr naming the flag or key and what it expects), 1 for an internal
+error (``--debug`` shows the traceback), 130 when interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Any, NoReturn
+
+from . import __version__
+from .errors import ParameterError, QuartercarError
+from .io import to_jsonable
+from .parameters import ASSUMED, ISO_CLASSES, Params, Study, paper_case
+
+__all__ = ["main", "build_parser"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _positive_float(flag: str):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{flag} expects a positive number, got {text!r}"
+            ) from None
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"{flag} expects a positive number, got {text!r}")
+        return value
+
+    return parse
+
+
+def _nonnegative_float(flag: str):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{flag} expects a non-negative number, got {text!r}"
+            ) from None
+        if not (math.isfinite(value) and value >= 0):
+            raise argparse.ArgumentTypeError(f"{flag} expects a non-negative number, got {text!r}")
+        return value
+
+    return parse
+
+
+def _weight(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--weights expects two numbers in [0, 1], got {text!r}"
+        ) from None
+    if not (0.0 <= value <= 1.0):
+        raise argparse.ArgumentTypeError(f"--weights expects numbers in [0, 1], got {text!r}")
+    return value
+
+
+def _road_class(text: str) -> str:
+    key = text.strip().upper()
+    if key not in ISO_CLASSES:
+        raise argparse.ArgumentTypeError(
+            f"--road expects an ISO 8608 class {', '.join(ISO_CLASSES)}, got {text!r}"
+        )
+    return key
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+
+
+def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
+    if model:
+        p.add_argument("--model", choices=["linear", "nonlinear"], default="linear")
+    p.add_argument(
+        "--road",
+        action="append",
+        type=_road_class,
+        metavar="CLASS",
+        help="ISO 8608 road class A-H (repeatable; default: the study's roads)",
+    )
+    p.add_argument(
+        "--speed",
+        action="append",
+        type=_positive_float("--speed"),
+        metavar="KMH",
+        help="vehicle speed in km/h (repeatable; default: the study's speeds)",
+    )
+
+
+def _gamma_grid(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--gamma-min", type=_positive_float("--gamma-min"), metavar="G")
+    p.add_argument("--gamma-max", type=_positive_float("--gamma-max"), metavar="G")
+    p.add_argument("--gamma-step", type=_positive_float("--gamma-step"), metavar="G")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``quartercar`` command."""
+    parser = _Parser(
+        prog="quartercar",
+        description="Optimal passive-suspension damping with linear and non-linear "
+        "quarter-car models (after Lozia & Zdanowicz 2016).",
+    )
+    parser.add_argument("--version", action="version", version=f"quartercar {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    sp = sub.add_parser("sweep", help="sigma_a, sigma_F, sigma_uz over the gamma grid")
+    _cases(sp)
+    _gamma_grid(sp)
+    _common(sp)
+
+    op = sub.add_parser("optimize", help="optimum gamma by grid sweep and Ipopt NLP")
+    _cases(op)
+    _gamma_grid(op)
+    op.add_argument(
+        "--weights",
+        nargs=2,
+        type=_weight,
+        action="append",
+        metavar=("WK", "WB"),
+        help="comfort and safety weights (repeatable; default: both paper sets)",
+    )
+    op.add_argument(
+        "--travel-limit",
+        type=_positive_float("--travel-limit"),
+        metavar="M",
+        help="suspension travel limit r_zg in m (default 0.12)",
+    )
+    _common(op)
+
+    pp = sub.add_parser("paper", help="reproduce the paper's study")
+    pp.add_argument("--out", metavar="DIR", help="write results.json into DIR")
+    _common(pp)
+    return parser
+
+
+def _load(args: argparse.Namespace) -> Params:
+    if args.params:
+        from .config import load_params
+
+        return load_params(args.params)
+    return paper_case()
+
+
+def _study(args: argparse.Namespace, params: Params) -> Study:
+    study = params.study
+    changes: dict[str, Any] = {}
+    for flag, key in (
+        ("gamma_min", "gamma_min"),
+        ("gamma_max", "gamma_max"),
+        ("gamma_step", "gamma_step"),
+    ):
+        value = getattr(args, flag, None)
+        if value is not None:
+            changes[key] = value
+    if getattr(args, "road", None):
+        changes["roads"] = tuple(dict.fromkeys(args.road))
+    if getattr(args, "speed", None):
+        changes["speeds_kmh"] = tuple(dict.fromkeys(args.speed))
+    if getattr(args, "weights", None):
+        changes["weights"] = tuple(tuple(w) for w in args.weights)
+    if getattr(args, "travel_limit", None) is not None:
+        changes["travel_limit"] = args.travel_limit
+    try:
+        return replace(study, **changes)
+    except ParameterError as exc:
+        msg = str(exc)
+        for key in ("gamma_min", "gamma_max", "gamma_step", "weights", "speeds_kmh"):
+            msg = msg.replace(f"study.{key}", "--" + key.replace("_", "-").replace("-kmh", ""))
+        raise ParameterError(msg) from None
+
+
+def assumed_in_use(params: Params) -> list[str]:
+    """The assumed paper-case values (DESIGN.md section 5) that ``params`` uses."""
+    base = paper_case()
+    used = []
+    for key in ASSUMED:
+        table, _, name = key.partition(".")
+        if table == "criteria":
+            used.append(key)
+            continue
+        if table == "road":
+            if params.road.name in ISO_CLASSES or params.study.roads:
+                used.append(key)
+            continue
+        if table == "nonlinear" and name == "damper":
+            nl = params.nonlinear
+            if nl.compression_factor == nl.rebound_factor == nl.damper_post_knee_ratio == 1.0:
+                used.append(key)
+            continue
+        if getattr(getattr(params, table), name) == getattr(getattr(base, table), name):
+            used.append(key)
+    return used
+
+
+def _model(name: str, params: Params):
+    from .optimize import make_model
+
+    return make_model(name, params)
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    def fmt(v: Any) -> str:
+        if isinstance(v, bool):
+            return "yes" if v else "NO"
+        if isinstance(v, float):
+            return f"{v:.4g}" if abs(v) < 1e5 else f"{v:.4e}"
+        return str(v)
+
+    cells = [[fmt(v) for v in row] for row in rows]
+    widths = [
+        max(len(h), *(len(r[i]) for r in cells)) if cells else len(h) for i, h in enumerate(headers)
+    ]
+    lines = ["  ".join(h.rjust(w) for h, w in zip(headers, widths, strict=True))]
+    lines.append("  ".join("-" * w for w in widths))
+    lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
+    return "\n".join(lines)
+
+
+def _header(params: Params, result: Any) -> str:
+    lines = [
+        f"omega01 = {result.omega01:.4f} rad/s, f01 = {result.f01:.4f} Hz, "
+        f"c1kr = {result.c1kr:.1f} N s/m"
+    ]
+    assumed = assumed_in_use(params)
+    if assumed:
+        lines.append("assumed values in use (DESIGN.md section 5): " + ", ".join(assumed))
+    return "\n".join(lines)
+
+
+def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
+    if args.json:
+        sys.stdout.write(json.dumps(to_jsonable(data)) + "\n")
+    else:
+        sys.stdout.write(text + "\n")
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """``quartercar sweep``."""
+    from .optimize import sweep
+
+    params = _load(args)
+    study = _study(args, params)
+    model = _model(args.model, params)
+    result = sweep(model, params, study=study)
+    records = result.records()
+    r_zg = study.travel_limit
+    data = {
+        "model": result.model,
+        "results": records,
+        "omega01": result.omega01,
+        "f01": result.f01,
+        "c1kr": result.c1kr,
+        "travel_limit": r_zg,
+        "assumed": assumed_in_use(params),
+        "units": {
+            "sigma_a": "m/s^2",
+            "sigma_F": "N",
+            "sigma_uz": "m",
+            "c1": "N s/m",
+            "speed_kmh": "km/h",
+            "omega01": "rad/s",
+            "f01": "Hz",
+            "c1kr": "N s/m",
+        },
+    }
+    rows = [
+        [
+            r["road"],
+            r["speed_kmh"],
+            r["gamma"],
+            r["c1"],
+            r["sigma_a"],
+            r["sigma_F"],
+            r["sigma_uz"],
+            6 * r["sigma_uz"] <= r_zg,
+        ]
+        for r in records
+    ]
+    text = f"{result.model} model sweep\n{_header(params, result)}\n" + _table(
+        [
+            "road",
+            "V km/h",
+            "gamma",
+            "c1 N s/m",
+            "sigma_a m/s2",
+            "sigma_F N",
+            "sigma_uz m",
+            "6sigma_uz<=r_zg",
+        ],
+        rows,
+    )
+    _emit(args, data, text)
+    return 0
+
+
+def _optimum_rows(optima: Sequence[Any]) -> list[list[Any]]:
+    return [
+        [
+            o.road,
+            o.speed_kmh,
+            f"{o.weights[0]:g}/{o.weights[1]:g}",
+            round(o.gamma, 4),
+            o.gamma_grid,
+            o.c1,
+            o.Qz,
+            o.feasible,
+            o.solver_status,
+        ]
+        for o in optima
+    ]
+
+
+def _optimum_record(o: Any) -> dict[str, Any]:
+    rec = o.record()
+    keys = [
+        "road",
+        "speed_kmh",
+        "weights",
+        "gamma",
+        "gamma_grid",
+        "c1",
+        "Qz",
+        "Qz_grid",
+        "feasible",
+        "sigma_a",
+        "sigma_F",
+        "sigma_uz",
+        "travel_margin",
+        "solver_status",
+        "agrees_with_grid",
+        "model",
+        "friction",
+    ]
+    return {k: rec[k] for k in keys}
+
+
+def cmd_optimize(args: argparse.Namespace) -> int:
+    """``quartercar optimize``."""
+    from .optimize import optimize, sweep
+
+    params = _load(args)
+    study = _study(args, params)
+    model = _model(args.model, params)
+    result = sweep(model, params, study=study)
+    optima = optimize(model, result, study.weights, study.travel_limit, params)
+    data = {
+        "model": result.model,
+        "results": [_optimum_record(o) for o in optima],
+        "omega01": result.omega01,
+        "c1kr": result.c1kr,
+        "travel_limit": study.travel_limit,
+        "assumed": assumed_in_use(params),
+    }
+    notes = []
+    for o in optima:
+        if not o.feasible:
+            notes.append(
+                f"road {o.road}, {o.speed_kmh:g} km/h: INFEASIBLE, no gamma in "
+                f"[{study.gamma_min:g}, {study.gamma_max:g}] meets 6 sigma_uz <= "
+                f"{study.travel_limit:g} m; closest gamma = {o.gamma:.3f} "
+                f"(6 sigma_uz = {6 * o.sigma_uz:.4f} m)"
+            )
+        if not o.agrees_with_grid:
+            notes.append(
+                f"road {o.road}, {o.speed_kmh:g} km/h: NLP gamma {o.gamma:.4f} disagrees "
+                f"with grid gamma {o.gamma_grid:.3f}"
+            )
+    text = (
+        f"{result.model} model optimum (gamma: Ipopt NLP, gamma_grid: grid sweep)\n"
+        f"{_header(params, result)}\n"
+        + _table(
+            [
+                "road",
+                "V km/h",
+                "wk/wb",
+                "gamma",
+                "gamma_grid",
+                "c1 N s/m",
+                "Qz %",
+                "feasible",
+                "Ipopt",
+            ],
+            _optimum_rows(optima),
+        )
+        + ("\n" + "\n".join(notes) if notes else "")
+    )
+    _emit(args, data, text)
+    return 0
+
+
+def cmd_paper(args: argparse.Namespace) -> int:
+    """``quartercar paper``: the paper's study (linear part so far)."""
+    from .io import atomic_write_json
+    from .optimize import optimize, sweep
+
+    params = _load(args)
+    model = _model("linear", params)
+    result = sweep(model, params)
+    optima = optimize(model, result)
+    data = {
+        "model": "linear",
+        "sweep": result.records(),
+        "optima": [_optimum_record(o) for o in optima],
+        "omega01": result.omega01,
+        "f01": result.f01,
+        "c1kr": result.c1kr,
+        "assumed": assumed_in_use(params),
+        "still_to_come": "non-linear model with and without friction, figures 2-5, report",
+    }
+    if args.out:
+        from pathlib import Path
+
+        atomic_write_json(Path(args.out) / "results.json", data)
+    text = (
+        "Lozia & Zdanowicz (2016) study, linear model\n"
+        f"{_header(params, result)}\n"
+        + _table(
+            [
+                "road",
+                "V km/h",
+                "wk/wb",
+                "gamma",
+                "gamma_grid",
+                "c1 N s/m",
+                "Qz %",
+                "feasible",
+                "Ipopt",
+            ],
+            _optimum_rows(optima),
+        )
+        + "\nstill to come: the non-linear model (with and without friction), "
+        "figures 2-5 and the comparison report"
+    )
+    _emit(args, data, text)
+    return 0
+
+
+_COMMANDS = {"sweep": cmd_sweep, "optimize": cmd_optimize, "paper": cmd_paper}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``quartercar`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return _COMMANDS[args.command](args)
+    except QuartercarError as exc:
+        sys.stderr.write(f"quartercar: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("quartercar: interrupted\n")
+        return 130
+    except Exception as exc:  # an internal error: short message unless --debug
+        if getattr(args, "debug", False):
+            raise
+        sys.stderr.write(
+            f"quartercar: internal error: {type(exc).__name__}: {exc} "
+            "(run again with --debug for the traceback)\n"
+        )
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
