@@ -510,8 +510,29 @@ def optimize(
     return out
 
 
-def make_model(name: str, params: Params) -> SigmaModel:
-    """The sigma model called ``name`` (``"linear"``) for ``params``."""
+def make_model(
+    name: str, params: Params, friction: float | None = None, **options: Any
+) -> SigmaModel:
+    """The sigma model called ``name`` for ``params``.
+
+    Parameters
+    ----------
+    name : str
+        ``"linear"`` (spectral statistics) or ``"nonlinear"`` (time-domain
+        simulation).
+    params : Params
+    friction : float, optional
+        Dry friction F_T [N] of the non-linear model; default
+        ``params.nonlinear.friction``; 0 switches friction off.
+    **options
+        Simulation options of the non-linear model (``dt``, ``length``, ...).
+    """
     if name == "linear":
+        if friction is not None:
+            raise ParameterError(
+                "friction applies to the non-linear model only (--model nonlinear)"
+            )
         return LinearSpectral(params)
-    raise ParameterError(f"model must be 'linear', got {name!r}")
+    if name == "nonlinear":
+        raise ParameterError("the non-linear model is not available yet")
+    raise ParameterError(f"model must be 'linear' or 'nonlinear', got {name!r}")
