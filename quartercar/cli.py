@@ -94,6 +94,12 @@ def _common(p: argparse.ArgumentParser) -> None:
 def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
     if model:
         p.add_argument("--model", choices=["linear", "nonlinear"], default="linear")
+        p.add_argument(
+            "--comfort",
+            choices=["none", "iso2631"],
+            default="none",
+            help="sigma_a unweighted (default) or ISO 2631-1 W_k weighted",
+        )
     p.add_argument(
         "--road",
         action="append",
@@ -150,6 +156,21 @@ def build_parser() -> argparse.ArgumentParser:
         help="suspension travel limit r_zg in m (default 0.12)",
     )
     _common(op)
+
+    sn = sub.add_parser("sensitivity", help="derivatives of the optimum gamma* (AD + IFT)")
+    _cases(sn)
+    _gamma_grid(sn)
+    sn.add_argument(
+        "--weights",
+        nargs=2,
+        type=_weight,
+        metavar=("WK", "WB"),
+        default=None,
+        help="comfort and safety weights (default 0.5 0.5)",
+    )
+    sn.add_argument("--travel-limit", type=_positive_float("--travel-limit"), metavar="M")
+    sn.add_argument("--plot", metavar="FILE", help="write a tornado plot of the elasticities")
+    _common(sn)
 
     pp = sub.add_parser("paper", help="reproduce the paper's study")
     pp.add_argument("--out", metavar="DIR", help="write results.json into DIR")
@@ -216,10 +237,13 @@ def assumed_in_use(params: Params) -> list[str]:
     return used
 
 
-def _model(name: str, params: Params):
+def _model(args: argparse.Namespace, params: Params) -> Any:
     from .optimize import make_model
 
-    return make_model(name, params)
+    options: dict[str, Any] = {}
+    if getattr(args, "comfort", "none") != "none":
+        options["weighting"] = args.comfort
+    return make_model(args.model, params, **options)
 
 
 def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
@@ -264,7 +288,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
-    model = _model(args.model, params)
+    model = _model(args, params)
     result = sweep(model, params, study=study)
     records = result.records()
     r_zg = study.travel_limit
@@ -364,7 +388,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
-    model = _model(args.model, params)
+    model = _model(args, params)
     result = sweep(model, params, study=study)
     optima = optimize(model, result, study.weights, study.travel_limit, params)
     data = {
@@ -418,7 +442,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
     from .optimize import optimize, sweep
 
     params = _load(args)
-    model = _model("linear", params)
+    model = _model(argparse.Namespace(model="linear"), params)
     result = sweep(model, params)
     optima = optimize(model, result)
     data = {
@@ -459,7 +483,50 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
-_COMMANDS = {"sweep": cmd_sweep, "optimize": cmd_optimize, "paper": cmd_paper}
+def cmd_sensitivity(args: argparse.Namespace) -> int:
+    """``quartercar sensitivity``: total derivatives of gamma* by AD and the IFT."""
+    from .sensitivity import optimum_sensitivity, plot_tornado
+
+    params = _load(args)
+    study = _study(args, params)
+    if len(study.roads) != 1 or len(study.speeds_kmh) != 1:
+        raise ParameterError("sensitivity needs exactly one --road and one --speed")
+    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    Study(weights=(weights,))
+    model = _model(args, params)
+    road = params.road.with_class(study.roads[0])
+    sens = optimum_sensitivity(
+        model, params, road, study.speeds_kmh[0], weights, study, study.travel_limit
+    )
+    if args.plot:
+        from .io import atomic_save
+        from .plotting import new_figure
+
+        fig, ax = new_figure(figsize=(6.5, 4.0))
+        plot_tornado(sens, ax)
+        fig.tight_layout()
+        fmt = args.plot.rsplit(".", 1)[-1].lower() if "." in args.plot else "png"
+        atomic_save(args.plot, lambda fh: fig.savefig(fh, format=fmt, dpi=150))
+    rec = sens.record()
+    rec["model"] = model.name
+    rec["assumed"] = assumed_in_use(params)
+    rows = [[k, sens.theta.get(k, 0.0), v, sens.elasticity[k]] for k, v in sens.d_gamma_d.items()]
+    text = (
+        f"{model.name} model, road {road.name}, {study.speeds_kmh[0]:g} km/h, "
+        f"weights {weights[0]:g}/{weights[1]:g}\n"
+        f"gamma* = {sens.gamma:.4f}, c1* = {sens.c1:.1f} N s/m ({sens.condition})\n"
+        + _table(["parameter", "value", "d gamma*/d", "elasticity"], rows)
+    )
+    _emit(args, rec, text)
+    return 0
+
+
+_COMMANDS = {
+    "sweep": cmd_sweep,
+    "optimize": cmd_optimize,
+    "sensitivity": cmd_sensitivity,
+    "paper": cmd_paper,
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -34,7 +34,7 @@ from .criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
 from .errors import ParameterError, SolverError
 from .models.linear import critical_damping, natural_frequencies
 from .parameters import Params, Road, Study
-from .spectral import SpectralSettings, sigma_function, spectral_params
+from .spectral import SPECTRAL_PARAMS, SpectralSettings, sigma_function, spectral_params
 
 __all__ = [
     "IpoptSettings",
@@ -130,14 +130,22 @@ class LinearSpectral:
         Vehicle (and road band settings).
     settings : SpectralSettings
         Quadrature settings.
+    weighting : str
+        ``"none"``, or ``"iso2631"`` for the W_k-weighted sigma_a.
     """
 
     name = "linear"
 
-    def __init__(self, params: Params, settings: SpectralSettings = SpectralSettings()) -> None:
+    def __init__(
+        self,
+        params: Params,
+        settings: SpectralSettings = SpectralSettings(),
+        weighting: str = "none",
+    ) -> None:
         self.params = params
         self.settings = settings
-        self._fn = sigma_function(settings)
+        self.weighting = weighting
+        self._fn = sigma_function(settings, weighting)
 
     def _p(self, road: Road, speed_kmh: float) -> np.ndarray:
         return spectral_params(self.params.vehicle, road, speed_kmh / 3.6)
@@ -157,6 +165,22 @@ class LinearSpectral:
     def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:
         """The spectral sigma Function and its parameters; exact Hessian."""
         return self._fn, self._p(road, speed_kmh), "exact"
+
+    def sensitivity_function(
+        self, road: Road, speed_kmh: float
+    ) -> tuple[ca.Function, np.ndarray, dict[str, tuple[int | None, float]]]:
+        """The sigma Function, its parameters, and where each named one sits.
+
+        ``speed_kmh`` maps to the speed in m/s (scale 1/3.6); friction does
+        not enter the linear model.
+        """
+        idx = {name: i for i, name in enumerate(SPECTRAL_PARAMS)}
+        names: dict[str, tuple[int | None, float]] = {
+            n: (idx[n], 1.0) for n in ("m1", "m2", "k1", "k2", "c2", "contact_length", "sd0")
+        }
+        names["speed_kmh"] = (idx["speed"], 1 / 3.6)
+        names["friction"] = (None, 1.0)
+        return self._fn, self._p(road, speed_kmh), names
 
 
 @dataclass(frozen=True)
@@ -532,7 +556,7 @@ def make_model(
             raise ParameterError(
                 "friction applies to the non-linear model only (--model nonlinear)"
             )
-        return LinearSpectral(params)
+        return LinearSpectral(params, **options)
     if name == "nonlinear":
         raise ParameterError("the non-linear model is not available yet")
     raise ParameterError(f"model must be 'linear' or 'nonlinear', got {name!r}")

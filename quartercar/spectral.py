@@ -34,6 +34,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from .comfort import wk_gain2
 from .errors import ParameterError
 from .models.linear import LINEAR_PARAMS, critical_damping, linear_model
 from .parameters import Road, Vehicle
@@ -132,13 +133,22 @@ def spectral_params(vehicle: Vehicle, road: Road, speed: float) -> np.ndarray:
     )
 
 
+#: Comfort weightings of sigma_a: none, or ISO 2631-1 W_k (:mod:`quartercar.comfort`).
+WEIGHTINGS = ("none", "iso2631")
+
+
 @lru_cache(maxsize=8)
-def sigma_function(settings: SpectralSettings = SpectralSettings()) -> ca.Function:
+def sigma_function(
+    settings: SpectralSettings = SpectralSettings(), weighting: str = "none"
+) -> ca.Function:
     """The Function ``sigma(gamma, p) -> [sigma_a, sigma_F, sigma_uz]``.
 
     ``gamma = c1 / c1kr`` [-] with ``c1kr = 2 m1 omega01`` of the parameters;
-    outputs in m/s^2, N and m. Built once per settings.
+    outputs in m/s^2, N and m. With ``weighting="iso2631"``, sigma_a is the
+    std of the W_k-weighted acceleration. Built once per settings.
     """
+    if weighting not in WEIGHTINGS:
+        raise ParameterError(f"weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
     model = linear_model()
     n_p = len(SPECTRAL_PARAMS)
     s = ca.SX.sym("s")
@@ -156,7 +166,10 @@ def sigma_function(settings: SpectralSettings = SpectralSettings()) -> ca.Functi
     w = ca.exp(log_w)
     psd = temporal_psd(w, speed, sd0, waviness, contact_length)
     # d(omega) = omega d(log omega) = omega (hi - lo) ds
-    integrand = (hi - lo) * w * psd * model.frequency_response(w, c1, lp)
+    h2 = model.frequency_response(w, c1, lp)
+    if weighting == "iso2631":
+        h2 = ca.vertcat(h2[0] * wk_gain2(w), h2[1], h2[2])
+    integrand = (hi - lo) * w * psd * h2
     node = ca.Function("spectral_node", [s, gamma, p], [integrand])
 
     nodes, weights = settings.nodes()
@@ -176,6 +189,7 @@ def spectral_sigmas(
     speed: float,
     gammas: np.ndarray | list[float] | float,
     settings: SpectralSettings = SpectralSettings(),
+    weighting: str = "none",
 ) -> np.ndarray:
     """Spectral ``sigma_a`` [m/s^2], ``sigma_F`` [N], ``sigma_uz`` [m].
 
@@ -187,6 +201,8 @@ def spectral_sigmas(
     gammas : array_like
         Relative damping values [-].
     settings : SpectralSettings
+    weighting : str
+        ``"none"`` or ``"iso2631"`` (W_k-weighted sigma_a).
 
     Returns
     -------
@@ -197,6 +213,6 @@ def spectral_sigmas(
     if g.ndim != 1 or not np.all(np.isfinite(g)) or np.any(g <= 0):
         raise ParameterError(f"gamma must be positive finite values, got {gammas!r}")
     p = spectral_params(vehicle, road, speed)
-    fn = sigma_function(settings)
+    fn = sigma_function(settings, weighting)
     out = np.asarray(fn.map(len(g))(g[None, :], p[:, None]))
     return out.T

@@ -1,0 +1,71 @@
+r"""ISO 2631-1 frequency weighting ``W_k`` of vertical whole-body acceleration.
+
+``W_k(s) = H_h(s) H_l(s) H_t(s) H_s(s)`` (ISO 2631-1:1997 Annex A, ISO 8041),
+``s = i omega``:
+
+* band limit, high pass (2nd-order Butterworth, ``f1 = 0.4 Hz``, ``Q1 = 1/sqrt 2``):
+  ``H_h = s^2 / (s^2 + s w1/Q1 + w1^2)``;
+* band limit, low pass (``f2 = 100 Hz``, ``Q2 = 1/sqrt 2``):
+  ``H_l = w2^2 / (s^2 + s w2/Q2 + w2^2)``;
+* acceleration-velocity transition (``f3 = f4 = 12.5 Hz``, ``Q4 = 0.63``):
+  ``H_t = (1 + s/w3) / (1 + s/(Q4 w4) + s^2/w4^2)``;
+* upward step (``f5 = 2.37 Hz``, ``Q5 = 0.91``, ``f6 = 3.35 Hz``,
+  ``Q6 = 0.91``): ``H_s = (s^2 + s w5/Q5 + w5^2) / (s^2 + s w6/Q6 + w6^2)``;
+
+with gain 1. The weighted acceleration's std is the option
+``comfort="iso2631"`` of the spectral statistics: the integrand of
+``sigma_a`` is multiplied by ``|W_k(i omega)|^2``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["WK_PARAMETERS", "wk_gain2", "wk_gain"]
+
+#: The standard's parameters: corner frequencies [Hz] and quality factors.
+WK_PARAMETERS: dict[str, float] = {
+    "f1": 0.4,
+    "Q1": 1 / math.sqrt(2),
+    "f2": 100.0,
+    "Q2": 1 / math.sqrt(2),
+    "f3": 12.5,
+    "f4": 12.5,
+    "Q4": 0.63,
+    "f5": 2.37,
+    "Q5": 0.91,
+    "f6": 3.35,
+    "Q6": 0.91,
+}
+
+
+def _quad(w: Any, a2: float, a1: float, a0: float) -> tuple[Any, Any]:
+    """Real and imaginary parts of ``a2 s^2 + a1 s + a0`` at ``s = i w``."""
+    return (a0 - a2 * w**2, a1 * w)
+
+
+def _abs2(z: tuple[Any, Any]) -> Any:
+    return z[0] ** 2 + z[1] ** 2
+
+
+def wk_gain2(omega: Any) -> Any:
+    """``|W_k(i omega)|^2`` at angular frequency ``omega`` [rad/s].
+
+    Accepts numpy arrays or CasADi symbols.
+    """
+    p = WK_PARAMETERS
+    w1, w2, w3, w4, w5, w6 = (2 * math.pi * p[k] for k in ("f1", "f2", "f3", "f4", "f5", "f6"))
+    hh = _abs2(_quad(omega, 1, 0, 0)) / _abs2(_quad(omega, 1, w1 / p["Q1"], w1**2))
+    hl = w2**4 / _abs2(_quad(omega, 1, w2 / p["Q2"], w2**2))
+    ht = _abs2(_quad(omega, 0, 1 / w3, 1)) / _abs2(_quad(omega, 1 / w4**2, 1 / (p["Q4"] * w4), 1))
+    hs = _abs2(_quad(omega, 1, w5 / p["Q5"], w5**2)) / _abs2(_quad(omega, 1, w6 / p["Q6"], w6**2))
+    return hh * hl * ht * hs
+
+
+def wk_gain(frequency_hz: Any) -> Any:
+    """``|W_k|`` at frequency [Hz] (numpy), for tables and plots."""
+    f = np.asarray(frequency_hz, dtype=float)
+    return np.sqrt(wk_gain2(2 * math.pi * f))

@@ -1,0 +1,212 @@
+r"""Sensitivity of the optimum damping to the parameters.
+
+The optimum ``gamma*`` the procedure of :mod:`quartercar.optimize` returns is
+an implicit function of the parameters ``theta``. Its total derivative comes
+from the implicit-function theorem on the NLP's optimality condition, with
+every derivative by AD (no re-solving):
+
+* interior optimum: ``G(gamma, theta) = dQz/dgamma = 0``, so
+  ``dgamma*/dtheta = -G_theta / G_gamma``. Qz's normalisation depends on
+  ``theta`` through the sweep maxima ``sigma_a(gamma_A, theta)`` and
+  ``sigma_F(gamma_B, theta)`` (``gamma_A``, ``gamma_B`` the grid points of
+  the maxima); that dependence is included. The shifts ``min sigma_u`` add a
+  constant to Qz and do not move its maximiser.
+* travel constraint active: ``c = 6 sigma_uz(gamma, theta) - r_zg = 0``, so
+  ``dgamma*/dtheta = -c_theta / c_gamma``;
+* optimum on a bound of the gamma domain: ``dgamma*/dtheta = 0``.
+
+Elasticities are ``(theta / gamma*) dgamma*/dtheta`` [-].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from .criteria import TRAVEL_FACTOR, qz
+from .errors import ParameterError
+from .optimize import Optimum, SigmaModel, optimize, sweep
+from .parameters import Params, Road, Study
+
+__all__ = ["SENSITIVITY_PARAMS", "Sensitivity", "optimum_sensitivity", "plot_tornado"]
+
+#: The parameters whose effect on gamma* is reported (speed in km/h).
+SENSITIVITY_PARAMS: tuple[str, ...] = (
+    "m1",
+    "m2",
+    "k1",
+    "k2",
+    "c2",
+    "contact_length",
+    "friction",
+    "sd0",
+    "speed_kmh",
+)
+
+#: Tolerances deciding which condition holds at the optimum.
+_BOUND_TOL = 1e-7
+_ACTIVE_TOL = 1e-7
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Derivatives of the optimum for one road, speed and weight set.
+
+    Attributes
+    ----------
+    gamma : float
+        Optimum relative damping ``gamma*`` [-].
+    c1 : float
+        Optimum damping ``c1*`` [N s/m].
+    d_gamma_d : dict
+        ``dgamma*/dtheta`` in units of 1/[theta]: m1, m2 per kg; k1, k2 per
+        N/m; c2 per N s/m; contact_length per m; friction per N; sd0 per
+        m^3/rad; speed_kmh per km/h.
+    elasticity : dict
+        ``(theta / gamma*) dgamma*/dtheta`` [-].
+    condition : str
+        ``"interior"``, ``"travel constraint"`` or ``"bound"``.
+    optimum : Optimum
+        The optimum itself.
+    """
+
+    gamma: float
+    c1: float
+    d_gamma_d: dict[str, float]
+    elasticity: dict[str, float]
+    condition: str
+    optimum: Optimum = field(repr=False)
+    theta: dict[str, float] = field(default_factory=dict)
+
+    def record(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "gamma": self.gamma,
+            "c1": self.c1,
+            "d_gamma_d": dict(self.d_gamma_d),
+            "elasticity": dict(self.elasticity),
+            "condition": self.condition,
+            "theta": dict(self.theta),
+            "feasible": self.optimum.feasible,
+            "road": self.optimum.road,
+            "speed_kmh": self.optimum.speed_kmh,
+            "weights": list(self.optimum.weights),
+        }
+
+
+def optimum_sensitivity(
+    model: SigmaModel,
+    params: Params,
+    road: Road,
+    speed_kmh: float,
+    weights: tuple[float, float],
+    study: Study | None = None,
+    travel_limit: float | None = None,
+) -> Sensitivity:
+    """The optimum and its total derivatives with respect to the parameters.
+
+    Parameters
+    ----------
+    model : SigmaModel
+        A model with ``sensitivity_function(road, speed_kmh)`` returning
+        ``(fn, theta0, names)``: a CasADi Function ``(gamma, theta) ->
+        sigma's``, the parameter values and a mapping from the names of
+        :data:`SENSITIVITY_PARAMS` to ``(index in theta, scale)``, where
+        ``d/d(name) = scale * d/d theta[index]``.
+    params : Params
+    road : Road
+    speed_kmh : float
+        [km/h]
+    weights : (float, float)
+        ``(w_k, w_b)``.
+    study : Study, optional
+        The gamma grid (default ``params.study``).
+    travel_limit : float, optional
+        ``r_zg`` [m] (default ``params.study.travel_limit``).
+    """
+    if not hasattr(model, "sensitivity_function"):
+        raise ParameterError(f"the {model.name} model does not provide sensitivities")
+    study = study or params.study
+    r_zg = float(travel_limit if travel_limit is not None else study.travel_limit)
+    result = sweep(model, params, roads=[road], speeds_kmh=[speed_kmh], study=study)
+    (opt,) = optimize(model, result, [weights], r_zg, params)
+    fn, theta0, names = model.sensitivity_function(road, speed_kmh)
+    theta0 = np.asarray(theta0, dtype=float)
+    g = result.gammas
+    s = result.sigma[0, 0]
+    gamma_a = float(g[int(np.argmax(s[:, 0]))])
+    gamma_f = float(g[int(np.argmax(s[:, 1]))])
+
+    sym = ca.SX if fn.is_a("SXFunction") else ca.MX
+    gam = sym.sym("gamma")
+    th = sym.sym("theta", theta0.size)
+    sig = fn(gam, th)
+    norm = [fn(gamma_a, th)[0], fn(gamma_f, th)[1], 0.0, 0.0]
+    if opt.gamma - g[0] < _BOUND_TOL or g[-1] - opt.gamma < _BOUND_TOL:
+        condition = "bound"
+        residual = None
+    elif opt.feasible and abs(opt.travel_margin) <= _ACTIVE_TOL * r_zg:
+        condition = "travel constraint"
+        residual = TRAVEL_FACTOR * sig[2] - r_zg
+    elif opt.feasible:
+        condition = "interior"
+        residual = ca.gradient(qz(sig[0], sig[1], norm, weights), gam)
+    else:  # infeasible, interior minimum of the travel measure
+        condition = "interior"
+        residual = ca.gradient(sig[2], gam)
+
+    theta_values = {
+        name: float(theta0[idx]) / scale if idx is not None else 0.0
+        for name, (idx, scale) in names.items()
+    }
+    if residual is None:
+        d = dict.fromkeys(SENSITIVITY_PARAMS, 0.0)
+    else:
+        jac = ca.Function("ift", [gam, th], [ca.jacobian(residual, ca.vertcat(gam, th))])
+        row = np.asarray(jac(opt.gamma, theta0)).ravel()
+        if not np.all(np.isfinite(row)) or row[0] == 0:
+            raise ParameterError("the optimality condition is singular at the optimum")
+        dth = -row[1:] / row[0]
+        d = {}
+        for name in SENSITIVITY_PARAMS:
+            idx, scale = names.get(name, (None, 1.0))
+            d[name] = 0.0 if idx is None else float(dth[idx] * scale)
+    elasticity = {
+        k: (theta_values.get(k, 0.0) / opt.gamma) * v if math.isfinite(v) else math.nan
+        for k, v in d.items()
+    }
+    return Sensitivity(
+        gamma=opt.gamma,
+        c1=opt.c1,
+        d_gamma_d=d,
+        elasticity=elasticity,
+        condition=condition,
+        optimum=opt,
+        theta=theta_values,
+    )
+
+
+def plot_tornado(sens: Sensitivity, ax: Any = None) -> Any:
+    """Horizontal bar chart of the elasticities of gamma*, largest on top."""
+    if ax is None:
+        from .plotting import new_figure
+
+        _, ax = new_figure(figsize=(6, 4))
+    items = sorted(sens.elasticity.items(), key=lambda kv: abs(kv[1]))
+    labels = [k for k, _ in items]
+    values = [v for _, v in items]
+    colors = ["tab:red" if v < 0 else "tab:blue" for v in values]
+    ax.barh(labels, values, color=colors)
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_xlabel(r"elasticity $(\theta/\gamma^*)\,\partial\gamma^*/\partial\theta$ [-]")
+    opt = sens.optimum
+    ax.set_title(
+        f"{opt.model}, road {opt.road}, {opt.speed_kmh:g} km/h, "
+        f"w = {opt.weights[0]:g}/{opt.weights[1]:g}: $\\gamma^*$ = {sens.gamma:.3f}"
+    )
+    ax.grid(axis="x", alpha=0.3)
+    return ax
