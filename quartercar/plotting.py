@@ -6,13 +6,17 @@ from typing import Any
 
 __all__ = ["new_figure"]
 
+_SUBPLOT_KEYS = ("nrows", "ncols", "sharex", "sharey", "squeeze")
+
 
 def new_figure(**kwargs: Any) -> tuple[Any, Any]:
-    """A figure and axes without pyplot's global state (safe headless)."""
+    """A figure and its axes, without pyplot's global state (safe headless).
+
+    ``nrows``, ``ncols``, ``sharex``, ``sharey`` and ``squeeze`` go to
+    ``Figure.subplots``; everything else to ``Figure``.
+    """
     from matplotlib.figure import Figure
 
-    nrows = kwargs.pop("nrows", 1)
-    ncols = kwargs.pop("ncols", 1)
+    sub = {k: kwargs.pop(k) for k in _SUBPLOT_KEYS if k in kwargs}
     fig = Figure(**kwargs)
-    axes = fig.subplots(nrows, ncols)
-    return fig, axes
+    return fig, fig.subplots(**sub)
