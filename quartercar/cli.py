@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
 from collections.abc import Sequence
 from dataclasses import replace
@@ -529,17 +530,33 @@ _COMMANDS = {
 }
 
 
+class Terminated(KeyboardInterrupt):
+    """Raised in the main thread when the process receives SIGTERM."""
+
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise Terminated()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``quartercar`` console script."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    previous = signal.getsignal(signal.SIGTERM)
+    try:
+        signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread: leave signals alone
+        previous = None
     try:
         return _COMMANDS[args.command](args)
     except QuartercarError as exc:
         sys.stderr.write(f"quartercar: error: {exc}\n")
         return 2
+    except Terminated:
+        sys.stderr.write("quartercar: terminated; no partial output was written\n")
+        return 143
     except KeyboardInterrupt:
-        sys.stderr.write("quartercar: interrupted\n")
+        sys.stderr.write("quartercar: interrupted; no partial output was written\n")
         return 130
     except Exception as exc:  # an internal error: short message unless --debug
         if getattr(args, "debug", False):
@@ -549,6 +566,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             "(run again with --debug for the traceback)\n"
         )
         return 1
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover
