@@ -14,6 +14,7 @@ __all__ = [
     "NumericsError",
     "SimulationDivergedError",
     "SolverError",
+    "NoCompilerWarning",
 ]
 
 
@@ -45,3 +46,7 @@ class SimulationDivergedError(NumericsError):
 
 class SolverError(QuartercarError):
     """An optimiser (Ipopt) did not converge; the message gives its status."""
+
+
+class NoCompilerWarning(UserWarning):
+    """No working C compiler: a Function runs in CasADi's (slower) virtual machine."""

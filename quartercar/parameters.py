@@ -158,11 +158,15 @@ class NonlinearParams:
     rebound_factor : float
         Factor ``kappa_r`` on the damper force in rebound [-].
     damper_smoothing : float
-        Width [m/s] over which the damper's corners (knee and the
-        compression/rebound switch) are rounded.
+        Half-width ``eps_d`` [m/s] of the compact C2 blend that rounds the
+        damper's corners (the knee and the compression/rebound switch); the
+        characteristic is exact outside ``|v - corner| < eps_d``; zero gives
+        the hard broken line.
     contact_smoothing : float
-        Width [m] over which the tyre's contact switch (lift-off) is rounded;
-        zero gives a hard switch.
+        Half-width ``eps_c`` [m] of the blend that rounds the tyre's contact
+        switch (lift-off at ``delta = 0``); the ``Fz >= 0`` corner is rounded
+        over ``k2 * eps_c`` [N]. Zero gives the hard switch. See
+        :mod:`quartercar.models.nonlinear`.
     """
 
     spring_coeffs: tuple[float, float, float, float] = (0.0, 1.0e6, 0.0, 4.0e8)

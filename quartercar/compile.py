@@ -1,0 +1,143 @@
+"""Compile CasADi Functions to C once, and cache the shared libraries on disk.
+
+:func:`compiled` turns a CasADi Function into an external Function loaded
+from a shared library built with the system C compiler (``$CC``, else
+``gcc``) at ``-O3``. The library also holds the first-order forward and
+reverse derivatives (``fwd1_<name>``, ``adj1_<name>``), so the external is
+differentiable in both modes.
+
+Cache
+-----
+The libraries live in ``$QUARTERCAR_CACHE_DIR`` if set, else
+``$XDG_CACHE_HOME/quartercar`` or ``~/.cache/quartercar``. A library's name
+holds a hash of the Function's serialisation (the model *structure*: its
+expression graph, not its parameter values, which are inputs), the CasADi
+version, the compiler and its flags, so a change of any of them compiles
+afresh and nothing stale is ever loaded. Each process builds in a private
+temporary directory and moves the finished library into place with an atomic
+:func:`os.replace`, so concurrent processes sharing the cache never see a
+half-written file (at worst both compile, and one identical file wins).
+
+Fallback
+--------
+If no compiler is found, or compiling fails, a :class:`NoCompilerWarning` is
+issued and the Function runs in CasADi's virtual machine (correct, about
+10-50x slower).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+import warnings
+from pathlib import Path
+
+import casadi as ca
+
+from .errors import NoCompilerWarning
+
+__all__ = ["CACHE_ENV", "CFLAGS", "cache_dir", "compiled", "find_compiler"]
+
+#: Environment variable that overrides the cache directory.
+CACHE_ENV = "QUARTERCAR_CACHE_DIR"
+
+#: Flags passed to the C compiler.
+CFLAGS: tuple[str, ...] = ("-O3", "-fPIC", "-shared")
+
+#: Bump when the way artefacts are generated changes.
+_FORMAT = "1"
+
+_LOADED: dict[str, ca.Function] = {}
+
+
+def cache_dir() -> Path:
+    """The directory of the compiled libraries (created on demand)."""
+    env = os.environ.get(CACHE_ENV)
+    if env:
+        path = Path(env).expanduser()
+    else:
+        base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+        path = Path(base) / "quartercar"
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def find_compiler() -> str | None:
+    """Path of the C compiler (``$CC``, else ``gcc``), or None if absent."""
+    return shutil.which(os.environ.get("CC") or "gcc")
+
+
+def _key(fn: ca.Function, cc: str) -> str:
+    h = hashlib.sha256()
+    for part in (_FORMAT, ca.__version__, cc, " ".join(CFLAGS), fn.serialize()):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()[:20]
+
+
+def compiled(fn: ca.Function) -> ca.Function:
+    """``fn`` as a compiled external Function (cached), or ``fn`` itself as a fallback.
+
+    Parameters
+    ----------
+    fn : casadi.Function
+        Any CasADi Function; its name names the library's symbols.
+
+    Returns
+    -------
+    casadi.Function
+        Same inputs and outputs as ``fn``, with forward and reverse
+        derivatives available.
+    """
+    cc = find_compiler()
+    if cc is None:
+        warnings.warn(
+            f"no C compiler found (looked for {os.environ.get('CC') or 'gcc'!r}); "
+            f"{fn.name()!r} runs in CasADi's virtual machine, much slower. "
+            "Install gcc or set CC.",
+            NoCompilerWarning,
+            stacklevel=2,
+        )
+        return fn
+    key = _key(fn, cc)
+    if key in _LOADED:
+        return _LOADED[key]
+    name = fn.name()
+    directory = cache_dir()
+    lib = directory / f"{name}-{key}.so"
+    if not lib.exists():
+        try:
+            _build(fn, cc, lib)
+        except (OSError, subprocess.CalledProcessError) as exc:
+            detail = getattr(exc, "stderr", None) or str(exc)
+            warnings.warn(
+                f"compiling {name!r} with {cc!r} failed ({str(detail).strip()[:300]}); "
+                "it runs in CasADi's virtual machine, much slower",
+                NoCompilerWarning,
+                stacklevel=2,
+            )
+            return fn
+    ext = ca.external(name, str(lib))
+    _LOADED[key] = ext
+    return ext
+
+
+def _build(fn: ca.Function, cc: str, lib: Path) -> None:
+    name = fn.name()
+    with tempfile.TemporaryDirectory(dir=lib.parent, prefix=f".build-{name}-") as tmp:
+        gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
+        gen.add(fn)
+        gen.add(fn.forward(1))
+        gen.add(fn.reverse(1))
+        source = gen.generate(tmp + os.sep)
+        out = Path(tmp) / lib.name
+        subprocess.run(
+            [cc, *CFLAGS, source, "-o", str(out), "-lm"],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        os.replace(out, lib)

@@ -1,0 +1,234 @@
+r"""The non-linear quarter-car (paper eq. 5, figure 1b-c) as CasADi expressions.
+
+Equations of motion (DESIGN.md section 2), ``z1``, ``z2`` up positive from
+the static equilibrium on a flat road:
+
+.. math::
+
+    m_1 \ddot z_1 &= F_{s1}(s) + F_{t1}(\dot s) + F_{ts1}(\dot s) - m_1 g \\
+    m_2 \ddot z_2 &= F_z - (F_{s1} + F_{t1} + F_{ts1}) - m_2 g
+
+with the suspension compression ``s = z2 - z1`` and the tyre deflection
+``delta = delta0 + zeta - z2``:
+
+* spring ``Fs1(s) = m1 g + k1 s + a2 s^2 + a3 s^3 + a4 s^4 + a5 s^5``;
+* broken-line damper ``Ft1(v) = c1 kappa(v) g(v)``, ``v = s'``, with
+  ``g(v) = rho v + (1 - rho) clip(v, -v_k, v_k)`` (slope ``c1`` up to the knee
+  ``v_k``, ``rho c1`` beyond) and ``kappa = kappa_c`` in compression
+  (``v > 0``), ``kappa_r`` in rebound;
+* dry friction ``Fts1(v) = F_T tanh(v / v_eps)`` (a smoothed sign);
+* tyre ``Fz = max(0, [delta > 0] (b1 delta + b2 delta^2 + b3 delta^3 + c2 delta'))``:
+  elastic force only in contact (lift-off for ``delta <= 0``), damping only
+  in contact, and the total never pulls (``Fz >= 0``).
+
+Smoothing of the switches
+-------------------------
+Every corner except the friction sign is rounded by a *compact* C2 blend of
+half-width ``eps``: outside ``|x| < eps`` the model is exactly the broken
+line, inside
+
+* ``step_eps(x) = 3 t^2 - 2 t^3`` (``t = (x + eps) / 2 eps``), a C1 Heaviside;
+* ``relu_eps(x) = 2 eps (t^3 - t^4 / 2)``, its integral, a C2 ``max(x, 0)``.
+
+The widths are ``damper_smoothing`` [m/s] for the knee and for the
+compression/rebound switch, ``contact_smoothing`` [m] for the contact switch
+(on ``delta``), and ``k2 * contact_smoothing`` [N] for ``Fz >= 0``. A width
+of zero gives the exact hard switch. Because the blends are compact, the
+static equilibrium is exact (as long as ``delta0``, the static tyre load and
+``v_k`` exceed their widths), and with :meth:`NonlinearParams.linear_limit`
+the model is the linear one to rounding error (while the tyre stays in
+contact with a compressive force).
+
+Every numeric parameter, friction included, is a symbolic input (the vector
+``p`` of :data:`NONLINEAR_PARAMS`), and so is ``c1``; one compiled artefact
+serves every parameter value, and derivatives with respect to any of them are
+available.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from ..parameters import NonlinearParams, Vehicle
+
+__all__ = [
+    "NONLINEAR_PARAMS",
+    "NonlinearQuarterCar",
+    "nonlinear_model",
+    "smooth_step",
+    "smooth_relu",
+]
+
+#: Names, in order, of the parameter vector ``p`` of the non-linear model.
+#: Units: kg, kg, N/m, N/m, N s/m, m/s^2, N/m^2, N/m^3, N/m^4, N/m^5, N/m,
+#: N/m^2, N/m^3, m, N, m/s, m/s, -, -, -, m/s, m.
+NONLINEAR_PARAMS: tuple[str, ...] = (
+    "m1",
+    "m2",
+    "k1",
+    "k2",
+    "c2",
+    "g",
+    "a2",
+    "a3",
+    "a4",
+    "a5",
+    "b1",
+    "b2",
+    "b3",
+    "delta0",
+    "friction",
+    "friction_smoothing",
+    "damper_knee",
+    "damper_post_knee_ratio",
+    "compression_factor",
+    "rebound_factor",
+    "damper_smoothing",
+    "contact_smoothing",
+)
+
+
+def smooth_step(x: Any, eps: Any) -> Any:
+    """C1 Heaviside step: 0 for ``x <= -eps``, 1 for ``x >= eps``, cubic between.
+
+    ``eps = 0`` gives the hard step (1 for ``x >= 0``).
+    """
+    t = (x + eps) / (2 * eps)
+    return ca.if_else(x >= eps, 1.0, ca.if_else(x <= -eps, 0.0, t * t * (3 - 2 * t)))
+
+
+def smooth_relu(x: Any, eps: Any) -> Any:
+    """C2 ``max(x, 0)``: exact for ``|x| >= eps``, the integral of :func:`smooth_step` between.
+
+    ``eps = 0`` gives ``max(x, 0)`` exactly.
+    """
+    t = (x + eps) / (2 * eps)
+    blend = 2 * eps * t**3 * (1 - 0.5 * t)
+    return ca.if_else(x >= eps, x, ca.if_else(x <= -eps, 0.0, blend))
+
+
+class NonlinearQuarterCar:
+    """The non-linear 2-DoF quarter-car, built once.
+
+    State ``x = [z1, z2, z1', z2']`` [m, m, m/s, m/s], input
+    ``u = [zeta, zeta']`` [m, m/s], damping ``c1`` [N s/m] and parameters
+    ``p`` (:data:`NONLINEAR_PARAMS`) are symbolic arguments of every Function.
+
+    Attributes
+    ----------
+    ode : casadi.Function
+        ``(x, u, c1, p) -> x'``.
+    outputs : casadi.Function
+        ``(x, u, c1, p) -> [z1'', F, u1, contact]``: body acceleration
+        [m/s^2], dynamic tyre force ``F = Fz - (m1 + m2) g`` [N], suspension
+        deflection ``u1 = z1 - z2`` [m], and the (smoothed) contact indicator
+        ``step_eps(delta)`` in [0, 1].
+    forces : casadi.Function
+        ``(x, u, c1, p) -> [Fs1, Ft1, Fts1, Fz, delta]`` [N, N, N, N, m].
+    """
+
+    n_states = 4
+    n_inputs = 2
+    param_names = NONLINEAR_PARAMS
+
+    def __init__(self) -> None:
+        x = ca.SX.sym("x", 4)
+        u = ca.SX.sym("u", 2)
+        c1 = ca.SX.sym("c1")
+        p = ca.SX.sym("p", len(NONLINEAR_PARAMS))
+        P = {name: p[i] for i, name in enumerate(NONLINEAR_PARAMS)}
+        m1, m2, k1, k2, c2, g = (P[n] for n in ("m1", "m2", "k1", "k2", "c2", "g"))
+
+        s = x[1] - x[0]
+        v = x[3] - x[2]
+        # spring, without its static part m1 g (Horner form)
+        spring_dyn = s * (k1 + s * (P["a2"] + s * (P["a3"] + s * (P["a4"] + s * P["a5"]))))
+        # broken-line damper
+        eps_d = P["damper_smoothing"]
+        vk = P["damper_knee"]
+        rho = P["damper_post_knee_ratio"]
+        clip = v - smooth_relu(v - vk, eps_d) + smooth_relu(-v - vk, eps_d)
+        gv = rho * v + (1 - rho) * clip
+        kappa = P["rebound_factor"] + (P["compression_factor"] - P["rebound_factor"]) * (
+            smooth_step(gv, eps_d)
+        )
+        damper = c1 * kappa * gv
+        friction = P["friction"] * ca.tanh(v / P["friction_smoothing"])
+        susp_dyn = spring_dyn + damper + friction  # Fs1 + Ft1 + Fts1 - m1 g
+
+        # tyre
+        eps_c = P["contact_smoothing"]
+        delta = P["delta0"] + u[0] - x[1]
+        delta_dot = u[1] - x[3]
+        contact = smooth_step(delta, eps_c)
+        dp = smooth_relu(delta, eps_c)
+        elastic = dp * (P["b1"] + dp * (P["b2"] + dp * P["b3"]))
+        fz = smooth_relu(elastic + contact * c2 * delta_dot, k2 * eps_c)
+        force = fz - (m1 + m2) * g
+
+        acc1 = susp_dyn / m1
+        acc2 = (force - susp_dyn) / m2
+        xdot = ca.vertcat(x[2], x[3], acc1, acc2)
+        args = [x, u, c1, p]
+        names = ["x", "u", "c1", "p"]
+        self.ode = ca.Function("ode", args, [xdot], names, ["xdot"])
+        self.outputs = ca.Function(
+            "outputs", args, [ca.vertcat(acc1, force, x[0] - x[1], contact)], names, ["y"]
+        )
+        self.forces = ca.Function(
+            "forces",
+            args,
+            [ca.vertcat(spring_dyn + m1 * g, damper, friction, fz, delta)],
+            names,
+            ["f"],
+        )
+
+    @staticmethod
+    def params(
+        vehicle: Vehicle, nonlinear: NonlinearParams, friction: float | None = None
+    ) -> np.ndarray:
+        """The parameter vector ``p`` (:data:`NONLINEAR_PARAMS`).
+
+        ``friction`` [N], when given, overrides ``nonlinear.friction``.
+        """
+        b1, b2, b3 = nonlinear.tyre_coeffs(vehicle)
+        a2, a3, a4, a5 = nonlinear.spring_coeffs
+        values = {
+            "m1": vehicle.m1,
+            "m2": vehicle.m2,
+            "k1": vehicle.k1,
+            "k2": vehicle.k2,
+            "c2": vehicle.c2,
+            "g": vehicle.g,
+            "a2": a2,
+            "a3": a3,
+            "a4": a4,
+            "a5": a5,
+            "b1": b1,
+            "b2": b2,
+            "b3": b3,
+            "delta0": nonlinear.tyre_static_deflection,
+            "friction": nonlinear.friction if friction is None else friction,
+            "friction_smoothing": nonlinear.friction_smoothing,
+            "damper_knee": nonlinear.damper_knee,
+            "damper_post_knee_ratio": nonlinear.damper_post_knee_ratio,
+            "compression_factor": nonlinear.compression_factor,
+            "rebound_factor": nonlinear.rebound_factor,
+            "damper_smoothing": nonlinear.damper_smoothing,
+            "contact_smoothing": nonlinear.contact_smoothing,
+        }
+        return np.array([float(values[n]) for n in NONLINEAR_PARAMS], dtype=float)
+
+
+_MODEL: NonlinearQuarterCar | None = None
+
+
+def nonlinear_model() -> NonlinearQuarterCar:
+    """The shared :class:`NonlinearQuarterCar` (its Functions are built once)."""
+    global _MODEL
+    if _MODEL is None:
+        _MODEL = NonlinearQuarterCar()
+    return _MODEL

@@ -1,0 +1,244 @@
+r"""Road realisations: random profiles from the ISO 8608 PSD, and measured ones.
+
+Random profile (DESIGN.md section 3, paper section 5)
+------------------------------------------------------
+A profile periodic over its length ``L`` is the sum of harmonics at
+``Omega_k = k dOmega``, ``dOmega = 2 pi / L``:
+
+.. math::
+
+    h(x) = \sum_k A_k \cos(\Omega_k x + \varphi_k), \qquad
+    A_k = \sqrt{2\, |H_f(\Omega_k)|^2 S_d(\Omega_k)\, \Delta\Omega_k},
+
+with the one-sided spatial PSD ``S_d``, the tyre's fixed-footprint filter
+``|H_f|^2`` (:func:`quartercar.roads.tyre_filter`), and ``dOmega_k`` the part
+of the bin ``[Omega_k - dOmega/2, Omega_k + dOmega/2]`` inside the band
+:func:`quartercar.roads.spatial_band` (wavelength and frequency limits, so the
+band depends on the speed when ``band_hz`` is the tighter limit). The phases
+``phi_k`` are uniform on ``[0, 2 pi)`` from ``numpy.random.default_rng(seed)``,
+drawn for ``k = 1, 2, ...`` in order, so a seed gives the same road at every
+speed (only the band edge moves). The height variance is ``sum A_k^2 / 2``,
+the midpoint rule for the band integral of the filtered PSD.
+
+The sum is evaluated by one inverse real FFT on a uniform grid with at least
+:data:`POINTS_PER_WAVELENGTH` points per shortest wavelength in the band, and
+approximated by a periodic cubic spline (``scipy.interpolate.CubicSpline``,
+``bc_type="periodic"``), so that ``zeta(t) = h(v t)`` and
+``zeta'(t) = v h'(v t)`` are smooth at any time.
+
+Measured profile
+----------------
+:meth:`RoadProfile.from_csv` reads ``distance, height`` [m] rows (an optional
+header line, then numbers; distance strictly increasing). The heights are
+taken relative to their mean and interpolated by a not-a-knot cubic spline;
+the profile is not periodic, so a simulation must fit within it. It is used
+as given: no tyre filter is applied (a measured profile is taken to be the
+road under the tyre).
+
+Integrator samples
+------------------
+:meth:`RoadProfile.samples` gives ``[zeta, zeta']`` at ``t0 + j dt/2``,
+``j = 0 .. 2 n``: the start, middle and end of every RK4 step. They are
+produced once per road and speed and shared by every damping value.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+from scipy.fft import irfft, next_fast_len
+from scipy.interpolate import CubicSpline
+
+from .errors import InputFileError, ParameterError
+from .parameters import Road
+from .roads import spatial_band, spatial_psd, tyre_filter
+
+__all__ = [
+    "POINTS_PER_WAVELENGTH",
+    "RoadProfile",
+    "harmonics",
+    "random_profile",
+]
+
+#: Minimum number of grid points per shortest wavelength of a random profile.
+POINTS_PER_WAVELENGTH = 10
+
+
+@dataclass(frozen=True, eq=False)
+class RoadProfile:
+    """A road height profile ``h(x)`` [m] along the distance ``x`` [m].
+
+    Attributes
+    ----------
+    spline : scipy.interpolate.CubicSpline
+        The cubic spline of the heights.
+    start, length : float
+        The profile covers ``[start, start + length]`` [m].
+    periodic : bool
+        Whether ``h`` repeats with period ``length`` (random profiles); a
+        non-periodic profile (measured) cannot be evaluated outside its span.
+    name : str
+        A label for messages.
+    """
+
+    spline: CubicSpline
+    start: float
+    length: float
+    periodic: bool
+    name: str = "road"
+
+    def height(self, x: np.ndarray) -> np.ndarray:
+        """Height [m] at distances ``x`` [m]."""
+        return self.spline(self._wrap(np.asarray(x, dtype=float)))
+
+    def slope(self, x: np.ndarray) -> np.ndarray:
+        """Slope ``dh/dx`` [-] at distances ``x`` [m]."""
+        return self.spline(self._wrap(np.asarray(x, dtype=float)), 1)
+
+    def _wrap(self, x: np.ndarray) -> np.ndarray:
+        if self.periodic:
+            return self.start + np.mod(x - self.start, self.length)
+        lo, hi = self.start, self.start + self.length
+        if x.size and (x.min() < lo - 1e-9 or x.max() > hi + 1e-9):
+            raise ParameterError(
+                f"the simulation needs the profile {self.name!r} on "
+                f"[{x.min():.6g}, {x.max():.6g}] m, but it covers only [{lo:.6g}, {hi:.6g}] m; "
+                "use a shorter length, a shorter settling time, or a longer profile"
+            )
+        return np.clip(x, lo, hi)
+
+    def samples(self, speed: float, dt: float, n_steps: int, t0: float = 0.0) -> np.ndarray:
+        """``[zeta, zeta']`` at ``t0 + j dt/2``, ``j = 0 .. 2 n_steps``.
+
+        Parameters
+        ----------
+        speed : float
+            Vehicle speed ``v`` [m/s]; the wheel is at ``x = start + v t``.
+        dt : float
+            Integrator step [s].
+        n_steps : int
+            Number of steps.
+        t0 : float
+            Start time [s] (negative times are allowed on periodic roads).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(2 n_steps + 1, 2)``, C order: ``zeta`` [m] and ``zeta'``
+            [m/s].
+        """
+        t = t0 + 0.5 * dt * np.arange(2 * n_steps + 1)
+        x = self._wrap(self.start + speed * t)
+        out = np.empty((t.size, 2))
+        out[:, 0] = self.spline(x)
+        out[:, 1] = self.spline(x, 1)
+        out[:, 1] *= speed
+        return out
+
+    @classmethod
+    def from_csv(cls, path: str | Path) -> RoadProfile:
+        """Read a measured profile from a CSV file of ``distance, height`` [m].
+
+        Raises
+        ------
+        InputFileError
+            If the file is missing or unreadable, a row does not hold two
+            finite numbers, the distance is not strictly increasing, or there
+            are fewer than 4 points. The message names the file and line.
+        """
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InputFileError(f"{path}: cannot read the road profile: {exc}") from exc
+        xs: list[float] = []
+        hs: list[float] = []
+        for lineno, row in enumerate(csv.reader(text.splitlines()), start=1):
+            if not row or all(not c.strip() for c in row) or row[0].lstrip().startswith("#"):
+                continue
+            if len(row) != 2:
+                raise InputFileError(
+                    f"{path}:{lineno}: expected 2 columns 'distance, height' [m], got {len(row)}"
+                )
+            try:
+                x, h = float(row[0]), float(row[1])
+            except ValueError as exc:
+                if not xs and not hs:  # a header line
+                    continue
+                raise InputFileError(
+                    f"{path}:{lineno}: expected two numbers 'distance, height' [m], got {row!r}"
+                ) from exc
+            if not (math.isfinite(x) and math.isfinite(h)):
+                raise InputFileError(
+                    f"{path}:{lineno}: distance and height must be finite numbers, got {row!r}"
+                )
+            if xs and not x > xs[-1]:
+                raise InputFileError(
+                    f"{path}:{lineno}: distance must increase strictly, got {x!r} after {xs[-1]!r}"
+                )
+            xs.append(x)
+            hs.append(h)
+        if len(xs) < 4:
+            raise InputFileError(
+                f"{path}: a road profile needs at least 4 points 'distance, height', got {len(xs)}"
+            )
+        xa = np.array(xs)
+        ha = np.array(hs)
+        ha -= ha.mean()
+        return cls(CubicSpline(xa, ha), float(xa[0]), float(xa[-1] - xa[0]), False, str(path))
+
+
+def harmonics(road: Road, speed: float, contact_length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Bin frequencies ``Omega_k`` [rad/m] and amplitudes ``A_k`` [m], ``k = 0, 1, ...``.
+
+    ``A_0 = 0``; the amplitudes are those of the module docstring, zero
+    outside the band at ``speed`` [m/s].
+    """
+    lo, hi = spatial_band(road, speed)
+    if not math.isfinite(hi):
+        raise ParameterError(
+            "a road realisation needs a finite upper limit: set road.wavelength_min > 0 "
+            "or a finite road.band_hz"
+        )
+    d_om = 2 * math.pi / road.length
+    k_max = math.ceil(hi / d_om + 0.5)
+    k = np.arange(k_max + 1)
+    om = k * d_om
+    width = np.clip(np.minimum(om + 0.5 * d_om, hi) - np.maximum(om - 0.5 * d_om, lo), 0, None)
+    width[0] = 0.0
+    psd = np.zeros_like(om)
+    psd[1:] = spatial_psd(om[1:], road.sd0, road.waviness) * tyre_filter(om[1:], contact_length)
+    return om, np.sqrt(2 * psd * width)
+
+
+def random_profile(road: Road, speed: float, contact_length: float) -> RoadProfile:
+    """The seeded random profile of ``road`` at ``speed`` [m/s] (cached).
+
+    ``contact_length`` [m] is the tyre's ``2 l_op`` (0: no enveloping filter).
+    """
+    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
+        raise ParameterError(f"speed must be a positive finite number [m/s], got {speed!r}")
+    return _random_profile(road, float(speed), float(contact_length))
+
+
+@lru_cache(maxsize=16)
+def _random_profile(road: Road, speed: float, contact_length: float) -> RoadProfile:
+    om, amp = harmonics(road, speed, contact_length)
+    k_max = om.size - 1
+    rng = np.random.default_rng(road.seed)
+    phases = rng.uniform(0.0, 2 * math.pi, k_max)
+    # grid: >= POINTS_PER_WAVELENGTH points per shortest wavelength in the band
+    n = next_fast_len(max(POINTS_PER_WAVELENGTH * k_max, 2 * k_max + 2), real=True)
+    n += n % 2
+    coef = np.zeros(n // 2 + 1, dtype=complex)
+    coef[1 : k_max + 1] = 0.5 * n * amp[1:] * np.exp(1j * phases)
+    h = irfft(coef, n)
+    x = np.linspace(0.0, road.length, n + 1)
+    h = np.append(h, h[0])
+    spline = CubicSpline(x, h, bc_type="periodic")
+    return RoadProfile(spline, 0.0, road.length, True, f"road {road.name}, seed {road.seed}")

@@ -1,0 +1,598 @@
+r"""Time-domain simulation of the quarter-car models on a road realisation.
+
+Method
+------
+Fixed-step classical RK4. The road input ``[zeta, zeta']`` is sampled from
+the road's cubic spline (:mod:`quartercar.realisation`) at the start, middle
+and end of every step, once per road and speed, and shared by every damping
+value of a sweep (common random numbers).
+
+The step is a CasADi SX expression; :data:`STEPS_PER_BLOCK` steps are
+inlined into one SX block, and :data:`BLOCKS_PER_CHUNK` blocks are chained by
+``mapaccum`` into a *chunk* of :data:`CHUNK_STEPS` steps, which is generated
+as C and compiled at ``-O3`` (:mod:`quartercar.compile`, cached on disk per
+model structure and CasADi version). A run of any length is a ``mapaccum``
+of the compiled chunk over ``ceil(n / CHUNK_STEPS)`` chunks (the last padded
+with steps that are not counted), evaluated once with the numpy arrays handed
+to CasADi without copies (``Function.buffer``). No Python runs per step.
+
+Why mapaccum and not ``casadi.integrator``: measured on the paper case
+(non-linear, 2 km, 30 km/h, dt = 1 ms), the compiled ``mapaccum`` chunk runs
+at about 5-6 M steps/s on one core; CasADi's fixed-step ``integrator("rk")``
+evaluates its step in the virtual machine and only accepts a piecewise
+constant input on its grid (it cannot use the mid-step road samples), and
+CVODES is a variable-step method whose cost per simulated second on this
+broadband excitation is two orders of magnitude higher. ``mapaccum`` also
+keeps the whole simulation one differentiable CasADi expression.
+
+Statistics
+----------
+The accumulator carried from step to step holds the state, the last road
+sample, a step counter and the running sums of ``y`` and ``y^2`` for
+``y`` = body acceleration ``z1''`` [m/s^2], dynamic tyre force ``F`` [N] and
+suspension deflection ``u1`` [m], the count of lift-off steps (tyre
+deflection ``delta <= 0``; for the linear model, a tensile total tyre force)
+and the minimum total tyre force ``Fz`` [N]. Memory does not grow with the
+road length (beyond the road samples themselves). The outputs are taken at
+the start of every step after the settling time ``settle`` (default
+:data:`DEFAULT_SETTLE` = 10 s, during which the transient from the initial
+rest state decays: the slowest mode, the body at ``gamma = 0.1``, decays by a
+factor ``exp(-gamma omega01 settle) < 1e-3``). On a random (periodic) road
+the run starts ``settle`` seconds before the road's origin, so the
+statistics cover exactly one road length.
+``sigma^2 = mean(y^2) - mean(y)^2``.
+
+Derivatives
+-----------
+``d sigma / d gamma`` comes from forward-mode AD through the whole
+simulation (the compiled ``fwd1`` chunk), only when asked
+(``simulate(..., gradient=True)``). :func:`sigma_function` returns the CasADi
+Function ``gamma -> [sigma_a, sigma_F, sigma_uz]`` with the road samples
+bound, for an NLP with exact gradients (forward and reverse modes compiled).
+
+Step size
+---------
+The default :data:`DEFAULT_DT` = 1 ms is justified by the convergence test
+(``tests/test_simulate.py``): halving it changes every sigma by well under
+0.5 % on the paper case, also with friction and lift-off (road D,
+120 km/h). A step outside RK4's stability region for the model's fastest
+linearised mode at equilibrium, or a state that turns non-finite, raises
+:class:`~quartercar.errors.SimulationDivergedError` naming ``dt``.
+
+Speed (this machine, one core, paper case, non-linear with friction,
+road B, 2 km at 30 km/h, dt = 1 ms, 250 000 steps incl. 10 s settling): see
+:func:`simulate`'s ``wall_s``; the figures measured are in the project notes.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, replace
+from functools import cache, lru_cache
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from .compile import compiled
+from .errors import ParameterError, SimulationDivergedError
+from .models.linear import LINEAR_PARAMS, critical_damping, linear_model
+from .models.nonlinear import NONLINEAR_PARAMS, NonlinearQuarterCar, nonlinear_model
+from .parameters import Params, Road
+from .realisation import RoadProfile, random_profile
+
+__all__ = [
+    "BLOCKS_PER_CHUNK",
+    "CHUNK_STEPS",
+    "DEFAULT_DT",
+    "DEFAULT_SETTLE",
+    "MODELS",
+    "STEPS_PER_BLOCK",
+    "SimulationResult",
+    "simulate",
+    "simulate_sweep",
+    "sigma_function",
+]
+
+#: Default integrator step [s] (see the convergence test).
+DEFAULT_DT = 1e-3
+#: Default settling time [s] before the statistics start.
+DEFAULT_SETTLE = 10.0
+#: Steps inlined into one SX block.
+STEPS_PER_BLOCK = 10
+#: Blocks per compiled chunk.
+BLOCKS_PER_CHUNK = 100
+#: Steps per compiled chunk.
+CHUNK_STEPS = STEPS_PER_BLOCK * BLOCKS_PER_CHUNK
+#: The models: ``"nonlinear"`` and ``"linear"``.
+MODELS = ("nonlinear", "linear")
+
+# accumulator layout
+_X, _U, _CNT = slice(0, 4), slice(4, 6), 6
+_SUMS = slice(7, 14)  # a, a^2, F, F^2, u, u^2, lift
+_MINFZ = 14
+_N_ACC = 15
+_N_Q = 3  # dt, first counted step, end of counted steps
+_LIN_PARAMS = (*LINEAR_PARAMS, "g")
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Statistics of one simulation.
+
+    Attributes
+    ----------
+    sigma_a : float
+        Std of the body acceleration [m/s^2].
+    sigma_F : float
+        Std of the dynamic tyre force [N].
+    sigma_uz : float
+        Std of the suspension deflection [m].
+    lift_off_fraction : float
+        Fraction [-] of the counted steps with the wheel off the road.
+    min_tyre_force : float
+        Minimum total tyre force ``Fz`` [N] over the counted steps
+        (non-negative for the non-linear model).
+    steps : int
+        RK4 steps taken (settling included, padding excluded).
+    dt : float
+        Step [s].
+    wall_s : float
+        Wall time [s] of the call, road sampling included.
+    gradient : numpy.ndarray or None
+        ``d[sigma_a, sigma_F, sigma_uz] / d gamma`` [m/s^2, N, m] if asked.
+    """
+
+    sigma_a: float
+    sigma_F: float
+    sigma_uz: float
+    lift_off_fraction: float
+    min_tyre_force: float
+    steps: int
+    dt: float
+    wall_s: float
+    gradient: np.ndarray | None = None
+
+    @property
+    def sigmas(self) -> np.ndarray:
+        """``[sigma_a, sigma_F, sigma_uz]``."""
+        return np.array([self.sigma_a, self.sigma_F, self.sigma_uz])
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON fields (SI units)."""
+        out = {
+            "sigma_a": self.sigma_a,
+            "sigma_F": self.sigma_F,
+            "sigma_uz": self.sigma_uz,
+            "steps": self.steps,
+            "wall_s": self.wall_s,
+            "lift_off_fraction": self.lift_off_fraction,
+            "min_tyre_force": self.min_tyre_force,
+            "dt": self.dt,
+        }
+        if self.gradient is not None:
+            out["dsigma_dgamma"] = [float(v) for v in self.gradient]
+        return out
+
+
+# ---------------------------------------------------------------- building
+
+
+def _model_functions(model: str) -> tuple[ca.Function, int]:
+    """``(step_outputs, n_p)``: ``f(x, u, c1, p) -> [xdot, a, F, u1, lift, Fz]``."""
+    x = ca.SX.sym("x", 4)
+    u = ca.SX.sym("u", 2)
+    c1 = ca.SX.sym("c1")
+    if model == "nonlinear":
+        m = nonlinear_model()
+        p = ca.SX.sym("p", len(NONLINEAR_PARAMS))
+        idx = {n: i for i, n in enumerate(NONLINEAR_PARAMS)}
+        xdot = m.ode(x, u, c1, p)
+        y = m.outputs(x, u, c1, p)
+        delta = p[idx["delta0"]] + u[0] - x[1]
+        lift = ca.if_else(delta <= 0, 1.0, 0.0)
+    else:
+        m = linear_model()
+        p = ca.SX.sym("p", len(_LIN_PARAMS))
+        idx = {n: i for i, n in enumerate(_LIN_PARAMS)}
+        xdot = m.ode(x, u, c1, p[: len(LINEAR_PARAMS)])
+        y = m.outputs(x, u, c1, p[: len(LINEAR_PARAMS)])
+    fz = y[1] + (p[idx["m1"]] + p[idx["m2"]]) * p[idx["g"]]
+    if model == "linear":
+        lift = ca.if_else(fz <= 0, 1.0, 0.0)
+    f = ca.Function("f", [x, u, c1, p], [xdot, y[0], y[1], y[2], lift, fz])
+    return f, p.numel()
+
+
+@cache
+def _chunk(model: str) -> tuple[ca.Function, int]:
+    """The compiled chunk ``(acc, U[4 x CHUNK_STEPS], c1, p, q) -> acc``."""
+    f, n_p = _model_functions(model)
+    acc = ca.SX.sym("acc", _N_ACC)
+    cols = ca.SX.sym("U", 4, STEPS_PER_BLOCK)
+    c1 = ca.SX.sym("c1")
+    p = ca.SX.sym("p", n_p)
+    q = ca.SX.sym("q", _N_Q)
+    dt, n0, n1 = q[0], q[1], q[2]
+    a = acc
+    for j in range(STEPS_PER_BLOCK):
+        x, u0, cnt = a[_X], a[_U], a[_CNT]
+        uh, ue = cols[0:2, j], cols[2:4, j]
+        k1, ya, yf, yu, lift, fz = f(x, u0, c1, p)
+        k2 = f(x + 0.5 * dt * k1, uh, c1, p)[0]
+        k3 = f(x + 0.5 * dt * k2, uh, c1, p)[0]
+        k4 = f(x + dt * k3, ue, c1, p)[0]
+        xn = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        w = ca.if_else(cnt >= n0, ca.if_else(cnt < n1, 1.0, 0.0), 0.0)
+        sums = a[_SUMS] + w * ca.vertcat(ya, ya * ya, yf, yf * yf, yu, yu * yu, lift)
+        minfz = ca.if_else(w > 0, ca.fmin(a[_MINFZ], fz), a[_MINFZ])
+        a = ca.vertcat(xn, ue, cnt + 1, sums, minfz)
+    block = ca.Function("block", [acc, cols, c1, p, q], [a])
+    chain = block.mapaccum("chain", BLOCKS_PER_CHUNK)
+    acc_m = ca.MX.sym("acc", _N_ACC)
+    u_m = ca.MX.sym("U", 4, CHUNK_STEPS)
+    c1_m = ca.MX.sym("c1")
+    p_m = ca.MX.sym("p", n_p)
+    q_m = ca.MX.sym("q", _N_Q)
+    out = chain(acc_m, u_m, c1_m, p_m, q_m)[:, -1]
+    chunk = ca.Function(f"qc_{model}_rk4", [acc_m, u_m, c1_m, p_m, q_m], [out])
+    return compiled(chunk), n_p
+
+
+@lru_cache(maxsize=32)
+def _runner(model: str, n_chunks: int) -> ca.Function:
+    """``(acc0, U[4 x n_chunks CHUNK_STEPS], c1, p, q) -> acc`` (VM over compiled chunks)."""
+    chunk, n_p = _chunk(model)
+    loop = chunk.mapaccum("loop", n_chunks)
+    acc = ca.MX.sym("acc", _N_ACC)
+    u = ca.MX.sym("U", 4, n_chunks * CHUNK_STEPS)
+    c1 = ca.MX.sym("c1")
+    p = ca.MX.sym("p", n_p)
+    q = ca.MX.sym("q", _N_Q)
+    out = loop(acc, u, c1, p, q)[:, -1]
+    return ca.Function("run", [acc, u, c1, p, q], [out], {"ad_weight": 0, "ad_weight_sp": 0})
+
+
+# ---------------------------------------------------------------- problem set-up
+
+
+@dataclass(frozen=True, eq=False)
+class _Setup:
+    model: str
+    p: np.ndarray
+    c1kr: float
+    dt: float
+    steps: int  # settling + counted
+    n_counted: int
+    q: np.ndarray
+    acc0: np.ndarray
+    U: np.ndarray  # (n_chunks * CHUNK_STEPS, 4), C order
+    n_chunks: int
+    sampling_s: float
+
+
+def _model_params(params: Params, model: str, friction: float | None) -> np.ndarray:
+    if model == "nonlinear":
+        return NonlinearQuarterCar.params(params.vehicle, params.nonlinear, friction)
+    v = params.vehicle
+    return np.array([getattr(v, n) for n in _LIN_PARAMS], dtype=float)
+
+
+def _check_number(name: str, value: Any, *, positive: bool = True, unit: str = "") -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f"{name} must be a number{unit}, got {value!r}")
+    ok = math.isfinite(value) and (value > 0 if positive else value >= 0)
+    if not ok:
+        kind = "positive" if positive else "non-negative"
+        raise ParameterError(f"{name} must be a {kind} finite number{unit}, got {value!r}")
+    return float(value)
+
+
+def _setup(
+    params: Params,
+    road: Road | RoadProfile | None,
+    speed_kmh: float,
+    model: str,
+    friction: float | None,
+    dt: float | None,
+    length: float | None,
+    settle: float | None,
+) -> _Setup:
+    if not isinstance(params, Params):
+        raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
+    if model not in MODELS:
+        raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    speed_kmh = _check_number("speed_kmh", speed_kmh, unit=" [km/h]")
+    dt = DEFAULT_DT if dt is None else _check_number("dt", dt, unit=" [s]")
+    settle = (
+        DEFAULT_SETTLE
+        if settle is None
+        else _check_number("settle", settle, positive=False, unit=" [s]")
+    )
+    if friction is not None:
+        friction = _check_number("friction", friction, positive=False, unit=" [N]")
+    if length is not None:
+        length = _check_number("length", length, unit=" [m]")
+    speed = speed_kmh / 3.6
+    road = params.road if road is None else road
+    if isinstance(road, Road):
+        if length is not None:
+            road = replace(road, length=length)
+        profile = random_profile(road, speed, params.vehicle.contact_length)
+    elif isinstance(road, RoadProfile):
+        profile = road
+    else:
+        raise ParameterError(f"road must be a Road or a RoadProfile, got {type(road).__name__}")
+
+    v = params.vehicle
+    p = _model_params(params, model, friction)
+    c1kr = float(critical_damping(v.m1, v.m2, v.k1, v.k2))
+    n_settle = round(settle / dt)
+    if profile.periodic:
+        run_length = profile.length if length is None else length
+        n_counted = round(run_length / (speed * dt))
+        t0 = -n_settle * dt
+    else:
+        run_length = profile.length if length is None else length
+        n_counted = round(run_length / (speed * dt)) - n_settle
+        t0 = 0.0
+    if n_counted < 2:
+        raise ParameterError(
+            f"the road {profile.name!r} is too short for the settling time {settle} s at "
+            f"{speed_kmh} km/h with dt = {dt} s: no steps left for the statistics"
+        )
+    steps = n_settle + n_counted
+    t_start = time.perf_counter()
+    samples, n_chunks = _samples(profile, speed, dt, steps, t0)
+    sampling_s = time.perf_counter() - t_start
+    acc0 = np.zeros(_N_ACC)
+    acc0[_U] = samples[0]
+    acc0[_MINFZ] = np.inf
+    q = np.array([dt, float(n_settle), float(steps)])
+    U = samples[1:].reshape(-1, 4)
+    return _Setup(model, p, c1kr, dt, steps, n_counted, q, acc0, U, n_chunks, sampling_s)
+
+
+@lru_cache(maxsize=4)
+def _samples(
+    profile: RoadProfile, speed: float, dt: float, steps: int, t0: float
+) -> tuple[np.ndarray, int]:
+    n_chunks = -(-steps // CHUNK_STEPS)
+    s = profile.samples(speed, dt, steps, t0)
+    pad = n_chunks * CHUNK_STEPS - steps
+    if pad:
+        s = np.concatenate([s, np.repeat(s[-1:], 2 * pad, axis=0)])
+    s.setflags(write=False)
+    return s, n_chunks
+
+
+def _check_dt(setup: _Setup, c1: float) -> None:
+    """Reject a step outside RK4's stability region for the fastest mode."""
+    jac = _jacobian(setup.model)
+    a = np.asarray(jac(np.zeros(4), np.zeros(2), c1, setup.p))
+    lam = np.linalg.eigvals(a)
+    z = lam * setup.dt
+    amp = np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24)
+    if np.any(amp > 1.0 + 1e-12):
+        fastest = float(np.max(np.abs(lam)))
+        raise SimulationDivergedError(
+            f"dt = {setup.dt:g} s is too large for the model's fastest mode "
+            f"(|lambda| = {fastest:.4g} 1/s at equilibrium, RK4 unstable); "
+            f"use a smaller dt, e.g. dt <= {2.0 / fastest:.3g} s"
+        )
+
+
+@cache
+def _jacobian(model: str) -> ca.Function:
+    f, n_p = _model_functions(model)
+    x = ca.SX.sym("x", 4)
+    u = ca.SX.sym("u", 2)
+    c1 = ca.SX.sym("c1")
+    p = ca.SX.sym("p", n_p)
+    return ca.Function("model_jacobian", [x, u, c1, p], [ca.jacobian(f(x, u, c1, p)[0], x)])
+
+
+def _c1(setup: _Setup, gamma: Any) -> float:
+    g = _check_number("gamma", gamma, unit=" [-]")
+    return g * setup.c1kr
+
+
+def _run(setup: _Setup, c1: float) -> np.ndarray:
+    fn = _runner(setup.model, setup.n_chunks)
+    buf, trigger = fn.buffer()
+    c1_arr = np.array([c1])
+    out = np.zeros(_N_ACC)
+    args = (setup.acc0, setup.U, c1_arr, setup.p, setup.q)
+    for i, arr in enumerate(args):
+        buf.set_arg(i, memoryview(arr))
+    buf.set_res(0, memoryview(out))
+    trigger()
+    return out
+
+
+def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
+    """Final accumulator and its derivative with respect to c1."""
+    fn = _runner(setup.model, setup.n_chunks).forward(1)
+    buf, trigger = fn.buffer()
+    out = np.zeros(_N_ACC)
+    dout = np.zeros(_N_ACC)
+    args = (
+        setup.acc0,
+        setup.U,
+        np.array([c1]),
+        setup.p,
+        setup.q,
+        out,  # nominal output (input of the forward Function; ignored)
+        np.zeros(_N_ACC),
+        np.zeros_like(setup.U),
+        np.array([1.0]),
+        np.zeros_like(setup.p),
+        np.zeros(_N_Q),
+    )
+    for i, arr in enumerate(args):
+        buf.set_arg(i, memoryview(arr))
+    buf.set_res(0, memoryview(dout))
+    trigger()
+    return _run(setup, c1), dout
+
+
+def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
+    if not np.all(np.isfinite(acc[:_MINFZ])):
+        raise SimulationDivergedError(
+            f"the simulation diverged (non-finite state) with dt = {setup.dt:g} s; "
+            f"try a smaller dt, e.g. dt = {setup.dt / 4:g} s"
+        )
+    n = setup.n_counted
+    s = acc[_SUMS]
+    mean = s[0:6:2] / n
+    var = np.maximum(s[1:6:2] / n - mean**2, 0.0)
+    return np.sqrt(var), float(s[6] / n), float(acc[_MINFZ])
+
+
+def _sigma_derivative(setup: _Setup, acc: np.ndarray, dacc: np.ndarray) -> np.ndarray:
+    n = setup.n_counted
+    s, ds = acc[_SUMS], dacc[_SUMS]
+    mean = s[0:6:2] / n
+    sig = np.sqrt(np.maximum(s[1:6:2] / n - mean**2, 0.0))
+    dvar = ds[1:6:2] / n - 2 * mean * ds[0:6:2] / n
+    return dvar / (2 * sig)
+
+
+# ---------------------------------------------------------------- public API
+
+
+def simulate(
+    params: Params,
+    road: Road | RoadProfile | None = None,
+    speed_kmh: float = 30.0,
+    gamma: float = 0.3,
+    *,
+    model: str = "nonlinear",
+    friction: float | None = None,
+    dt: float | None = None,
+    length: float | None = None,
+    settle: float | None = None,
+    gradient: bool = False,
+) -> SimulationResult:
+    """Simulate one run and return its statistics.
+
+    Parameters
+    ----------
+    params : Params
+        Vehicle and non-linear characteristics (``params.road`` is the default
+        road).
+    road : Road or RoadProfile, optional
+        A random road (realised with its seed and ``length``) or a profile
+        (e.g. :meth:`RoadProfile.from_csv`).
+    speed_kmh : float
+        Vehicle speed [km/h].
+    gamma : float
+        Relative damping ``c1 / c1kr`` [-], ``c1kr`` of the linear model.
+    model : {"nonlinear", "linear"}
+    friction : float, optional
+        Override of the dry friction ``F_T`` [N] (non-linear model; 0 = off).
+    dt : float, optional
+        RK4 step [s], default :data:`DEFAULT_DT`.
+    length : float, optional
+        Road length [m] of the statistics (default: the road's length).
+    settle : float, optional
+        Settling time [s] before the statistics, default :data:`DEFAULT_SETTLE`.
+    gradient : bool
+        Also compute ``d sigma / d gamma`` by forward-mode AD.
+
+    Raises
+    ------
+    ParameterError
+        For a bad argument.
+    SimulationDivergedError
+        If ``dt`` is too large or the state becomes non-finite.
+    """
+    t_start = time.perf_counter()
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle)
+    c1 = _c1(setup, gamma)
+    _check_dt(setup, c1)
+    if gradient:
+        acc, dacc = _run_forward(setup, c1)
+    else:
+        acc = _run(setup, c1)
+    sig, lift, minfz = _finish(setup, acc)
+    grad = _sigma_derivative(setup, acc, dacc) * setup.c1kr if gradient else None
+    return SimulationResult(
+        sigma_a=float(sig[0]),
+        sigma_F=float(sig[1]),
+        sigma_uz=float(sig[2]),
+        lift_off_fraction=lift,
+        min_tyre_force=minfz,
+        steps=setup.steps,
+        dt=setup.dt,
+        wall_s=time.perf_counter() - t_start,
+        gradient=grad,
+    )
+
+
+def simulate_sweep(
+    params: Params,
+    road: Road | RoadProfile | None,
+    speed_kmh: float,
+    gammas: Any,
+    *,
+    model: str = "nonlinear",
+    friction: float | None = None,
+    dt: float | None = None,
+    length: float | None = None,
+    settle: float | None = None,
+) -> np.ndarray:
+    """``[sigma_a, sigma_F, sigma_uz]`` for each ``gamma``, shape ``(n, 3)``.
+
+    The road is sampled once and shared by every ``gamma`` (common random
+    numbers); the arguments are those of :func:`simulate`.
+    """
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle)
+    g = np.atleast_1d(np.asarray(gammas, dtype=float))
+    if g.ndim != 1 or g.size == 0:
+        raise ParameterError(f"gammas must be a non-empty 1-D sequence, got {gammas!r}")
+    out = np.empty((g.size, 3))
+    for i, gi in enumerate(g):
+        c1 = _c1(setup, float(gi))
+        _check_dt(setup, c1)
+        out[i] = _finish(setup, _run(setup, c1))[0]
+    return out
+
+
+def sigma_function(
+    params: Params,
+    road: Road | RoadProfile | None = None,
+    speed_kmh: float = 30.0,
+    *,
+    model: str = "nonlinear",
+    friction: float | None = None,
+    dt: float | None = None,
+    length: float | None = None,
+    settle: float | None = None,
+) -> ca.Function:
+    """The CasADi Function ``gamma -> [sigma_a, sigma_F, sigma_uz]`` (3x1).
+
+    The road samples and all parameters are bound; forward and reverse
+    derivatives with respect to ``gamma`` go through the compiled simulation,
+    so an NLP (e.g. Ipopt, limited-memory Hessian) gets exact gradients. The
+    Function does not check ``dt`` nor divergence: the caller should check
+    that the outputs are finite (or call :func:`simulate` once first).
+    """
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle)
+    _check_dt(setup, setup.c1kr * 0.1)
+    gamma = ca.MX.sym("gamma")
+    run = _runner(setup.model, setup.n_chunks)
+    U = ca.DM(np.asfortranarray(setup.U.T))
+    acc = run(ca.DM(setup.acc0), U, gamma * setup.c1kr, ca.DM(setup.p), ca.DM(setup.q))
+    n = setup.n_counted
+    mean = ca.vertcat(acc[7], acc[9], acc[11]) / n
+    var = ca.vertcat(acc[8], acc[10], acc[12]) / n - mean**2
+    return ca.Function(
+        "sigma",
+        [gamma],
+        [ca.sqrt(var)],
+        ["gamma"],
+        ["sigma"],
+        {"ad_weight": 0, "ad_weight_sp": 0},
+    )
