@@ -44,8 +44,8 @@ __all__ = ["CACHE_ENV", "CFLAGS", "cache_dir", "compiled", "find_compiler"]
 #: Environment variable that overrides the cache directory.
 CACHE_ENV = "QUARTERCAR_CACHE_DIR"
 
-#: Flags passed to the C compiler.
-CFLAGS: tuple[str, ...] = ("-O3", "-fPIC", "-shared")
+#: Flags passed to the C compiler (with ``-O3``, or ``-O1`` for reverse mode).
+CFLAGS: tuple[str, ...] = ("-fPIC",)
 
 #: Bump when the way artefacts are generated changes.
 _FORMAT = "1"
@@ -70,27 +70,31 @@ def find_compiler() -> str | None:
     return shutil.which(os.environ.get("CC") or "gcc")
 
 
-def _key(fn: ca.Function, cc: str) -> str:
+def _key(fn: ca.Function, cc: str, derivatives: bool) -> str:
     h = hashlib.sha256()
-    for part in (_FORMAT, ca.__version__, cc, " ".join(CFLAGS), fn.serialize()):
+    parts = (_FORMAT, ca.__version__, cc, " ".join(CFLAGS), str(derivatives), fn.serialize())
+    for part in parts:
         h.update(part.encode())
         h.update(b"\0")
     return h.hexdigest()[:20]
 
 
-def compiled(fn: ca.Function) -> ca.Function:
+def compiled(fn: ca.Function, derivatives: bool = False) -> ca.Function:
     """``fn`` as a compiled external Function (cached), or ``fn`` itself as a fallback.
 
     Parameters
     ----------
     fn : casadi.Function
         Any CasADi Function; its name names the library's symbols.
+    derivatives : bool
+        Also compile the forward and reverse derivatives (``fwd1_<name>`` at
+        ``-O3``, ``adj1_<name>`` at ``-O1``, which is rarely used and costs
+        most of the compile time), so that the external is differentiable.
 
     Returns
     -------
     casadi.Function
-        Same inputs and outputs as ``fn``, with forward and reverse
-        derivatives available.
+        Same inputs and outputs as ``fn``.
     """
     cc = find_compiler()
     if cc is None:
@@ -102,15 +106,14 @@ def compiled(fn: ca.Function) -> ca.Function:
             stacklevel=2,
         )
         return fn
-    key = _key(fn, cc)
+    key = _key(fn, cc, derivatives)
     if key in _LOADED:
         return _LOADED[key]
     name = fn.name()
-    directory = cache_dir()
-    lib = directory / f"{name}-{key}.so"
+    lib = cache_dir() / f"{name}{'-ad' if derivatives else ''}-{key}.so"
     if not lib.exists():
         try:
-            _build(fn, cc, lib)
+            _build(fn, cc, lib, derivatives)
         except (OSError, subprocess.CalledProcessError) as exc:
             detail = getattr(exc, "stderr", None) or str(exc)
             warnings.warn(
@@ -125,17 +128,32 @@ def compiled(fn: ca.Function) -> ca.Function:
     return ext
 
 
-def _build(fn: ca.Function, cc: str, lib: Path) -> None:
+def _build(fn: ca.Function, cc: str, lib: Path, derivatives: bool) -> None:
+    """Generate one C file per Function, compile them in parallel, link one library."""
     name = fn.name()
+    parts = [(fn, "-O3")]
+    if derivatives:
+        parts += [(fn.forward(1), "-O3"), (fn.reverse(1), "-O1")]
     with tempfile.TemporaryDirectory(dir=lib.parent, prefix=f".build-{name}-") as tmp:
-        gen = ca.CodeGenerator(f"{name}.c", {"with_header": False})
-        gen.add(fn)
-        gen.add(fn.forward(1))
-        gen.add(fn.reverse(1))
-        source = gen.generate(tmp + os.sep)
+        procs = []
+        objects = []
+        for i, (f, opt) in enumerate(parts):
+            gen = ca.CodeGenerator(f"part{i}.c", {"with_header": False})
+            gen.add(f)
+            source = gen.generate(tmp + os.sep)
+            obj = str(Path(tmp) / f"part{i}.o")
+            objects.append(obj)
+            cmd = [cc, opt, *CFLAGS, "-c", source, "-o", obj]
+            procs.append(
+                subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            )
+        for proc in procs:
+            _, err = proc.communicate()
+            if proc.returncode:
+                raise subprocess.CalledProcessError(proc.returncode, proc.args, stderr=err)
         out = Path(tmp) / lib.name
         subprocess.run(
-            [cc, *CFLAGS, source, "-o", str(out), "-lm"],
+            [cc, "-shared", *objects, "-o", str(out), "-lm"],
             check=True,
             capture_output=True,
             text=True,

@@ -135,9 +135,20 @@ class RoadProfile:
         t = t0 + 0.5 * dt * np.arange(2 * n_steps + 1)
         x = self._wrap(self.start + speed * t)
         out = np.empty((t.size, 2))
-        out[:, 0] = self.spline(x)
-        out[:, 1] = self.spline(x, 1)
-        out[:, 1] *= speed
+        if self.periodic:
+            # uniform knots: index arithmetic instead of a search
+            knots = self.spline.x
+            h = (knots[-1] - knots[0]) / (knots.size - 1)
+            r = (x - knots[0]) / h
+            i = np.minimum(r.astype(np.intp), knots.size - 2)
+            d = (r - i) * h
+            c = self.spline.c
+            c0, c1, c2, c3 = c[0, i], c[1, i], c[2, i], c[3, i]
+            out[:, 0] = ((c0 * d + c1) * d + c2) * d + c3
+            out[:, 1] = speed * ((3 * c0 * d + 2 * c1) * d + c2)
+        else:
+            out[:, 0] = self.spline(x)
+            out[:, 1] = speed * self.spline(x, 1)
         return out
 
     @classmethod

@@ -96,7 +96,7 @@ __all__ = [
 ]
 
 #: Default integrator step [s] (see the convergence test).
-DEFAULT_DT = 1e-3
+DEFAULT_DT = 2e-3
 #: Default settling time [s] before the statistics start.
 DEFAULT_SETTLE = 10.0
 #: Steps inlined into one SX block.
@@ -206,8 +206,12 @@ def _model_functions(model: str) -> tuple[ca.Function, int]:
 
 
 @cache
-def _chunk(model: str) -> tuple[ca.Function, int]:
-    """The compiled chunk ``(acc, U[4 x CHUNK_STEPS], c1, p, q) -> acc``."""
+def _chunk(model: str, derivatives: bool = False) -> tuple[ca.Function, int]:
+    """The compiled chunk ``(acc, U[4 x CHUNK_STEPS], c1, p, q) -> acc``.
+
+    With ``derivatives``, the library that also holds its forward and
+    reverse derivatives (compiled on first demand).
+    """
     f, n_p = _model_functions(model)
     acc = ca.SX.sym("acc", _N_ACC)
     cols = ca.SX.sym("U", 4, STEPS_PER_BLOCK)
@@ -237,13 +241,16 @@ def _chunk(model: str) -> tuple[ca.Function, int]:
     q_m = ca.MX.sym("q", _N_Q)
     out = chain(acc_m, u_m, c1_m, p_m, q_m)[:, -1]
     chunk = ca.Function(f"qc_{model}_rk4", [acc_m, u_m, c1_m, p_m, q_m], [out])
-    return compiled(chunk), n_p
+    return compiled(chunk, derivatives), n_p
 
 
 @lru_cache(maxsize=32)
 def _runner(model: str, n_chunks: int) -> ca.Function:
-    """``(acc0, U[4 x n_chunks CHUNK_STEPS], c1, p, q) -> acc`` (VM over compiled chunks)."""
-    chunk, n_p = _chunk(model)
+    """``(acc0, U[4 x n_chunks CHUNK_STEPS], c1, p, q) -> acc`` (VM over compiled chunks).
+
+    Differentiable (it uses the chunk compiled with its derivatives).
+    """
+    chunk, n_p = _chunk(model, True)
     loop = chunk.mapaccum("loop", n_chunks)
     acc = ca.MX.sym("acc", _N_ACC)
     u = ca.MX.sym("U", 4, n_chunks * CHUNK_STEPS)
@@ -399,42 +406,58 @@ def _c1(setup: _Setup, gamma: Any) -> float:
 
 
 def _run(setup: _Setup, c1: float) -> np.ndarray:
-    fn = _runner(setup.model, setup.n_chunks)
-    buf, trigger = fn.buffer()
+    """Final accumulator: the compiled chunk called chunk after chunk (no copies)."""
+    chunk = _chunk(setup.model)[0]
+    buf, trigger = chunk.buffer()
+    acc = setup.acc0.copy()
+    out = np.empty_like(acc)
     c1_arr = np.array([c1])
-    out = np.zeros(_N_ACC)
-    args = (setup.acc0, setup.U, c1_arr, setup.p, setup.q)
-    for i, arr in enumerate(args):
-        buf.set_arg(i, memoryview(arr))
-    buf.set_res(0, memoryview(out))
-    trigger()
-    return out
+    buf.set_arg(2, memoryview(c1_arr))
+    buf.set_arg(3, memoryview(setup.p))
+    buf.set_arg(4, memoryview(setup.q))
+    U = setup.U
+    for i in range(setup.n_chunks):
+        buf.set_arg(0, memoryview(acc))
+        buf.set_arg(1, memoryview(U[i * CHUNK_STEPS : (i + 1) * CHUNK_STEPS]))
+        buf.set_res(0, memoryview(out))
+        trigger()
+        acc, out = out, acc
+    return acc
 
 
 def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
-    """Final accumulator and its derivative with respect to c1."""
-    fn = _runner(setup.model, setup.n_chunks).forward(1)
-    buf, trigger = fn.buffer()
-    out = np.zeros(_N_ACC)
-    dout = np.zeros(_N_ACC)
-    args = (
-        setup.acc0,
-        setup.U,
-        np.array([c1]),
-        setup.p,
-        setup.q,
-        out,  # nominal output (input of the forward Function; ignored)
-        np.zeros(_N_ACC),
-        np.zeros_like(setup.U),
-        np.array([1.0]),
-        np.zeros_like(setup.p),
-        np.zeros(_N_Q),
-    )
-    for i, arr in enumerate(args):
-        buf.set_arg(i, memoryview(arr))
-    buf.set_res(0, memoryview(dout))
-    trigger()
-    return _run(setup, c1), dout
+    """Final accumulator and its derivative with respect to ``c1`` (forward mode)."""
+    chunk = _chunk(setup.model, True)[0]
+    fwd = chunk.forward(1)
+    buf, trigger = chunk.buffer()
+    fbuf, ftrigger = fwd.buffer()
+    acc, out = setup.acc0.copy(), np.empty(_N_ACC)
+    dacc, dout = np.zeros(_N_ACC), np.empty(_N_ACC)
+    c1_arr, one = np.array([c1]), np.array([1.0])
+    zeros_u = np.zeros((CHUNK_STEPS, 4))
+    zeros_p, zeros_q = np.zeros_like(setup.p), np.zeros(_N_Q)
+    for b in (buf, fbuf):
+        b.set_arg(2, memoryview(c1_arr))
+        b.set_arg(3, memoryview(setup.p))
+        b.set_arg(4, memoryview(setup.q))
+    for i, arr in ((7, zeros_u), (8, one), (9, zeros_p), (10, zeros_q)):
+        fbuf.set_arg(i, memoryview(arr))
+    U = setup.U
+    for i in range(setup.n_chunks):
+        u_i = memoryview(U[i * CHUNK_STEPS : (i + 1) * CHUNK_STEPS])
+        buf.set_arg(0, memoryview(acc))
+        buf.set_arg(1, u_i)
+        buf.set_res(0, memoryview(out))
+        trigger()
+        fbuf.set_arg(0, memoryview(acc))
+        fbuf.set_arg(1, u_i)
+        fbuf.set_arg(5, memoryview(out))
+        fbuf.set_arg(6, memoryview(dacc))
+        fbuf.set_res(0, memoryview(dout))
+        ftrigger()
+        acc, out = out, acc
+        dacc, dout = dout, dacc
+    return acc, dacc
 
 
 def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:

@@ -17,7 +17,7 @@ with the suspension compression ``s = z2 - z1`` and the tyre deflection
   ``v_k``, ``rho c1`` beyond) and ``kappa = kappa_c`` in compression
   (``v > 0``), ``kappa_r`` in rebound;
 * dry friction ``Fts1(v) = F_T tanh(v / v_eps)`` (a smoothed sign);
-* tyre ``Fz = max(0, [delta > 0] (b1 delta + b2 delta^2 + b3 delta^3 + c2 delta'))``:
+* tyre ``Fz = [delta > 0] max(0, b1 delta + b2 delta^2 + b3 delta^3 + c2 delta')``:
   elastic force only in contact (lift-off for ``delta <= 0``), damping only
   in contact, and the total never pulls (``Fz >= 0``).
 
@@ -32,7 +32,9 @@ line, inside
 
 The widths are ``damper_smoothing`` [m/s] for the knee and for the
 compression/rebound switch, ``contact_smoothing`` [m] for the contact switch
-(on ``delta``), and ``k2 * contact_smoothing`` [N] for ``Fz >= 0``. A width
+(on ``delta``), and ``k2 * contact_smoothing`` [N] for ``Fz >= 0``; smoothed,
+``Fz = step(delta) relu(relu(delta) (b1 + ...) + step(delta) c2 delta')``,
+exactly zero off the road (``delta <= -contact_smoothing``). A width
 of zero gives the exact hard switch. Because the blends are compact, the
 static equilibrium is exact (as long as ``delta0``, the static tyre load and
 ``v_k`` exceed their widths), and with :meth:`NonlinearParams.linear_limit`
@@ -166,7 +168,7 @@ class NonlinearQuarterCar:
         contact = smooth_step(delta, eps_c)
         dp = smooth_relu(delta, eps_c)
         elastic = dp * (P["b1"] + dp * (P["b2"] + dp * P["b3"]))
-        fz = smooth_relu(elastic + contact * c2 * delta_dot, k2 * eps_c)
+        fz = contact * smooth_relu(elastic + contact * c2 * delta_dot, k2 * eps_c)
         force = fz - (m1 + m2) * g
 
         acc1 = susp_dyn / m1

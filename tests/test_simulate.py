@@ -1,0 +1,208 @@
+"""Time-domain simulation (DESIGN.md section 8)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import warnings
+from dataclasses import replace
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from quartercar import compile as qc
+from quartercar.errors import NoCompilerWarning, ParameterError, SimulationDivergedError
+from quartercar.parameters import NonlinearParams, Road, paper_case
+from quartercar.realisation import RoadProfile
+from quartercar.simulate import DEFAULT_DT, sigma_function, simulate, simulate_sweep
+from quartercar.spectral import spectral_sigmas
+
+PC = paper_case()
+GAMMAS = [0.1, 0.3, 0.6]
+
+
+@pytest.mark.parametrize(("cls", "speed"), [("B", 30.0), ("D", 90.0)])
+def test_linear_time_domain_matches_spectral(cls, speed):
+    road = Road.iso(cls)  # 2 km, the paper case
+    td = simulate_sweep(PC, road, speed, GAMMAS, model="linear")
+    ref = spectral_sigmas(PC.vehicle, road, speed / 3.6, GAMMAS)
+    assert np.all(np.abs(td / ref - 1) <= 0.02)
+
+
+def test_nonlinear_without_nonlinearities_reproduces_linear():
+    params = replace(PC, nonlinear=NonlinearParams.linear_limit(PC.vehicle))
+    road = Road.iso("B", length=1000.0)
+    nl = simulate_sweep(params, road, 30.0, GAMMAS, model="nonlinear")
+    lin = simulate_sweep(params, road, 30.0, GAMMAS, model="linear")
+    assert np.allclose(nl, lin, rtol=1e-8, atol=0)
+
+
+def test_flat_road_stays_at_rest(tmp_path):
+    f = tmp_path / "flat.csv"
+    f.write_text("\n".join(f"{x},0.0" for x in np.linspace(0, 300, 31)))
+    res = simulate(PC, RoadProfile.from_csv(f), 30.0, 0.3, settle=1.0)
+    assert res.sigma_a < 1e-9 and res.sigma_F < 1e-6 and res.sigma_uz < 1e-12
+    assert res.lift_off_fraction == 0.0
+    total = (PC.vehicle.m1 + PC.vehicle.m2) * PC.vehicle.g
+    assert res.min_tyre_force == pytest.approx(total, rel=1e-9)
+
+
+@pytest.mark.parametrize(("cls", "speed", "gamma"), [("B", 30.0, 0.1), ("D", 120.0, 0.1)])
+def test_halving_dt_changes_sigmas_little(cls, speed, gamma):
+    road = Road.iso(cls, length=600.0)
+    a = simulate(PC, road, speed, gamma).sigmas
+    b = simulate(PC, road, speed, gamma, dt=DEFAULT_DT / 2).sigmas
+    assert np.all(np.abs(a / b - 1) < 5e-3)
+
+
+def test_gradient_matches_finite_differences():
+    road = Road.iso("C", length=400.0)
+    g, h = 0.2, 1e-4
+    res = simulate(PC, road, 60.0, g, gradient=True)
+    up = simulate(PC, road, 60.0, g + h).sigmas
+    dn = simulate(PC, road, 60.0, g - h).sigmas
+    fd = (up - dn) / (2 * h)
+    assert np.allclose(res.gradient, fd, rtol=1e-4)
+
+
+def test_sigma_function_values_and_derivatives():
+    road = Road.iso("B", length=300.0)
+    fn = sigma_function(PC, road, 30.0, friction=100.0)
+    g = ca.MX.sym("g")
+    jac = ca.Function("jac_sigma", [g], [ca.jacobian(fn(g), g)])
+    rev = ca.Function("rev_sigma", [g], [ca.gradient(ca.sum1(fn(g)), g)])
+    res = simulate(PC, road, 30.0, 0.25, friction=100.0, gradient=True)
+    assert np.allclose(np.asarray(fn(0.25)).ravel(), res.sigmas, rtol=1e-12)
+    assert np.allclose(np.asarray(jac(0.25)).ravel(), res.gradient, rtol=1e-10)
+    assert float(rev(0.25)) == pytest.approx(res.gradient.sum(), rel=1e-10)
+
+
+def test_lift_off_on_rough_road_and_tyre_never_pulls():
+    road = Road.iso("D", length=1000.0)
+    nl = simulate(PC, road, 120.0, 0.1)
+    assert nl.lift_off_fraction > 0.0
+    assert nl.min_tyre_force >= 0.0
+    lin = simulate(PC, road, 120.0, 0.1, model="linear")
+    assert lin.min_tyre_force < 0.0  # the linear tyre would pull
+
+
+def test_friction_lowers_travel():
+    road = Road.iso("B", length=500.0)
+    on = simulate(PC, road, 30.0, 0.3, friction=150.0)
+    off = simulate(PC, road, 30.0, 0.3, friction=0.0)
+    assert on.sigma_uz < off.sigma_uz
+
+
+def test_result_fields():
+    res = simulate(PC, Road.iso("B", length=200.0), 30.0, 0.3)
+    assert res.dt == DEFAULT_DT and res.steps == round(10 / DEFAULT_DT) + round(
+        200 / (30 / 3.6) / DEFAULT_DT
+    )
+    d = res.to_dict()
+    assert set(d) >= {"sigma_a", "sigma_F", "sigma_uz", "steps", "wall_s", "lift_off_fraction"}
+    assert res.gradient is None
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"model": "quadratic"}, "model must be one of"),
+        ({"dt": -1e-3}, "dt must be a positive"),
+        ({"gamma": 0.0}, "gamma must be a positive"),
+        ({"speed_kmh": 0.0}, "speed_kmh must be a positive"),
+        ({"friction": -5.0}, "friction must be a non-negative"),
+        ({"length": float("nan")}, "length must be a positive"),
+        ({"settle": -1.0}, "settle must be a non-negative"),
+    ],
+)
+def test_bad_arguments(kwargs, match):
+    args = {"speed_kmh": 30.0, "gamma": 0.3, **kwargs}
+    with pytest.raises(ParameterError, match=match):
+        simulate(PC, Road.iso("B", length=100.0), **args)
+
+
+def test_bad_road_and_params():
+    with pytest.raises(ParameterError, match="road must be a Road or a RoadProfile"):
+        simulate(PC, "B", 30.0, 0.3)
+    with pytest.raises(ParameterError, match="params must be"):
+        simulate(PC.vehicle, Road.iso("B"), 30.0, 0.3)
+    with pytest.raises(ParameterError, match="gammas must be a non-empty"):
+        simulate_sweep(PC, Road.iso("B", length=100.0), 30.0, [])
+
+
+def test_too_short_profile(tmp_path):
+    f = tmp_path / "short.csv"
+    f.write_text("\n".join(f"{x},0.0" for x in np.linspace(0, 50, 11)))
+    with pytest.raises(ParameterError, match="too short for the settling time"):
+        simulate(PC, RoadProfile.from_csv(f), 30.0, 0.3)
+
+
+def test_dt_too_large_names_dt():
+    with pytest.raises(SimulationDivergedError, match=r"dt = 0\.02 s is too large.*smaller dt"):
+        simulate(PC, Road.iso("B", length=100.0), 30.0, 0.3, dt=0.02)
+
+
+def test_divergence_names_dt():
+    # an absurdly rough road drives the degree-5 spring far out: RK4 blows up
+    road = Road(sd0=1.0, length=200.0)
+    with pytest.raises(SimulationDivergedError, match=r"dt = 0\.005 s.*smaller dt"):
+        simulate(PC, road, 120.0, 0.3, dt=5e-3)
+
+
+# ------------------------------------------------------------ compile cache
+
+
+def _tiny() -> ca.Function:
+    x = ca.SX.sym("x", 2)
+    return ca.Function("qc_test_tiny", [x], [ca.sin(x) * x[0]])
+
+
+def test_cache_compiles_once(tmp_path, monkeypatch):
+    monkeypatch.setenv(qc.CACHE_ENV, str(tmp_path))
+    monkeypatch.setattr(qc, "_LOADED", {})
+    ext = qc.compiled(_tiny())
+    libs = list(tmp_path.glob("qc_test_tiny-*.so"))
+    assert len(libs) == 1 and not list(tmp_path.glob(".build-*"))
+    assert np.allclose(np.asarray(ext([1.0, 2.0])).ravel(), np.sin([1.0, 2.0]))
+    monkeypatch.setattr(qc, "_LOADED", {})
+
+    def no_compile(*args, **kwargs):
+        raise AssertionError("compiled again")
+
+    monkeypatch.setattr(qc, "_build", no_compile)
+    ext2 = qc.compiled(_tiny())
+    assert np.allclose(np.asarray(ext2([1.0, 2.0])).ravel(), np.sin([1.0, 2.0]))
+
+
+def test_cache_is_safe_for_concurrent_processes(tmp_path):
+    code = (
+        "import casadi as ca; from quartercar import compile as qc\n"
+        "x = ca.SX.sym('x', 2)\n"
+        "f = qc.compiled(ca.Function('qc_test_conc', [x], [ca.cos(x)]), True)\n"
+        "print(float(f([0.0, 1.0])[0]))\n"
+    )
+    env = {"QUARTERCAR_CACHE_DIR": str(tmp_path), "PATH": "/usr/bin:/bin"}
+    import os
+
+    env["PYTHONPATH"] = os.pathsep.join(sys.path)
+    procs = [
+        subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE)
+        for _ in range(3)
+    ]
+    outs = [p.communicate(timeout=120)[0] for p in procs]
+    assert all(p.returncode == 0 for p in procs)
+    assert all(float(o) == 1.0 for o in outs)
+    assert len(list(tmp_path.glob("qc_test_conc-*.so"))) == 1
+    assert not list(tmp_path.glob(".build-*"))
+
+
+def test_no_compiler_falls_back_with_warning(tmp_path, monkeypatch):
+    monkeypatch.setenv(qc.CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv("CC", "no-such-compiler-quartercar")
+    with pytest.warns(NoCompilerWarning, match="no C compiler"):
+        fn = qc.compiled(_tiny())
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert np.allclose(np.asarray(fn([1.0, 2.0])).ravel(), np.sin([1.0, 2.0]))
+    assert not list(tmp_path.glob("*.so"))
