@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -34,7 +35,7 @@ def test_variance_matches_psd_integral(cls):
 
 def test_periodogram_matches_target_psd():
     road = Road.iso("C", length=1000.0, seed=7)
-    s, dx = _one_period(road, SPEED)
+    s, _ = _one_period(road, SPEED)
     h = s[:, 0]
     n = h.size
     amp = 2 * np.abs(np.fft.rfft(h)) / n
@@ -46,7 +47,7 @@ def test_periodogram_matches_target_psd():
     inside = (om > lo + d_om) & (om < hi - d_om)
     # octave averages inside the band, where the filtered PSD is not near a filter zero
     edges = lo * 2.0 ** np.arange(0, 10)
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
+    for a, b in itertools.pairwise(edges):
         sel = inside & (om >= a) & (om < min(b, 25.0))
         if sel.sum() < 5:
             continue
