@@ -16,14 +16,25 @@ of the compiled chunk over ``ceil(n / CHUNK_STEPS)`` chunks (the last padded
 with steps that are not counted), evaluated once with the numpy arrays handed
 to CasADi without copies (``Function.buffer``). No Python runs per step.
 
-Why mapaccum and not ``casadi.integrator``: measured on the paper case
-(non-linear, 2 km, 30 km/h, dt = 1 ms), the compiled ``mapaccum`` chunk runs
-at about 5-6 M steps/s on one core; CasADi's fixed-step ``integrator("rk")``
-evaluates its step in the virtual machine and only accepts a piecewise
-constant input on its grid (it cannot use the mid-step road samples), and
-CVODES is a variable-step method whose cost per simulated second on this
-broadband excitation is two orders of magnitude higher. ``mapaccum`` also
-keeps the whole simulation one differentiable CasADi expression.
+Why mapaccum and not ``casadi.integrator``: the compiled ``mapaccum``
+chunk runs the paper-case non-linear model at about 3.6 M steps/s on one core
+(measured below). ``casadi.integrator`` offers CVODES/IDAS (variable step,
+far more right-hand-side evaluations on this broadband, non-smooth
+excitation) or the fixed-step ``"rk"`` plugin, which takes the input as a
+piecewise-constant control on its grid, so it cannot use the mid-step road
+samples (losing RK4's order on ``zeta'``), and evaluates in the virtual
+machine unless code-generated. ``mapaccum`` keeps the whole simulation one
+differentiable CasADi expression with a compiled inner loop.
+
+Measured (this 2-core machine, one core, paper case, non-linear, F_T =
+150 N, road B, 2 km at 30 km/h, dt = 2 ms, 125 000 steps with the 10 s
+settling): 0.035 s per simulation = 3.6 M steps/s with the road samples
+shared (sweeps: a 26-gamma sweep incl. generating a new road takes 1.0 s,
+3.2 M steps/s); the first simulation on a new road, road generation (inverse
+FFT + periodic spline, ~30 ms) and sampling (~13 ms) included, 0.08-0.10 s
+= 1.3-1.6 M steps/s. With ``gradient=True``: 0.2 s. Compile (once per
+model structure, cached): nominal chunk 2.4 s, the chunk with derivatives
+~17 s (only built for ``gradient=True`` and :func:`sigma_function`).
 
 Statistics
 ----------
@@ -52,16 +63,19 @@ bound, for an NLP with exact gradients (forward and reverse modes compiled).
 
 Step size
 ---------
-The default :data:`DEFAULT_DT` = 1 ms is justified by the convergence test
-(``tests/test_simulate.py``): halving it changes every sigma by well under
-0.5 % on the paper case, also with friction and lift-off (road D,
-120 km/h). A step outside RK4's stability region for the model's fastest
+The default :data:`DEFAULT_DT` = 2 ms is justified by the convergence study
+behind ``tests/test_simulate.py::test_halving_dt_changes_sigmas_little``
+(paper case, non-linear, F_T = 150 N): halving 2 ms -> 1 ms changes the
+sigmas by at most 1.5e-4 (relative; road C 90 km/h gamma 0.3), 1.2e-4 (road
+D 120 km/h gamma 0.1, 4.5 % lift-off), 8e-5 (road B 30 km/h gamma 0.1);
+even 4 ms -> 2 ms changes them by at most 1.1e-3. 2 ms keeps a factor of 30
+below the 0.5 % criterion, samples the 80 Hz band at 2.5 points per period
+at the step starts, and keeps RK4 well inside its stability region (the
+friction mode, ``|lambda| ~ 270 1/s``, gives ``|lambda| dt ~ 0.55``). A step outside
+RK4's stability region for the model's fastest
 linearised mode at equilibrium, or a state that turns non-finite, raises
 :class:`~quartercar.errors.SimulationDivergedError` naming ``dt``.
 
-Speed (this machine, one core, paper case, non-linear with friction,
-road B, 2 km at 30 km/h, dt = 1 ms, 250 000 steps incl. 10 s settling): see
-:func:`simulate`'s ``wall_s``; the figures measured are in the project notes.
 """
 
 from __future__ import annotations
