@@ -558,5 +558,7 @@ def make_model(
             )
         return LinearSpectral(params, **options)
     if name == "nonlinear":
-        raise ParameterError("the non-linear model is not available yet")
+        from .simulated import SimulatedModel
+
+        return SimulatedModel(params, "nonlinear", friction=friction, **options)
     raise ParameterError(f"model must be 'linear' or 'nonlinear', got {name!r}")

@@ -32,9 +32,10 @@ settling): 0.035 s per simulation = 3.6 M steps/s with the road samples
 shared (sweeps: a 26-gamma sweep incl. generating a new road takes 1.0 s,
 3.2 M steps/s); the first simulation on a new road, road generation (inverse
 FFT + periodic spline, ~30 ms) and sampling (~13 ms) included, 0.08-0.10 s
-= 1.3-1.6 M steps/s. With ``gradient=True``: 0.2 s. Compile (once per
-model structure, cached): nominal chunk 2.4 s, the chunk with derivatives
-~17 s (only built for ``gradient=True`` and :func:`sigma_function`).
+= 1.3-1.6 M steps/s. With ``gradient=True``: about 0.06 s (the tangent
+chunk). Compile (once per model structure, cached): nominal chunk 2.4 s,
+tangent chunk about 6 s (only built for ``gradient=True`` and
+:func:`sigma_function`). ``benchmarks/run.py`` prints the current figures.
 
 Statistics
 ----------
@@ -56,10 +57,12 @@ statistics cover exactly one road length.
 Derivatives
 -----------
 ``d sigma / d gamma`` comes from forward-mode AD through the whole
-simulation (the compiled ``fwd1`` chunk), only when asked
-(``simulate(..., gradient=True)``). :func:`sigma_function` returns the CasADi
-Function ``gamma -> [sigma_a, sigma_F, sigma_uz]`` with the road samples
-bound, for an NLP with exact gradients (forward and reverse modes compiled).
+simulation, only when asked (``simulate(..., gradient=True)``): a separate
+compiled *tangent chunk* carries the accumulator and its tangent with respect
+to ``c1`` (a Jacobian-vector product of the RK4 block, generated in SX), so
+one pass gives both. :func:`sigma_function` returns the CasADi Function
+``gamma -> [sigma_a, sigma_F, sigma_uz]`` with the road samples bound and
+that derivative as its Jacobian, for an NLP with exact gradients.
 
 Step size
 ---------
@@ -219,12 +222,10 @@ def _model_functions(model: str) -> tuple[ca.Function, int]:
     return f, p.numel()
 
 
-@cache
-def _chunk(model: str, derivatives: bool = False) -> tuple[ca.Function, int]:
-    """The compiled chunk ``(acc, U[4 x CHUNK_STEPS], c1, p, q) -> acc``.
+def _block(model: str) -> tuple[ca.SX, list[ca.SX], int]:
+    """SX expression of :data:`STEPS_PER_BLOCK` RK4 steps and its symbols.
 
-    With ``derivatives``, the library that also holds its forward and
-    reverse derivatives (compiled on first demand).
+    Returns ``(acc_out, [acc, U, c1, p, q], n_p)``.
     """
     f, n_p = _model_functions(model)
     acc = ca.SX.sym("acc", _N_ACC)
@@ -246,7 +247,18 @@ def _chunk(model: str, derivatives: bool = False) -> tuple[ca.Function, int]:
         sums = a[_SUMS] + w * ca.vertcat(ya, ya * ya, yf, yf * yf, yu, yu * yu, lift)
         minfz = ca.if_else(w > 0, ca.fmin(a[_MINFZ], fz), a[_MINFZ])
         a = ca.vertcat(xn, ue, cnt + 1, sums, minfz)
-    block = ca.Function("block", [acc, cols, c1, p, q], [a])
+    return a, [acc, cols, c1, p, q], n_p
+
+
+@cache
+def _chunk(model: str, derivatives: bool = False) -> tuple[ca.Function, int]:
+    """The compiled chunk ``(acc, U[4 x CHUNK_STEPS], c1, p, q) -> acc``.
+
+    With ``derivatives``, the library that also holds its forward and
+    reverse derivatives (compiled on first demand).
+    """
+    a, syms, n_p = _block(model)
+    block = ca.Function("block", syms, [a])
     chain = block.mapaccum("chain", BLOCKS_PER_CHUNK)
     acc_m = ca.MX.sym("acc", _N_ACC)
     u_m = ca.MX.sym("U", 4, CHUNK_STEPS)
@@ -258,21 +270,32 @@ def _chunk(model: str, derivatives: bool = False) -> tuple[ca.Function, int]:
     return compiled(chunk, derivatives), n_p
 
 
-@lru_cache(maxsize=32)
-def _runner(model: str, n_chunks: int) -> ca.Function:
-    """``(acc0, U[4 x n_chunks CHUNK_STEPS], c1, p, q) -> acc`` (VM over compiled chunks).
+@cache
+def _tangent_chunk(model: str) -> ca.Function:
+    """Compiled chunk of the state and its tangent with respect to ``c1``.
 
-    Differentiable (it uses the chunk compiled with its derivatives).
+    ``(acc, dacc, U, c1, p, q) -> (acc, dacc)``: forward-mode AD of the RK4
+    block (a Jacobian-vector product generated in SX), so one pass gives the
+    statistics and their derivative, about twice the cost of a plain run.
     """
-    chunk, n_p = _chunk(model, True)
-    loop = chunk.mapaccum("loop", n_chunks)
-    acc = ca.MX.sym("acc", _N_ACC)
-    u = ca.MX.sym("U", 4, n_chunks * CHUNK_STEPS)
-    c1 = ca.MX.sym("c1")
-    p = ca.MX.sym("p", n_p)
-    q = ca.MX.sym("q", _N_Q)
-    out = loop(acc, u, c1, p, q)[:, -1]
-    return ca.Function("run", [acc, u, c1, p, q], [out], {"ad_weight": 0, "ad_weight_sp": 0})
+    a, (acc, cols, c1, p, q), n_p = _block(model)
+    dacc = ca.SX.sym("dacc", _N_ACC)
+    da = ca.jtimes(a, ca.vertcat(acc, c1), ca.vertcat(dacc, 1.0))
+    block = ca.Function("block_t", [acc, dacc, cols, c1, p, q], [a, da])
+    chain = block.mapaccum("chain_t", BLOCKS_PER_CHUNK, 2)
+    acc_m = ca.MX.sym("acc", _N_ACC)
+    dacc_m = ca.MX.sym("dacc", _N_ACC)
+    u_m = ca.MX.sym("U", 4, CHUNK_STEPS)
+    c1_m = ca.MX.sym("c1")
+    p_m = ca.MX.sym("p", n_p)
+    q_m = ca.MX.sym("q", _N_Q)
+    out_a, out_d = chain(acc_m, dacc_m, u_m, c1_m, p_m, q_m)
+    chunk = ca.Function(
+        f"qc_{model}_rk4_tangent",
+        [acc_m, dacc_m, u_m, c1_m, p_m, q_m],
+        [out_a[:, -1], out_d[:, -1]],
+    )
+    return compiled(chunk)
 
 
 # ---------------------------------------------------------------- problem set-up
@@ -441,34 +464,22 @@ def _run(setup: _Setup, c1: float) -> np.ndarray:
 
 def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
     """Final accumulator and its derivative with respect to ``c1`` (forward mode)."""
-    chunk = _chunk(setup.model, True)[0]
-    fwd = chunk.forward(1)
+    chunk = _tangent_chunk(setup.model)
     buf, trigger = chunk.buffer()
-    fbuf, ftrigger = fwd.buffer()
     acc, out = setup.acc0.copy(), np.empty(_N_ACC)
     dacc, dout = np.zeros(_N_ACC), np.empty(_N_ACC)
-    c1_arr, one = np.array([c1]), np.array([1.0])
-    zeros_u = np.zeros((CHUNK_STEPS, 4))
-    zeros_p, zeros_q = np.zeros_like(setup.p), np.zeros(_N_Q)
-    for b in (buf, fbuf):
-        b.set_arg(2, memoryview(c1_arr))
-        b.set_arg(3, memoryview(setup.p))
-        b.set_arg(4, memoryview(setup.q))
-    for i, arr in ((7, zeros_u), (8, one), (9, zeros_p), (10, zeros_q)):
-        fbuf.set_arg(i, memoryview(arr))
+    c1_arr = np.array([c1])
+    buf.set_arg(3, memoryview(c1_arr))
+    buf.set_arg(4, memoryview(setup.p))
+    buf.set_arg(5, memoryview(setup.q))
     U = setup.U
     for i in range(setup.n_chunks):
-        u_i = memoryview(U[i * CHUNK_STEPS : (i + 1) * CHUNK_STEPS])
         buf.set_arg(0, memoryview(acc))
-        buf.set_arg(1, u_i)
+        buf.set_arg(1, memoryview(dacc))
+        buf.set_arg(2, memoryview(U[i * CHUNK_STEPS : (i + 1) * CHUNK_STEPS]))
         buf.set_res(0, memoryview(out))
+        buf.set_res(1, memoryview(dout))
         trigger()
-        fbuf.set_arg(0, memoryview(acc))
-        fbuf.set_arg(1, u_i)
-        fbuf.set_arg(5, memoryview(out))
-        fbuf.set_arg(6, memoryview(dacc))
-        fbuf.set_res(0, memoryview(dout))
-        ftrigger()
         acc, out = out, acc
         dacc, dout = dout, dacc
     return acc, dacc
@@ -597,6 +608,81 @@ def simulate_sweep(
     return out
 
 
+class _SigmaCallback(ca.Callback):
+    """``gamma -> [sigma_a, sigma_F, sigma_uz]`` through the compiled simulation.
+
+    One tangent run (:func:`_run_forward`) gives the sigma's and their
+    derivative at a gamma; both are memoised, so Ipopt's calls for the
+    objective, the constraint and their gradients at one point cost one run.
+    """
+
+    def __init__(self, setup: _Setup) -> None:
+        ca.Callback.__init__(self)
+        self._setup = setup
+        self._memo: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+        self._jac: ca.Callback | None = None
+        self.construct("sigma_sim", {"enable_fd": False})
+
+    def get_n_in(self) -> int:
+        return 1
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(1, 1)
+
+    def get_sparsity_out(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(3, 1)
+
+    def values(self, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(sigma's, d sigma's / d gamma)`` at ``gamma``."""
+        key = float(gamma)
+        if key not in self._memo:
+            setup = self._setup
+            acc, dacc = _run_forward(setup, key * setup.c1kr)
+            sig = _finish(setup, acc)[0]
+            grad = _sigma_derivative(setup, acc, dacc) * setup.c1kr
+            if len(self._memo) > 64:
+                self._memo.clear()
+            self._memo[key] = (sig, grad)
+        return self._memo[key]
+
+    def eval(self, args: list) -> list:
+        return [ca.DM(self.values(float(args[0]))[0])]
+
+    def has_jacobian(self) -> bool:
+        return True
+
+    def get_jacobian(self, name: str, inames: list, onames: list, opts: dict) -> ca.Callback:
+        self._jac = _SigmaJacobian(self, name, opts)
+        return self._jac
+
+
+class _SigmaJacobian(ca.Callback):
+    """The 3x1 Jacobian of :class:`_SigmaCallback` (inputs: gamma, nominal output)."""
+
+    def __init__(self, parent: _SigmaCallback, name: str, opts: dict) -> None:
+        ca.Callback.__init__(self)
+        self._parent = parent
+        self.construct(name, {**opts, "enable_fd": False})
+
+    def get_n_in(self) -> int:
+        return 2
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(1, 1) if i == 0 else ca.Sparsity.dense(3, 1)
+
+    def get_sparsity_out(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(3, 1)
+
+    def eval(self, args: list) -> list:
+        return [ca.DM(self._parent.values(float(args[0]))[1])]
+
+
 def sigma_function(
     params: Params,
     road: Road | RoadProfile | None = None,
@@ -610,26 +696,12 @@ def sigma_function(
 ) -> ca.Function:
     """The CasADi Function ``gamma -> [sigma_a, sigma_F, sigma_uz]`` (3x1).
 
-    The road samples and all parameters are bound; forward and reverse
-    derivatives with respect to ``gamma`` go through the compiled simulation,
-    so an NLP (e.g. Ipopt, limited-memory Hessian) gets exact gradients. The
-    Function does not check ``dt`` nor divergence: the caller should check
-    that the outputs are finite (or call :func:`simulate` once first).
+    The road samples and all parameters are bound. Its Jacobian is
+    forward-mode AD through the compiled simulation (one tangent run gives
+    value and derivative, memoised per gamma), so an NLP (Ipopt with a
+    limited-memory Hessian) gets exact gradients. A diverging run raises
+    :class:`~quartercar.errors.SimulationDivergedError`.
     """
     setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle)
     _check_dt(setup, setup.c1kr * 0.1)
-    gamma = ca.MX.sym("gamma")
-    run = _runner(setup.model, setup.n_chunks)
-    U = ca.DM(np.asfortranarray(setup.U.T))
-    acc = run(ca.DM(setup.acc0), U, gamma * setup.c1kr, ca.DM(setup.p), ca.DM(setup.q))
-    n = setup.n_counted
-    mean = ca.vertcat(acc[7], acc[9], acc[11]) / n
-    var = ca.vertcat(acc[8], acc[10], acc[12]) / n - mean**2
-    return ca.Function(
-        "sigma",
-        [gamma],
-        [ca.sqrt(var)],
-        ["gamma"],
-        ["sigma"],
-        {"ad_weight": 0, "ad_weight_sp": 0},
-    )
+    return _SigmaCallback(setup)
