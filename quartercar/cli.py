@@ -12,11 +12,12 @@ error (``--debug`` shows the traceback), 130 when interrupted.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import replace
 from typing import Any, NoReturn
 
@@ -86,6 +87,62 @@ def _road_class(text: str) -> str:
     return key
 
 
+def _nonnegative_int(flag: str):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{flag} expects a non-negative integer, got {text!r}"
+            ) from None
+        if value < 0:
+            raise argparse.ArgumentTypeError(f"{flag} expects a non-negative integer, got {text!r}")
+        return value
+
+    return parse
+
+
+def _simulation_flags(p: argparse.ArgumentParser, jobs: bool = True) -> None:
+    g = p.add_argument_group("time-domain simulation (--model nonlinear)")
+    g.add_argument(
+        "--friction",
+        type=_nonnegative_float("--friction"),
+        metavar="N",
+        help="dry friction F_T in N (0 switches it off; default: parameters)",
+    )
+    g.add_argument(
+        "--length",
+        type=_positive_float("--length"),
+        metavar="M",
+        help="road length in m (default 2000)",
+    )
+    g.add_argument(
+        "--seed", type=_nonnegative_int("--seed"), metavar="S", help="seed of the road realisation"
+    )
+    g.add_argument(
+        "--dt", type=_positive_float("--dt"), metavar="S", help="RK4 time step in s (default 0.002)"
+    )
+    if jobs:
+        g.add_argument(
+            "--jobs",
+            type=_positive_int("--jobs"),
+            metavar="N",
+            help="parallel processes (default: the cores; 1 runs serially)",
+        )
+
+
+def _positive_int(flag: str):
+    inner = _nonnegative_int(flag)
+
+    def parse(text: str) -> int:
+        value = inner(text)
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{flag} expects a positive integer, got {text!r}")
+        return value
+
+    return parse
+
+
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -137,11 +194,13 @@ def build_parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("sweep", help="sigma_a, sigma_F, sigma_uz over the gamma grid")
     _cases(sp)
     _gamma_grid(sp)
+    _simulation_flags(sp)
     _common(sp)
 
     op = sub.add_parser("optimize", help="optimum gamma by grid sweep and Ipopt NLP")
     _cases(op)
     _gamma_grid(op)
+    _simulation_flags(op)
     op.add_argument(
         "--weights",
         nargs=2,
@@ -158,6 +217,35 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _common(op)
 
+    sm = sub.add_parser("simulate", help="one time-domain simulation")
+    sm.add_argument("--model", choices=["nonlinear", "linear"], default="nonlinear")
+    sm.add_argument(
+        "--road",
+        type=_road_class,
+        metavar="CLASS",
+        default=None,
+        help="ISO 8608 road class A-H (default: the parameters' road)",
+    )
+    sm.add_argument(
+        "--speed",
+        type=_positive_float("--speed"),
+        metavar="KMH",
+        default=60.0,
+        help="vehicle speed in km/h (default 60)",
+    )
+    sm.add_argument(
+        "--gamma",
+        type=_positive_float("--gamma"),
+        metavar="G",
+        default=0.3,
+        help="relative damping c1/c1kr (default 0.3)",
+    )
+    sm.add_argument(
+        "--profile", metavar="CSV", help="measured road profile: CSV of distance [m], height [m]"
+    )
+    _simulation_flags(sm, jobs=False)
+    _common(sm)
+
     sn = sub.add_parser("sensitivity", help="derivatives of the optimum gamma* (AD + IFT)")
     _cases(sn)
     _gamma_grid(sn)
@@ -171,6 +259,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sn.add_argument("--travel-limit", type=_positive_float("--travel-limit"), metavar="M")
     sn.add_argument("--plot", metavar="FILE", help="write a tornado plot of the elasticities")
+    _simulation_flags(sn, jobs=False)
     _common(sn)
 
     pp = sub.add_parser("paper", help="reproduce the paper's study")
@@ -183,8 +272,15 @@ def _load(args: argparse.Namespace) -> Params:
     if args.params:
         from .config import load_params
 
-        return load_params(args.params)
-    return paper_case()
+        params = load_params(args.params)
+    else:
+        params = paper_case()
+    road_changes = {
+        k: getattr(args, k) for k in ("seed", "length") if getattr(args, k, None) is not None
+    }
+    if road_changes:
+        params = replace(params, road=replace(params.road, **road_changes))
+    return params
 
 
 def _study(args: argparse.Namespace, params: Params) -> Study:
@@ -238,13 +334,45 @@ def assumed_in_use(params: Params) -> list[str]:
     return used
 
 
-def _model(args: argparse.Namespace, params: Params) -> Any:
+def _model(args: argparse.Namespace, params: Params, executor: Any = None) -> Any:
     from .optimize import make_model
 
     options: dict[str, Any] = {}
-    if getattr(args, "comfort", "none") != "none":
-        options["weighting"] = args.comfort
-    return make_model(args.model, params, **options)
+    comfort = getattr(args, "comfort", "none")
+    if args.model == "linear":
+        for flag in ("friction", "dt", "length", "seed"):
+            if getattr(args, flag, None) is not None:
+                raise ParameterError(
+                    f"--{flag} applies to the time-domain model only (use --model nonlinear)"
+                )
+        if comfort != "none":
+            options["weighting"] = comfort
+        return make_model("linear", params, **options)
+    if comfort != "none":
+        raise ParameterError("--comfort iso2631 is available with --model linear only")
+    if getattr(args, "dt", None) is not None:
+        options["dt"] = args.dt
+    return make_model(
+        "nonlinear", params, friction=getattr(args, "friction", None), executor=executor, **options
+    )
+
+
+@contextlib.contextmanager
+def _executor(args: argparse.Namespace) -> Iterator[Any]:
+    """A process pool for --jobs (None for the linear model or --jobs 1)."""
+    from .parallel import default_executor
+
+    if getattr(args, "model", "linear") == "linear":
+        yield None
+        return
+    pool = default_executor(getattr(args, "jobs", None))
+    if pool is None:
+        yield None
+        return
+    try:
+        yield pool
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
@@ -270,6 +398,12 @@ def _header(params: Params, result: Any) -> str:
         f"omega01 = {result.omega01:.4f} rad/s, f01 = {result.f01:.4f} Hz, "
         f"c1kr = {result.c1kr:.1f} N s/m"
     ]
+    if result.friction is not None:
+        road = params.road
+        lines.append(
+            f"dry friction F_T = {result.friction:g} N; road realisations of {road.length:g} m, "
+            f"seed {road.seed}"
+        )
     assumed = assumed_in_use(params)
     if assumed:
         lines.append("assumed values in use (DESIGN.md section 5): " + ", ".join(assumed))
@@ -289,8 +423,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
-    model = _model(args, params)
-    result = sweep(model, params, study=study)
+    with _executor(args) as executor:
+        model = _model(args, params, executor)
+        result = sweep(model, params, study=study)
     records = result.records()
     r_zg = study.travel_limit
     data = {
@@ -389,9 +524,10 @@ def cmd_optimize(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
-    model = _model(args, params)
-    result = sweep(model, params, study=study)
-    optima = optimize(model, result, study.weights, study.travel_limit, params)
+    with _executor(args) as executor:
+        model = _model(args, params, executor)
+        result = sweep(model, params, study=study)
+        optima = optimize(model, result, study.weights, study.travel_limit, params)
     data = {
         "model": result.model,
         "results": [_optimum_record(o) for o in optima],
@@ -484,6 +620,50 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_simulate(args: argparse.Namespace) -> int:
+    """``quartercar simulate``: one time-domain run."""
+    from .simulate import simulate
+
+    params = _load(args)
+    if args.model == "linear" and args.friction is not None:
+        raise ParameterError("--friction applies to the non-linear model only")
+    if args.profile:
+        if args.road or args.seed is not None:
+            raise ParameterError("--profile replaces the random road: drop --road and --seed")
+        from .realisation import RoadProfile
+
+        road: Any = RoadProfile.from_csv(args.profile)
+        road_name = str(args.profile)
+    else:
+        road = params.road.with_class(args.road) if args.road else params.road
+        road_name = road.name
+    res = simulate(
+        params,
+        road,
+        args.speed,
+        args.gamma,
+        model=args.model,
+        friction=args.friction,
+        dt=args.dt,
+        length=None,
+    )
+    data = {
+        "model": args.model,
+        "road": road_name,
+        "speed_kmh": args.speed,
+        "gamma": args.gamma,
+        **res.to_dict(),
+        "assumed": assumed_in_use(params),
+    }
+    rows = [[k, v] for k, v in res.to_dict().items() if not isinstance(v, (list, dict))]
+    text = (
+        f"{args.model} model, road {road_name}, {args.speed:g} km/h, gamma = {args.gamma:g}\n"
+        + _table(["quantity", "value"], rows)
+    )
+    _emit(args, data, text)
+    return 0
+
+
 def cmd_sensitivity(args: argparse.Namespace) -> int:
     """``quartercar sensitivity``: total derivatives of gamma* by AD and the IFT."""
     from .sensitivity import optimum_sensitivity, plot_tornado
@@ -525,6 +705,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
 _COMMANDS = {
     "sweep": cmd_sweep,
     "optimize": cmd_optimize,
+    "simulate": cmd_simulate,
     "sensitivity": cmd_sensitivity,
     "paper": cmd_paper,
 }
