@@ -1,41 +1,233 @@
-"""Benchmarks: run ``python benchmarks/run.py``; prints one table.
+"""Benchmarks: ``python benchmarks/run.py`` prints one table.
 
-Timings are wall-clock on this machine; nothing here is a test.
+Wall-clock timings on this machine; nothing here is a test, and CI times
+nothing. Rows:
+
+* the whole linear study (3 roads x 4 speeds x 26 gamma + 24 NLPs);
+* non-linear RK4 steps per second on one core, all overheads counted
+  (road generation and sampling, call overhead, statistics);
+* the 26-gamma non-linear sweep (road B, 30 km/h, 2 km) with 1 and 2 jobs;
+* that sweep as a whole command run twice (process start included, the
+  second run compile-free) against a plain C pipeline doing the same
+  (``benchmarks/baseline.c``, built here with ``cc -O3``);
+* ``quartercar paper`` wall time (compiled code cached);
+* the same simulation through ``scipy.integrate.solve_ivp`` (RK45, a Python
+  right-hand side, rtol 1e-6, max_step = dt) on a short road, and the
+  speed-up per simulated second.
 """
 
 from __future__ import annotations
 
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROWS: list[tuple[str, str, str]] = []
 
 
-def linear_study() -> tuple[str, float, str]:
-    """The whole linear study: 3 roads x 4 speeds x 26 gamma + 24 NLPs."""
+def row(name: str, value: str, note: str = "") -> None:
+    ROWS.append((name, value, note))
+    print(f"  {name}: {value} {note}", file=sys.stderr)
+
+
+def linear_study() -> None:
     from quartercar.optimize import LinearSpectral, optimize, sweep
     from quartercar.parameters import paper_case
 
     t0 = time.perf_counter()
     params = paper_case()
     model = LinearSpectral(params)
-    result = sweep(model, params)
-    optima = optimize(model, result)
+    optima = optimize(model, sweep(model, params))
     first = time.perf_counter() - t0
     t0 = time.perf_counter()
     optimize(model, sweep(model, params))
     again = time.perf_counter() - t0
-    return (
-        "linear full study (first / repeat)",
-        first,
-        f"{again:.3f} s repeat, {len(optima)} NLPs",
+    row("linear full study", f"{first:.3f} s", f"({again:.3f} s repeated; {len(optima)} NLPs)")
+
+
+def nonlinear_steps() -> None:
+    from quartercar.parameters import Road, paper_case
+    from quartercar.simulate import simulate
+
+    params = paper_case()
+    simulate(params, Road.iso("B", seed=99), 30.0, 0.3)  # load the compiled code
+    t0 = time.perf_counter()
+    res = simulate(params, Road.iso("B", seed=12345), 30.0, 0.3)  # a road never seen
+    new_road = time.perf_counter() - t0
+    reps = 20
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        res = simulate(params, Road.iso("B", seed=12345), 30.0, 0.3)
+    shared = (time.perf_counter() - t0) / reps
+    row(
+        "non-linear steps/s, one core (new road)",
+        f"{res.steps / new_road / 1e6:.2f} M",
+        f"({res.steps} steps, dt {res.dt:g} s, road generation included, {new_road:.3f} s)",
+    )
+    row(
+        "non-linear steps/s, one core (road shared)",
+        f"{res.steps / shared / 1e6:.2f} M",
+        f"({shared * 1e3:.1f} ms per simulation)",
+    )
+    t0 = time.perf_counter()
+    simulate(params, Road.iso("B", seed=12345), 30.0, 0.3, gradient=True)
+    row("  with d sigma/d gamma (forward AD)", f"{time.perf_counter() - t0:.3f} s", "")
+
+
+def nonlinear_sweep() -> None:
+    from quartercar.optimize import make_model, sweep
+    from quartercar.parameters import Road, paper_case
+
+    params = paper_case()
+    roads = [Road.iso("B", seed=777)]
+    t0 = time.perf_counter()
+    sweep(make_model("nonlinear", params), params, roads=roads, speeds_kmh=[30.0])
+    one = time.perf_counter() - t0
+    with ProcessPoolExecutor(2) as ex:
+        ex.submit(math.sqrt, 1.0).result()  # start the workers
+        t0 = time.perf_counter()
+        sweep(
+            make_model("nonlinear", params, executor=ex),
+            params,
+            roads=[Road.iso("B", seed=778)],
+            speeds_kmh=[30.0],
+        )
+        two = time.perf_counter() - t0
+    row("26-gamma non-linear sweep, 1 job", f"{one:.3f} s", "(road B, 30 km/h, 2 km)")
+    row("26-gamma non-linear sweep, 2 jobs", f"{two:.3f} s", "")
+
+
+def whole_command() -> None:
+    exe = shutil.which("quartercar") or ""
+    cmd = ([exe] if exe else [sys.executable, "-m", "quartercar.cli"]) + [
+        "sweep",
+        "--model",
+        "nonlinear",
+        "--road",
+        "B",
+        "--speed",
+        "30",
+        "--jobs",
+        "1",
+        "--json",
+    ]
+    subprocess.run(cmd, check=True, capture_output=True)  # compile-free after this
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True)
+    ours = time.perf_counter() - t0
+    cc = shutil.which(os.environ.get("CC") or "gcc")
+    if not cc:
+        row("sweep command vs plain C", f"{ours:.3f} s", "(no C compiler for the baseline)")
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        binary = Path(tmp) / "baseline"
+        subprocess.run([cc, "-O3", "-o", str(binary), str(HERE / "baseline.c"), "-lm"], check=True)
+        t0 = time.perf_counter()
+        subprocess.run([str(binary)], check=True, capture_output=True)
+        plain = time.perf_counter() - t0
+    row(
+        "sweep command (2nd run) / plain C",
+        f"{ours / plain:.2f} x",
+        f"({ours:.3f} s vs {plain:.3f} s)",
+    )
+
+
+def paper() -> None:
+    exe = shutil.which("quartercar") or ""
+    cmd = [exe] if exe else [sys.executable, "-m", "quartercar.cli"]
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run(
+            [*cmd, "paper", "--quick", "--out", tmp], check=False, capture_output=True
+        )  # warm the compile cache
+        t0 = time.perf_counter()
+        proc = subprocess.run(
+            [*cmd, "paper", "--out", tmp], capture_output=True, text=True, check=False
+        )
+        wall = time.perf_counter() - t0
+    note = (
+        "(2 cores, compiled code cached)"
+        if proc.returncode == 0
+        else (f"(failed: {proc.stderr.strip()[:80]})")
+    )
+    row("quartercar paper", f"{wall:.1f} s", note)
+
+
+def solve_ivp_baseline() -> None:
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from quartercar.models.linear import critical_damping
+    from quartercar.parameters import Road, paper_case
+    from quartercar.realisation import random_profile
+    from quartercar.simulate import DEFAULT_DT, simulate
+
+    params = paper_case()
+    veh, nl = params.vehicle, params.nonlinear
+    v = 30 / 3.6
+    road = Road.iso("B", length=50.0, seed=5)
+    prof = random_profile(road, v, veh.contact_length)
+    b1, b2, b3 = nl.tyre_coeffs(veh)
+    a2, a3, a4, a5 = nl.spring_coeffs
+    c1 = 0.3 * critical_damping(veh.m1, veh.m2, veh.k1, veh.k2)
+    m1, m2, g = veh.m1, veh.m2, veh.g
+
+    def rhs(t: float, x: np.ndarray) -> list[float]:
+        pos = v * t
+        zeta = float(prof.height(pos))
+        zdot = v * float(prof.slope(pos))
+        s, sd = x[1] - x[0], x[3] - x[2]
+        susp = (
+            veh.k1 * s
+            + a2 * s**2
+            + a3 * s**3
+            + a4 * s**4
+            + a5 * s**5
+            + c1 * sd
+            + nl.friction * math.tanh(sd / nl.friction_smoothing)
+        )
+        d = nl.tyre_static_deflection + zeta - x[1]
+        fz = max(0.0, b1 * d + b2 * d * d + b3 * d**3 + veh.c2 * (zdot - x[3])) if d > 0 else 0.0
+        return [x[2], x[3], susp / m1, (fz - (m1 + m2) * g - susp) / m2]
+
+    t_end = road.length / v
+    t0 = time.perf_counter()
+    solve_ivp(rhs, (0.0, t_end), np.zeros(4), method="RK45", rtol=1e-6, max_step=DEFAULT_DT)
+    ivp = (time.perf_counter() - t0) / t_end
+    res = simulate(params, Road.iso("B", length=2000.0, seed=5), 30.0, 0.3)
+    t0 = time.perf_counter()
+    res = simulate(params, Road.iso("B", length=2000.0, seed=5), 30.0, 0.3)
+    ours = (time.perf_counter() - t0) / (res.steps * res.dt)
+    row(
+        "solve_ivp (RK45, Python rhs) per simulated s",
+        f"{ivp * 1e3:.1f} ms",
+        f"(quartercar {ours * 1e6:.1f} us: {ivp / ours:.0f}x faster)",
     )
 
 
 def main() -> None:
-    rows = [linear_study()]
-    width = max(len(r[0]) for r in rows)
-    print(f"{'benchmark':<{width}}  {'wall s':>8}  note")
-    print(f"{'-' * width}  {'-' * 8}  ----")
-    for name, secs, note in rows:
-        print(f"{name:<{width}}  {secs:8.3f}  {note}")
+    print("running benchmarks ...", file=sys.stderr)
+    for bench in (
+        linear_study,
+        nonlinear_steps,
+        nonlinear_sweep,
+        whole_command,
+        solve_ivp_baseline,
+        paper,
+    ):
+        bench()
+    width = max(len(r[0]) for r in ROWS)
+    vwidth = max(len(r[1]) for r in ROWS)
+    print(f"{'benchmark':<{width}}  {'result':>{vwidth}}  note")
+    print(f"{'-' * width}  {'-' * vwidth}  ----")
+    for name, value, note in ROWS:
+        print(f"{name:<{width}}  {value:>{vwidth}}  {note}")
 
 
 if __name__ == "__main__":

@@ -22,8 +22,8 @@ the midpoint rule for the band integral of the filtered PSD.
 
 The sum is evaluated by one inverse real FFT on a uniform grid with at least
 :data:`POINTS_PER_WAVELENGTH` points per shortest wavelength in the band, and
-approximated by a periodic cubic spline (``scipy.interpolate.CubicSpline``,
-``bc_type="periodic"``), so that ``zeta(t) = h(v t)`` and
+approximated by a periodic cubic spline (computed by FFT, see
+:func:`_periodic_spline`), so that ``zeta(t) = h(v t)`` and
 ``zeta'(t) = v h'(v t)`` are smooth at any time.
 
 Measured profile
@@ -52,7 +52,7 @@ from pathlib import Path
 
 import numpy as np
 from scipy.fft import irfft, next_fast_len
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PPoly
 
 from .errors import InputFileError, ParameterError
 from .parameters import Road
@@ -75,8 +75,8 @@ class RoadProfile:
 
     Attributes
     ----------
-    spline : scipy.interpolate.CubicSpline
-        The cubic spline of the heights.
+    spline : scipy.interpolate.PPoly
+        The cubic spline of the heights (periodic for random profiles).
     start, length : float
         The profile covers ``[start, start + length]`` [m].
     periodic : bool
@@ -86,7 +86,7 @@ class RoadProfile:
         A label for messages.
     """
 
-    spline: CubicSpline
+    spline: PPoly
     start: float
     length: float
     periodic: bool
@@ -248,8 +248,29 @@ def _random_profile(road: Road, speed: float, contact_length: float) -> RoadProf
     n += n % 2
     coef = np.zeros(n // 2 + 1, dtype=complex)
     coef[1 : k_max + 1] = 0.5 * n * amp[1:] * np.exp(1j * phases)
-    h = irfft(coef, n)
-    x = np.linspace(0.0, road.length, n + 1)
-    h = np.append(h, h[0])
-    spline = CubicSpline(x, h, bc_type="periodic")
+    spline = _periodic_spline(coef, n, road.length)
     return RoadProfile(spline, 0.0, road.length, True, f"road {road.name}, seed {road.seed}")
+
+
+def _periodic_spline(coef: np.ndarray, n: int, length: float) -> PPoly:
+    """Periodic cubic spline through the inverse FFT of ``coef`` on ``n`` knots.
+
+    The knot values are ``y = irfft(coef, n)``. A periodic cubic spline's
+    second derivatives ``M`` solve the circulant system
+    ``M[j-1] + 4 M[j] + M[j+1] = 6 (y[j+1] - 2 y[j] + y[j-1]) / h^2``, which
+    is diagonal in the Fourier basis: ``M^_k = 6/h^2 (2 cos t_k - 2) /
+    (4 + 2 cos t_k) y^_k``, ``t_k = 2 pi k / n``. So the spline costs two
+    inverse FFTs instead of a banded solve; it is the same spline as
+    ``CubicSpline(..., bc_type="periodic")`` (a test checks this).
+    """
+    h = length / n
+    theta = 2 * math.pi * np.arange(coef.size) / n
+    y = irfft(coef, n)
+    m = irfft(coef * (6.0 / h**2) * (2 * np.cos(theta) - 2) / (4 + 2 * np.cos(theta)), n)
+    y1, m1 = np.roll(y, -1), np.roll(m, -1)
+    c = np.empty((4, n))
+    c[0] = (m1 - m) / (6 * h)
+    c[1] = 0.5 * m
+    c[2] = (y1 - y) / h - h * (2 * m + m1) / 6
+    c[3] = y
+    return PPoly(c, np.linspace(0.0, length, n + 1), extrapolate="periodic")

@@ -34,6 +34,13 @@ def _sweep_case(task: tuple) -> np.ndarray:
     return simulate_sweep(params, road, speed, gammas, **kwargs)
 
 
+def _workers(executor: Executor | None) -> int:
+    """Worker count of an executor (1 without one; 2 if it does not say)."""
+    if executor is None:
+        return 1
+    return int(getattr(executor, "_max_workers", 2))
+
+
 class SimulatedModel:
     """Statistics by simulation.
 
@@ -88,9 +95,15 @@ class SimulatedModel:
     ) -> np.ndarray:
         """Sigma's, shape ``(n_roads, n_speeds, n_gamma, 3)``."""
         g = np.asarray(gammas, dtype=float)
-        tasks = [(self.params, r, float(v), g, self.options) for r in roads for v in speeds_kmh]
+        cases = [(r, float(v)) for r in roads for v in speeds_kmh]
+        # with fewer cases than workers, split each case's gamma grid too
+        # (each piece realises the same road: identical numbers either way)
+        workers = _workers(self.executor)
+        pieces = max(1, min(len(g), -(-2 * workers // len(cases)))) if workers > 1 else 1
+        chunks = np.array_split(g, pieces)
+        tasks = [(self.params, r, v, c, self.options) for r, v in cases for c in chunks]
         out = run_all(_sweep_case, tasks, self.executor)
-        return np.stack(out).reshape(len(roads), len(speeds_kmh), len(g), 3)
+        return np.concatenate(out).reshape(len(roads), len(speeds_kmh), len(g), 3)
 
     def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:
         """``(gamma, p) -> sigma's`` with the road bound (``p`` is empty)."""

@@ -117,3 +117,20 @@ def test_csv_errors(tmp_path, text, match):
 def test_csv_missing_file(tmp_path):
     with pytest.raises(InputFileError, match="cannot read"):
         RoadProfile.from_csv(tmp_path / "nope.csv")
+
+
+def test_fft_periodic_spline_equals_scipy_periodic_cubic_spline() -> None:
+    import numpy as np
+    from scipy.interpolate import CubicSpline
+
+    from quartercar.realisation import random_profile
+
+    prof = random_profile(Road.iso("C", length=50.0, seed=3), 20.0, 0.2)
+    knots = prof.spline.x
+    y = prof.spline(knots)
+    ref = CubicSpline(knots, np.append(y[:-1], y[0]), bc_type="periodic")
+    x = np.linspace(0, 50.0, 10007)
+    np.testing.assert_allclose(prof.height(x), ref(x), atol=1e-12 * np.abs(y).max())
+    np.testing.assert_allclose(
+        prof.slope(x), ref(x, 1), rtol=1e-8, atol=1e-9 * np.abs(ref(x, 1)).max()
+    )
