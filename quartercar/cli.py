@@ -151,8 +151,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _common(op)
 
-    pp = sub.add_parser("paper", help="reproduce the paper's study")
-    pp.add_argument("--out", metavar="DIR", help="write results.json into DIR")
+    pp = sub.add_parser("paper", help="reproduce the paper's study: figures 2-5, tables, report")
+    pp.add_argument(
+        "--out", metavar="DIR", default="results", help="output folder (default ./results)"
+    )
+    pp.add_argument(
+        "--quick", action="store_true", help="reduced study (shorter roads, fewer gamma values)"
+    )
     _common(pp)
     return parser
 
@@ -413,49 +418,13 @@ def cmd_optimize(args: argparse.Namespace) -> int:
 
 
 def cmd_paper(args: argparse.Namespace) -> int:
-    """``quartercar paper``: the paper's study (linear part so far)."""
-    from .io import atomic_write_json
-    from .optimize import optimize, sweep
+    """``quartercar paper``: the paper's study (see :mod:`quartercar.paper`)."""
+    from .paper import Progress, run, summary_json, summary_text
 
     params = _load(args)
-    model = _model("linear", params)
-    result = sweep(model, params)
-    optima = optimize(model, result)
-    data = {
-        "model": "linear",
-        "sweep": result.records(),
-        "optima": [_optimum_record(o) for o in optima],
-        "omega01": result.omega01,
-        "f01": result.f01,
-        "c1kr": result.c1kr,
-        "assumed": assumed_in_use(params),
-        "still_to_come": "non-linear model with and without friction, figures 2-5, report",
-    }
-    if args.out:
-        from pathlib import Path
-
-        atomic_write_json(Path(args.out) / "results.json", data)
-    text = (
-        "Lozia & Zdanowicz (2016) study, linear model\n"
-        f"{_header(params, result)}\n"
-        + _table(
-            [
-                "road",
-                "V km/h",
-                "wk/wb",
-                "gamma",
-                "gamma_grid",
-                "c1 N s/m",
-                "Qz %",
-                "feasible",
-                "Ipopt",
-            ],
-            _optimum_rows(optima),
-        )
-        + "\nstill to come: the non-linear model (with and without friction), "
-        "figures 2-5 and the comparison report"
-    )
-    _emit(args, data, text)
+    progress = Progress(enabled=False) if args.json else Progress()
+    study, files = run(args.out, params, quick=args.quick, progress=progress)
+    _emit(args, summary_json(study, files), summary_text(study, files))
     return 0
 
 

@@ -75,14 +75,6 @@ def test_optimize_table_reports_infeasible(capsys) -> None:
     assert "assumed values in use" in out
 
 
-def test_paper_writes_results(tmp_path: Path, capsys) -> None:
-    code, _out, _ = _run(capsys, "paper", "--out", str(tmp_path))
-    assert code == 0
-    data = json.loads((tmp_path / "results.json").read_text())
-    assert len(data["optima"]) == 3 * 4 * 2
-    assert not list(tmp_path.glob(".*.tmp"))
-
-
 @pytest.mark.parametrize(
     ("argv", "fragment"),
     [

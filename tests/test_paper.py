@@ -1,0 +1,330 @@
+"""``quartercar paper``: files, JSON schema, figures, report, interrupts.
+
+The non-linear model is built on another branch; until it lands these tests
+substitute :class:`_standin.StandInNonlinear` through ``make_model`` (the
+one interface the study relies on), so every path of the study runs now.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+from pathlib import Path
+
+import numpy as np
+import pytest
+from _standin import StandInNonlinear, fake_make_model
+
+import quartercar.paper as paper
+from quartercar.cli import main
+
+OPTIMUM_KEYS = {
+    "model",
+    "friction",
+    "road",
+    "speed_kmh",
+    "weights",
+    "gamma_grid",
+    "gamma_nlp",
+    "c1",
+    "Qz",
+    "feasible",
+}
+FILES = {
+    "fig2.png",
+    "fig2.pdf",
+    "fig3.png",
+    "fig3.pdf",
+    "fig4.png",
+    "fig4.pdf",
+    "fig5.png",
+    "fig5.pdf",
+    "results.json",
+    "results.csv",
+    "report.md",
+}
+
+
+@pytest.fixture
+def standin(monkeypatch):
+    """``make_model("nonlinear", ...)`` returns the stand-in; records its calls."""
+    calls = []
+
+    def make(name, params, friction=None, **options):
+        calls.append((name, friction, options))
+        return fake_make_model(name, params, friction=friction, **options)
+
+    monkeypatch.setattr(paper, "make_model", make)
+    return calls
+
+
+@pytest.fixture(scope="module")
+def quick_run(tmp_path_factory):
+    """One ``quartercar paper --quick --json`` run, shared by the checks below."""
+    out = tmp_path_factory.mktemp("paper")
+    mp = pytest.MonkeyPatch()
+    calls = []
+
+    def make(name, params, friction=None, **options):
+        calls.append((name, friction, options))
+        return fake_make_model(name, params, friction=friction, **options)
+
+    mp.setattr(paper, "make_model", make)
+    try:
+        import io
+        from contextlib import redirect_stdout
+
+        buf = io.StringIO()
+        with redirect_stdout(buf):
+            code = main(["paper", "--quick", "--out", str(out), "--json"])
+    finally:
+        mp.undo()
+    return code, buf.getvalue(), out, calls
+
+
+def _png_pixels(path: Path) -> tuple[int, int, np.ndarray]:
+    """Width, height and RGB(A) pixels (0-255) of a PNG."""
+    from matplotlib.image import imread
+
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    px = (imread(path) * 255).round().astype(int)
+    return px.shape[1], px.shape[0], px
+
+
+def test_paper_quick_writes_every_file(quick_run) -> None:
+    code, _out, folder, _ = quick_run
+    assert code == 0
+    names = {p.name for p in folder.iterdir()}
+    assert names == FILES  # and no temporary file left behind
+    for name in FILES:
+        assert (folder / name).stat().st_size > 0
+
+
+def test_paper_runs_the_three_variants_through_make_model(quick_run) -> None:
+    *_, calls = quick_run
+    assert [(n, f) for n, f, _ in calls] == [
+        ("linear", None),
+        ("nonlinear", 150.0),
+        ("nonlinear", 0.0),
+    ]
+    # quick mode shortens the non-linear road through the model options
+    assert calls[1][2] == {"length": paper.QUICK_ROAD_LENGTH}
+
+
+def test_paper_json_stdout(quick_run) -> None:
+    _, out, folder, _ = quick_run
+    data = json.loads(out)
+    assert data["quick"] is True and "QUICK" in data["note"]
+    assert set(data["files"]) == {str(folder / n) for n in FILES}
+    assert len(data["optima"]) == 3 * 3 * 4 * 2
+
+
+def test_results_json_schema(quick_run) -> None:
+    *_, folder, _ = quick_run
+    data = json.loads((folder / "results.json").read_text())
+    assert data["quick"] is True and "QUICK MODE" in data["note"]
+    assert data["omega01"] == pytest.approx(7.581, abs=5e-4)
+    assert data["f01"] == pytest.approx(1.207, abs=5e-4)
+    assert data["c1kr"] == pytest.approx(8764, abs=0.5)
+    assert "vehicle.k1" in data["assumed"] and "nonlinear.friction" in data["assumed"]
+    n_gamma = len(data["study"]["gammas"])
+    assert n_gamma == 11  # quick: step 0.05
+    assert len(data["sigma"]) == 3 * 3 * 4 * n_gamma
+    row = data["sigma"][0]
+    assert {"model", "friction", "road", "speed_kmh", "gamma", "sigma_a", "sigma_F"} <= set(row)
+    optima = data["optima"]
+    assert len(optima) == 3 * 3 * 4 * 2
+    for o in optima:
+        assert OPTIMUM_KEYS <= set(o)
+        assert o["model"] in ("linear", "nonlinear")
+        assert isinstance(o["friction"], bool) and isinstance(o["feasible"], bool)
+        assert o["c1"] == pytest.approx(o["gamma_nlp"] * data["c1kr"])
+        assert o["weights"] in ([0.5, 0.5], [0.4, 0.6])
+    combos = {(o["model"], o["friction"]) for o in optima}
+    assert combos == {("linear", False), ("nonlinear", True), ("nonlinear", False)}
+    assert [m["variant"] for m in data["models"]] == list(paper.VARIANT_KEYS)
+    assert {c["verdict"] for c in data["comparison"]} <= {"agrees", "differs", "not checked"}
+
+
+def test_results_csv_long_form(quick_run) -> None:
+    *_, folder, _ = quick_run
+    with (folder / "results.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    data = json.loads((folder / "results.json").read_text())
+    assert len(rows) == len(data["sigma"])
+    assert {r["quick"] for r in rows} == {"True"}
+    assert {r["variant"] for r in rows} == set(paper.VARIANT_KEYS)
+    assert float(rows[0]["sigma_uz"]) == pytest.approx(data["sigma"][0]["sigma_uz"], rel=1e-15)
+
+
+def test_report_contents(quick_run) -> None:
+    *_, folder, _ = quick_run
+    text = (folder / "report.md").read_text()
+    assert "QUICK MODE" in text
+    assert "**assumed** `vehicle.k1`" in text
+    assert "eq. 16" in text and "eq. 17" in text
+    assert "## Feasibility" in text and "## Comparison with the paper" in text
+    for topic in ("Linear optimum", "Friction lowers the optimum", "Travel constraint"):
+        assert topic in text
+    assert text.count("- paper:") == text.count("- this run:") >= 10
+
+
+def test_figures_are_real_pictures(quick_run) -> None:
+    *_, folder, _ = quick_run
+    for n in (2, 3, 4, 5):
+        w, h, px = _png_pixels(folder / f"fig{n}.png")
+        assert w > 1000 and h > 600
+        rgb = px[..., :3]
+        dark = np.mean(rgb.sum(axis=2) < 300)  # text, axes and lines
+        assert 0.005 < dark < 0.5
+        colours = {tuple(c) for c in rgb[:: max(1, h // 200), :: max(1, w // 200)].reshape(-1, 3)}
+        assert len(colours) > 20  # several coloured curves, not a blank canvas
+        pdf = (folder / f"fig{n}.pdf").read_bytes()
+        assert pdf.startswith(b"%PDF") and len(pdf) > 5000
+
+
+def test_study_api_without_files(standin) -> None:
+    ps = paper.run_study(quick=True, variant_keys=("linear",), with_optima=False)
+    assert set(ps.sweeps) == {"linear"} and ps.optima == {"linear": []}
+    assert ps.sweeps["linear"].sigma.shape == (3, 4, 11, 3)
+    assert [c[0] for c in standin] == ["linear"]
+    q = paper.qz_grid(ps.sweeps["linear"], ps.study.weights)
+    assert q.shape == (3, 4, 2, 11) and np.nanmax(q) <= 100.0 + 1e-9
+
+
+def test_full_study_settings() -> None:
+    study, options = paper.study_settings(paper.paper_case(), quick=False)
+    assert len(study.gammas) == 26 and options == {}
+
+
+def test_feasibility_pattern_words() -> None:
+    g = np.array([0.1, 0.2, 0.3])
+    assert paper._pattern(np.array([True, True, True]), g) == "all"
+    assert paper._pattern(np.array([False, False, False]), g) == "none"
+    assert paper._pattern(np.array([False, True, True]), g) == "gamma >= 0.20"
+    assert paper._pattern(np.array([True, False, False]), g) == "gamma <= 0.10"
+    assert paper._pattern(np.array([True, False, True]), g) == "mixed"
+
+
+def test_comparison_is_computed_not_hard_coded(standin, monkeypatch) -> None:
+    """Make the stand-in's 'friction' push the optimum up: the verdict flips."""
+    ps = paper.run_study(quick=True, variant_keys=("linear", "nonlinear"))
+    (f,) = [x for x in paper.comparison(ps) if x.topic == "Friction lowers the optimum"]
+    assert f.agrees is True
+    monkeypatch.setattr(StandInNonlinear, "__init__", _raising_shift(StandInNonlinear.__init__))
+    ps = paper.run_study(quick=True, variant_keys=("linear", "nonlinear"))
+    (f,) = [x for x in paper.comparison(ps) if x.topic == "Friction lowers the optimum"]
+    assert f.agrees is False
+
+
+def _raising_shift(init):
+    def wrapped(self, *a, **k):
+        init(self, *a, **k)
+        self._shift = -0.05  # "friction" now removes damping: optimum moves up
+
+    return wrapped
+
+
+def test_nonlinear_unavailable_is_a_clean_error(tmp_path, capsys) -> None:
+    """Until the non-linear model lands, the real `paper` fails with one line, no files."""
+    code = main(["paper", "--quick", "--out", str(tmp_path)])
+    _, err = capsys.readouterr()
+    if code == 0:  # the non-linear model has landed
+        assert (tmp_path / "report.md").exists()
+        return
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_interrupt_inside_the_study_leaves_no_file(tmp_path, standin, monkeypatch, capsys) -> None:
+    old = tmp_path / "report.md"
+    old.write_text("previous run\n")
+    calls = {"n": 0}
+    grid = StandInNonlinear.grid
+
+    def interrupted(self, *a, **k):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt
+        return grid(self, *a, **k)
+
+    monkeypatch.setattr(StandInNonlinear, "grid", interrupted)
+    code = main(["paper", "--quick", "--out", str(tmp_path)])
+    _, err = capsys.readouterr()
+    assert code == 130 and "interrupted" in err and "Traceback" not in err
+    assert [p.name for p in tmp_path.iterdir()] == ["report.md"]  # no new, no temp file
+    assert old.read_text() == "previous run\n"
+
+
+def test_interrupt_while_rendering_leaves_no_file(tmp_path, standin, monkeypatch, capsys) -> None:
+    from quartercar import plotting
+
+    def boom(ps):
+        raise KeyboardInterrupt
+
+    monkeypatch.setitem(plotting.FIGURES, "fig3", boom)
+    code = main(["paper", "--quick", "--out", str(tmp_path)])
+    assert code == 130
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_sigterm_stops_cleanly(tmp_path, standin, monkeypatch, capsys) -> None:
+    grid = StandInNonlinear.grid
+
+    def terminated(self, *a, **k):
+        os.kill(os.getpid(), signal.SIGTERM)
+        return grid(self, *a, **k)
+
+    monkeypatch.setattr(StandInNonlinear, "grid", terminated)
+    before = signal.getsignal(signal.SIGTERM)
+    code = main(["paper", "--quick", "--out", str(tmp_path)])
+    _, err = capsys.readouterr()
+    assert code == 130 and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+    assert signal.getsignal(signal.SIGTERM) is before  # handler restored
+
+
+def test_signal_during_writing_is_held_until_all_files_exist(tmp_path, standin, monkeypatch):
+    ps = paper.run_study(quick=True, variant_keys=("linear",), with_optima=False)
+    real = paper.atomic_open
+    state = {"n": 0}
+
+    def sigint_on_first(path, mode="w"):
+        state["n"] += 1
+        if state["n"] == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+        return real(path, mode)
+
+    monkeypatch.setattr(paper, "atomic_open", sigint_on_first)
+    with pytest.raises(KeyboardInterrupt):
+        paper.write_outputs(ps, tmp_path, ("fig2", "fig3"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "fig2.pdf",
+        "fig2.png",
+        "fig3.pdf",
+        "fig3.png",
+    ]
+
+
+def test_progress_only_on_a_terminal(capsys) -> None:
+    import io
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    quiet, tty = io.StringIO(), Tty()
+    for stream in (quiet, tty):
+        bar = paper.Progress(stream=stream)
+        bar(1, 4, "linear, road B: sweep")
+        bar.close()
+    assert quiet.getvalue() == ""
+    assert "1/4" in tty.getvalue() and tty.getvalue().endswith("\n")
+    assert paper.Progress(enabled=False, stream=tty).enabled is False
+
+
+def test_bad_output_name() -> None:
+    with pytest.raises(paper.ParameterError, match="outputs must be among"):
+        paper._needs(["fig9"])
