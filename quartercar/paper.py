@@ -1277,10 +1277,10 @@ def driver_main(
             params = paper_case()
         ps, files = run(args.out, params, quick=args.quick, outputs=outputs, progress=progress)
     except QuartercarError as exc:
-        sys.stderr.write(f"error: {exc}\n")
+        sys.stderr.write(f"{parser.prog}: error: {exc}\n")
         return 2
     except KeyboardInterrupt:
-        sys.stderr.write("interrupted\n")
+        sys.stderr.write(f"{parser.prog}: interrupted\n")
         return 130
     if ps.quick:
         print(ps.quick_note)

@@ -1,0 +1,12 @@
+"""Figure 2: sigma_uz vs gamma for roads B, C, D, linear solid, non-linear dashed,
+with the travel limit r_zg/6.
+
+Usage: python studies/fig2_travel.py --out DIR [--quick] [--params FILE.toml]
+"""
+
+import sys
+
+from quartercar.paper import driver_main
+
+if __name__ == "__main__":
+    sys.exit(driver_main(sys.argv[1:], ["fig2"], description=__doc__))

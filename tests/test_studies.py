@@ -1,0 +1,75 @@
+"""Every ``studies/`` driver runs and writes its files (non-linear model: stand-in)."""
+
+from __future__ import annotations
+
+import os
+import runpy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from _standin import fake_make_model
+
+import quartercar.paper as paper
+
+STUDIES = Path(__file__).resolve().parent.parent / "studies"
+EXPECTED = {
+    "fig2_travel.py": {"fig2.png", "fig2.pdf"},
+    "fig3_sigmas.py": {"fig3.png", "fig3.pdf"},
+    "fig4_qz.py": {"fig4.png", "fig4.pdf"},
+    "fig5_qz_no_friction.py": {"fig5.png", "fig5.pdf"},
+    "table_optima.py": {"report.md", "results.json", "results.csv"},
+}
+
+
+def test_every_driver_is_listed() -> None:
+    assert {p.name for p in STUDIES.glob("*.py")} == set(EXPECTED)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_driver_writes_its_files(name, tmp_path, monkeypatch, capsys) -> None:
+    monkeypatch.setattr(paper, "make_model", fake_make_model)
+    monkeypatch.setattr(sys, "argv", [name, "--out", str(tmp_path), "--quick"])
+    with pytest.raises(SystemExit) as exc:
+        runpy.run_path(str(STUDIES / name), run_name="__main__")
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert "QUICK MODE" in out
+    assert {p.name for p in tmp_path.iterdir()} == EXPECTED[name]  # no temp files
+    for f in tmp_path.iterdir():
+        assert f.stat().st_size > 1000
+        if f.suffix == ".png":
+            assert f.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_driver_holds_no_library_logic() -> None:
+    for path in STUDIES.glob("*.py"):
+        code = [
+            line
+            for line in path.read_text().splitlines()
+            if line.strip() and not line.startswith(("import", "from", "#"))
+        ]
+        assert "from quartercar.paper import driver_main" in path.read_text()
+        assert "def " not in path.read_text() and len(code) < 12, path.name
+
+
+def test_driver_as_a_script_bad_input(tmp_path) -> None:
+    """Run as a real script: a bad parameter file is one line on stderr, exit 2."""
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(STUDIES / "fig2_travel.py"),
+            "--out",
+            str(tmp_path),
+            "--params",
+            str(tmp_path / "missing.toml"),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        env={**os.environ, "PYTHONPATH": str(STUDIES.parent)},
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+    assert list(tmp_path.iterdir()) == []
