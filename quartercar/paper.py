@@ -112,6 +112,8 @@ PAPER_REPORTED: dict[str, Any] = {
 
 #: |gamma - paper| within which a value "agrees": half the paper's grid step.
 AGREE_TOL = 0.01
+#: |relative difference| [%] of two optima that counts as "close".
+CLOSE_PCT = 10.0
 
 _ROAD_WORDS = {"A": "very good", "B": "good", "C": "average", "D": "poor", "E": "very poor"}
 
@@ -764,16 +766,18 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                     if k[2] == tuple(w) and k in lin_c
                 ]
                 med = float(np.median(d)) if d else float("nan")
-                ok_all &= bool(d) and abs(med - ref) <= 100.0 * AGREE_TOL / 0.31
+                ok_all &= bool(d) and abs(med) <= CLOSE_PCT
                 parts.append(f"{_set_name(ps, w)}: median {med:.1f} % (paper {ref:.1f} %)")
             out.append(
                 Finding(
                     "Friction-free optimum close to linear",
-                    "differences to the linear optimum about 6.5 % (set 1) and 3.1 % (set 2)",
+                    "close to the linear optimum: (linear - non-linear) / linear about "
+                    "6.5 % (set 1) and 3.1 % (set 2)",
                     "; ".join(parts),
                     ok_all,
-                    "Agreement means within the same gamma tolerance "
-                    f"({AGREE_TOL}) expressed in per cent." + quick_why,
+                    f"'Close' means a median difference within {CLOSE_PCT:g} % (the paper calls "
+                    "6.5 % close); the paper's percentages themselves are matched only if the "
+                    "medians above equal them." + quick_why,
                 )
             )
     # 10. sigma_uz lower for the non-linear model

@@ -43,6 +43,7 @@ __all__ = [
     "fig4_qz",
     "fig5_qz_no_friction",
     "figure_bytes",
+    "new_figure",
     "plot_qz",
     "plot_sigma",
 ]
@@ -57,6 +58,22 @@ _SIGMA = {
     1: (r"$\sigma_F$ [N]", 1.0),
     2: (r"$\sigma_{uz}$ [mm]", 1000.0),
 }
+
+
+_SUBPLOT_KEYS = ("nrows", "ncols", "sharex", "sharey", "squeeze")
+
+
+def new_figure(**kwargs: Any) -> tuple[Any, Any]:
+    """A figure and its axes, without pyplot's global state (safe headless).
+
+    ``nrows``, ``ncols``, ``sharex``, ``sharey`` and ``squeeze`` go to
+    ``Figure.subplots``; everything else to ``Figure``.
+    """
+    from matplotlib.figure import Figure
+
+    sub = {k: kwargs.pop(k) for k in _SUBPLOT_KEYS if k in kwargs}
+    fig = Figure(**kwargs)
+    return fig, fig.subplots(**sub)
 
 
 def _colour(j: int) -> str:

@@ -1,0 +1,74 @@
+"""The notebooks are stored without outputs and run top to bottom in quick mode.
+
+They read ``QUARTERCAR_QUICK=1`` (set here) to run a reduced study. The
+non-linear notebook needs ``quartercar.simulate``, which the non-linear model
+issue provides; until it lands that test is skipped.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+from pathlib import Path
+
+import nbformat
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = ROOT / "notebooks"
+NAMES = ["01_linear_quickstart", "02_nonlinear_and_friction", "03_design_studies"]
+
+
+def _execute(name: str, tmp_path: Path, monkeypatch) -> nbformat.NotebookNode:
+    from nbclient import NotebookClient
+
+    monkeypatch.setenv("QUARTERCAR_QUICK", "1")
+    # the kernel's own headless inline backend, so that figures become outputs
+    monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+    monkeypatch.setenv(
+        "PYTHONPATH", os.pathsep.join(p for p in (str(ROOT), os.environ.get("PYTHONPATH")) if p)
+    )
+    nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+    client = NotebookClient(
+        nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+    )
+    client.execute()
+    return nb
+
+
+def test_notebooks_are_stored_without_outputs() -> None:
+    assert sorted(p.stem for p in NOTEBOOKS.glob("*.ipynb")) == NAMES
+    for name in NAMES:
+        nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
+        nbformat.validate(nb)
+        for cell in nb.cells:
+            if cell.cell_type == "code":
+                assert cell.outputs == [] and cell.execution_count is None, name
+        assert any("QUARTERCAR_QUICK" in c.source for c in nb.cells), name
+
+
+def test_01_linear_quickstart_runs(tmp_path, monkeypatch) -> None:
+    nb = _execute("01_linear_quickstart", tmp_path, monkeypatch)
+    text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    assert "quick mode" in text and "c1kr = 8763.9" in text
+    images = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
+    assert len(images) >= 3
+
+
+def _simulate_here() -> bool:
+    """Whether this tree has quartercar.simulate (not another checkout's, e.g. an
+    editable install of a different worktree in a shared environment)."""
+    spec = importlib.util.find_spec("quartercar.simulate")
+    return spec is not None and Path(spec.origin).resolve().is_relative_to(ROOT)
+
+
+@pytest.mark.skipif(
+    not _simulate_here(),
+    reason="quartercar.simulate (the non-linear model issue) has not landed in this tree yet",
+)
+def test_02_nonlinear_and_friction_runs(tmp_path, monkeypatch) -> None:
+    _execute("02_nonlinear_and_friction", tmp_path, monkeypatch)
+
+
+def test_03_design_studies_runs(tmp_path, monkeypatch) -> None:
+    _execute("03_design_studies", tmp_path, monkeypatch)
