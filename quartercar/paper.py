@@ -115,8 +115,6 @@ AGREE_TOL = 0.01
 #: |relative difference| [%] of two optima that counts as "close".
 CLOSE_PCT = 10.0
 
-_ROAD_WORDS = {"A": "very good", "B": "good", "C": "average", "D": "poor", "E": "very poor"}
-
 
 @dataclass(frozen=True)
 class Variant:
