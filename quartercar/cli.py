@@ -24,7 +24,7 @@ from typing import Any, NoReturn
 from . import __version__
 from .errors import ParameterError, QuartercarError
 from .io import to_jsonable
-from .parameters import ASSUMED, ISO_CLASSES, Params, Study, paper_case
+from .parameters import ISO_CLASSES, Params, Study, assumed_in_use, paper_case
 
 __all__ = ["main", "build_parser"]
 
@@ -269,6 +269,12 @@ def build_parser() -> argparse.ArgumentParser:
     pp.add_argument(
         "--quick", action="store_true", help="reduced study (shorter roads, fewer gamma values)"
     )
+    pp.add_argument(
+        "--jobs",
+        type=_positive_int("--jobs"),
+        metavar="N",
+        help="parallel processes for the simulations (default: the cores; 1 runs serially)",
+    )
     _common(pp)
     return parser
 
@@ -314,29 +320,6 @@ def _study(args: argparse.Namespace, params: Params) -> Study:
         for key in ("gamma_min", "gamma_max", "gamma_step", "weights", "speeds_kmh"):
             msg = msg.replace(f"study.{key}", "--" + key.replace("_", "-").replace("-kmh", ""))
         raise ParameterError(msg) from None
-
-
-def assumed_in_use(params: Params) -> list[str]:
-    """The assumed paper-case values (DESIGN.md section 5) that ``params`` uses."""
-    base = paper_case()
-    used = []
-    for key in ASSUMED:
-        table, _, name = key.partition(".")
-        if table == "criteria":
-            used.append(key)
-            continue
-        if table == "road":
-            if params.road.name in ISO_CLASSES or params.study.roads:
-                used.append(key)
-            continue
-        if table == "nonlinear" and name == "damper":
-            nl = params.nonlinear
-            if nl.compression_factor == nl.rebound_factor == nl.damper_post_knee_ratio == 1.0:
-                used.append(key)
-            continue
-        if getattr(getattr(params, table), name) == getattr(getattr(base, table), name):
-            used.append(key)
-    return used
 
 
 def _model(args: argparse.Namespace, params: Params, executor: Any = None) -> Any:
@@ -584,7 +567,9 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
     params = _load(args)
     progress = Progress(enabled=False) if args.json else Progress()
-    study, files = run(args.out, params, quick=args.quick, progress=progress)
+    args.model = "nonlinear"  # the study simulates: --jobs applies
+    with _executor(args) as executor:
+        study, files = run(args.out, params, quick=args.quick, progress=progress, executor=executor)
     _emit(args, summary_json(study, files), summary_text(study, files))
     return 0
 

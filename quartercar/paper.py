@@ -39,6 +39,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -46,13 +47,12 @@ from typing import Any
 import numpy as np
 
 from . import __version__
-from .cli import assumed_in_use
 from .criteria import TRAVEL_FACTOR, qz
 from .errors import ParameterError, QuartercarError
 from .io import atomic_open, to_jsonable
 from .models.linear import critical_damping, natural_frequencies
 from .optimize import Optimum, SweepResult, make_model, optimize, sweep
-from .parameters import ASSUMED, ISO_CLASSES, Params, Study, paper_case
+from .parameters import ASSUMED, ISO_CLASSES, Params, Study, assumed_in_use, paper_case
 
 __all__ = [
     "OUTPUTS",
@@ -304,6 +304,7 @@ def run_study(
     variant_keys: Sequence[str] = VARIANT_KEYS,
     with_optima: bool = True,
     progress: Callable[[int, int, str], None] | None = None,
+    executor: Executor | None = None,
 ) -> PaperStudy:
     """Sweep (and optimise) every road, speed and gamma for each model variant.
 
@@ -319,6 +320,9 @@ def run_study(
         Also find the optimum (grid and NLP) for every weight set.
     progress : callable, optional
         Called as ``progress(done, total, label)`` before each step.
+    executor : concurrent.futures.Executor, optional
+        Runs the non-linear simulations of each sweep in parallel processes
+        (results do not depend on it).
 
     Raises
     ------
@@ -347,7 +351,9 @@ def run_study(
         if var.model == "linear":
             model = make_model("linear", params)
         else:
-            model = make_model("nonlinear", params, friction=var.friction, **options)
+            model = make_model(
+                "nonlinear", params, friction=var.friction, executor=executor, **options
+            )
         t_sweep += time.perf_counter() - t0
         parts: list[SweepResult] = []
         found: list[Optimum] = []
@@ -1195,6 +1201,7 @@ def run(
     quick: bool = False,
     outputs: Sequence[str] = OUTPUTS,
     progress: Progress | None = None,
+    executor: Executor | None = None,
 ) -> tuple[PaperStudy, list[Path]]:
     """Run the study for ``outputs`` and write them into ``out_dir``.
 
@@ -1205,7 +1212,12 @@ def run(
     try:
         with sigterm_as_interrupt():
             ps = run_study(
-                params, quick=quick, variant_keys=keys, with_optima=with_optima, progress=progress
+                params,
+                quick=quick,
+                variant_keys=keys,
+                with_optima=with_optima,
+                progress=progress,
+                executor=executor,
             )
             if progress is not None:
                 progress.close()

@@ -23,6 +23,7 @@ __all__ = [
     "Road",
     "Study",
     "Params",
+    "assumed_in_use",
     "paper_case",
 ]
 
@@ -444,3 +445,26 @@ def paper_case() -> Params:
 def field_names(cls: type) -> list[str]:
     """Public field names of a parameter dataclass."""
     return [f.name for f in fields(cls) if not f.name.startswith("_")]
+
+
+def assumed_in_use(params: Params) -> list[str]:
+    """The assumed paper-case values (DESIGN.md section 5) that ``params`` uses."""
+    base = paper_case()
+    used = []
+    for key in ASSUMED:
+        table, _, name = key.partition(".")
+        if table == "criteria":
+            used.append(key)
+            continue
+        if table == "road":
+            if params.road.name in ISO_CLASSES or params.study.roads:
+                used.append(key)
+            continue
+        if table == "nonlinear" and name == "damper":
+            nl = params.nonlinear
+            if nl.compression_factor == nl.rebound_factor == nl.damper_post_knee_ratio == 1.0:
+                used.append(key)
+            continue
+        if getattr(getattr(params, table), name) == getattr(getattr(base, table), name):
+            used.append(key)
+    return used

@@ -110,7 +110,7 @@ def test_paper_runs_the_three_variants_through_make_model(quick_run) -> None:
         ("nonlinear", 0.0),
     ]
     # quick mode shortens the non-linear road through the model options
-    assert calls[1][2] == {"length": paper.QUICK_ROAD_LENGTH}
+    assert calls[1][2]["length"] == paper.QUICK_ROAD_LENGTH
 
 
 def test_paper_json_stdout(quick_run) -> None:
@@ -227,15 +227,17 @@ def _raising_shift(init):
     return wrapped
 
 
-def test_nonlinear_unavailable_is_a_clean_error(tmp_path, capsys) -> None:
-    """Until the non-linear model lands, the real `paper` fails with one line, no files."""
-    code = main(["paper", "--quick", "--out", str(tmp_path)])
-    _, err = capsys.readouterr()
-    if code == 0:  # the non-linear model has landed
-        assert (tmp_path / "report.md").exists()
-        return
-    assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
-    assert list(tmp_path.iterdir()) == []
+def test_real_quick_paper_with_the_nonlinear_model(tmp_path, capsys) -> None:
+    """The real `quartercar paper --quick` (simulated non-linear model) writes every file."""
+    code = main(["paper", "--quick", "--jobs", "1", "--json", "--out", str(tmp_path)])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    assert {p.name for p in tmp_path.iterdir()} == set(FILES)
+    data = json.loads(out)
+    nonlinear = [o for o in data["optima"] if o["model"] == "nonlinear"]
+    assert nonlinear and all(
+        abs(o["gamma_nlp"] - o["gamma_grid"]) <= 0.05 + 1e-9 for o in nonlinear if o["feasible"]
+    )
 
 
 def test_interrupt_inside_the_study_leaves_no_file(tmp_path, standin, monkeypatch, capsys) -> None:
