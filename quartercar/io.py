@@ -11,14 +11,23 @@ import contextlib
 import json
 import math
 import os
+import signal
 import tempfile
-from collections.abc import Callable, Iterator
+import threading
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 
-__all__ = ["atomic_open", "atomic_write_text", "atomic_write_json", "atomic_save", "to_jsonable"]
+__all__ = [
+    "atomic_open",
+    "atomic_save",
+    "atomic_write_json",
+    "atomic_write_text",
+    "to_jsonable",
+    "write_files",
+]
 
 
 @contextlib.contextmanager
@@ -90,3 +99,41 @@ def atomic_save(path: str | Path, save: Callable[[IO[Any]], None], binary: bool 
     """
     with atomic_open(path, "wb" if binary else "w") as fh:
         save(fh)
+
+
+@contextlib.contextmanager
+def _interrupts_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM until the block ends, then raise KeyboardInterrupt."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+
+    def handler(signum: int, frame: Any) -> None:
+        pending.append(signum)
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h if h is not None else signal.SIG_DFL)
+    if pending:
+        raise KeyboardInterrupt
+
+
+def write_files(out_dir: str | Path, files: Mapping[str, bytes]) -> list[Path]:
+    """Write every ``name -> bytes`` of ``files`` into ``out_dir``, each atomically.
+
+    Render everything first, then call this: an interrupt (SIGINT/SIGTERM)
+    during the writing is held until every file is written, so a run leaves
+    either all its files or none of them. Returns the paths written.
+    """
+    out = Path(out_dir)
+    written = []
+    with _interrupts_held():
+        for name, data in files.items():
+            with atomic_open(out / name, "wb") as fh:
+                fh.write(data)
+            written.append(out / name)
+    return written

@@ -49,7 +49,7 @@ import numpy as np
 from . import __version__
 from .criteria import TRAVEL_FACTOR, qz
 from .errors import ParameterError, QuartercarError
-from .io import atomic_open, to_jsonable
+from .io import to_jsonable, write_files
 from .models.linear import critical_damping, natural_frequencies
 from .optimize import Optimum, SweepResult, make_model, optimize, sweep
 from .parameters import ASSUMED, ISO_CLASSES, Params, Study, assumed_in_use, paper_case
@@ -1153,27 +1153,6 @@ def sigterm_as_interrupt() -> Iterator[None]:
         signal.signal(signal.SIGTERM, old if old is not None else signal.SIG_DFL)
 
 
-@contextlib.contextmanager
-def _interrupts_held() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM until the block ends, then raise KeyboardInterrupt."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    pending: list[int] = []
-
-    def handler(signum: int, frame: Any) -> None:
-        pending.append(signum)
-
-    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h if h is not None else signal.SIG_DFL)
-    if pending:
-        raise KeyboardInterrupt
-
-
 def write_outputs(
     ps: PaperStudy, out_dir: str | Path, outputs: Sequence[str] = OUTPUTS
 ) -> list[Path]:
@@ -1183,15 +1162,7 @@ def write_outputs(
     interrupted; an interrupt during the writing is held until every file is
     written.
     """
-    files = render_outputs(ps, outputs)
-    out = Path(out_dir)
-    written = []
-    with _interrupts_held():
-        for name, data in files.items():
-            with atomic_open(out / name, "wb") as fh:
-                fh.write(data)
-            written.append(out / name)
-    return written
+    return write_files(out_dir, render_outputs(ps, outputs))
 
 
 def run(

@@ -290,7 +290,9 @@ def test_sigterm_stops_cleanly(tmp_path, standin, monkeypatch, capsys) -> None:
 
 def test_signal_during_writing_is_held_until_all_files_exist(tmp_path, standin, monkeypatch):
     ps = paper.run_study(quick=True, variant_keys=("linear",), with_optima=False)
-    real = paper.atomic_open
+    import quartercar.io as qio
+
+    real = qio.atomic_open
     state = {"n": 0}
 
     def sigint_on_first(path, mode="w"):
@@ -299,7 +301,7 @@ def test_signal_during_writing_is_held_until_all_files_exist(tmp_path, standin, 
             os.kill(os.getpid(), signal.SIGINT)
         return real(path, mode)
 
-    monkeypatch.setattr(paper, "atomic_open", sigint_on_first)
+    monkeypatch.setattr(qio, "atomic_open", sigint_on_first)
     with pytest.raises(KeyboardInterrupt):
         paper.write_outputs(ps, tmp_path, ("fig2", "fig3"))
     assert sorted(p.name for p in tmp_path.iterdir()) == [
