@@ -143,6 +143,14 @@ def _positive_int(flag: str):
     return parse
 
 
+def _study_output(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="also write the figure (.png, .pdf) and the table (.json) into DIR",
+    )
+
+
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -260,7 +268,83 @@ def build_parser() -> argparse.ArgumentParser:
     sn.add_argument("--travel-limit", type=_positive_float("--travel-limit"), metavar="M")
     sn.add_argument("--plot", metavar="FILE", help="write a tornado plot of the elasticities")
     _simulation_flags(sn, jobs=False)
+    _study_output(sn)
     _common(sn)
+
+    fr = sub.add_parser("friction", help="optimum gamma against dry friction F_T")
+    _cases(fr, model=False)
+    _gamma_grid(fr)
+    fr.add_argument(
+        "--weights",
+        nargs=2,
+        type=_weight,
+        metavar=("WK", "WB"),
+        default=None,
+        help="comfort and safety weights (default 0.5 0.5)",
+    )
+    fr.add_argument(
+        "--friction-max",
+        type=_nonnegative_float("--friction-max"),
+        default=300.0,
+        metavar="N",
+        help="largest F_T in N (default 300)",
+    )
+    fr.add_argument(
+        "--friction-step",
+        type=_positive_float("--friction-step"),
+        default=50.0,
+        metavar="N",
+        help="F_T step in N (default 50)",
+    )
+    _simulation_flags(fr)
+    _study_output(fr)
+    _common(fr)
+
+    pa = sub.add_parser("pareto", help="sigma_a vs sigma_F over gamma, optima of many weights")
+    _cases(pa)
+    _gamma_grid(pa)
+    pa.add_argument(
+        "--n-weights",
+        type=_positive_int("--n-weights"),
+        default=11,
+        metavar="N",
+        help="weight pairs w_k = 0..1, w_b = 1 - w_k (default 11)",
+    )
+    _simulation_flags(pa)
+    _study_output(pa)
+    _common(pa)
+
+    ci = sub.add_parser(
+        "confidence", help="optimum gamma over independent road realisations (non-linear)"
+    )
+    _cases(ci, model=False)
+    _gamma_grid(ci)
+    ci.add_argument(
+        "--weights",
+        nargs=2,
+        type=_weight,
+        metavar=("WK", "WB"),
+        default=None,
+        help="comfort and safety weights (default 0.5 0.5)",
+    )
+    ci.add_argument(
+        "--realisations",
+        type=_positive_int("--realisations"),
+        default=8,
+        metavar="N",
+        help="independent seeds per length (default 8)",
+    )
+    ci.add_argument(
+        "--lengths",
+        type=_positive_float("--lengths"),
+        nargs="+",
+        default=[250.0, 500.0, 1000.0, 2000.0],
+        metavar="M",
+        help="road lengths in m (default 250 500 1000 2000)",
+    )
+    _simulation_flags(ci)
+    _study_output(ci)
+    _common(ci)
 
     pp = sub.add_parser("paper", help="reproduce the paper's study: figures 2-5, tables, report")
     pp.add_argument(
@@ -633,18 +717,20 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
     sens = optimum_sensitivity(
         model, params, road, study.speeds_kmh[0], weights, study, study.travel_limit
     )
+    from .plotting import new_figure
+
+    fig, ax = new_figure(figsize=(6.5, 4.0))
+    plot_tornado(sens, ax)
     if args.plot:
         from .io import atomic_save
-        from .plotting import new_figure
 
-        fig, ax = new_figure(figsize=(6.5, 4.0))
-        plot_tornado(sens, ax)
         fig.tight_layout()
         fmt = args.plot.rsplit(".", 1)[-1].lower() if "." in args.plot else "png"
         atomic_save(args.plot, lambda fh: fig.savefig(fh, format=fmt, dpi=150))
     rec = sens.record()
     rec["model"] = model.name
     rec["assumed"] = assumed_in_use(params)
+    rec["files"] = _write_study(args, "sensitivity", fig, rec)
     rows = [[k, sens.theta.get(k, 0.0), v, sens.elasticity[k]] for k, v in sens.d_gamma_d.items()]
     text = (
         f"{model.name} model, road {road.name}, {study.speeds_kmh[0]:g} km/h, "
@@ -656,11 +742,178 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
     return 0
 
 
+def _single_case(study: Study, what: str) -> tuple[str, float]:
+    if len(study.roads) != 1 or len(study.speeds_kmh) != 1:
+        raise ParameterError(f"{what} needs exactly one --road and one --speed")
+    return study.roads[0], study.speeds_kmh[0]
+
+
+def _write_study(args: argparse.Namespace, stem: str, fig: Any, data: dict[str, Any]) -> list:
+    """Figure and JSON table of a design study into ``--out`` (all or nothing)."""
+    if not getattr(args, "out", None):
+        return []
+    from .io import write_files
+    from .plotting import figure_bytes
+
+    fig.tight_layout()
+    files = {
+        f"{stem}.png": figure_bytes(fig, "png"),
+        f"{stem}.pdf": figure_bytes(fig, "pdf"),
+        f"{stem}.json": (json.dumps(to_jsonable(data), indent=2) + "\n").encode(),
+    }
+    return [str(p) for p in write_files(args.out, files)]
+
+
+def cmd_friction(args: argparse.Namespace) -> int:
+    """``quartercar friction``: gamma* against F_T (non-linear model)."""
+    import functools
+
+    import numpy as np
+
+    from .design import friction_sweep, plot_friction_sweep
+    from .optimize import make_model
+    from .plotting import new_figure
+
+    params = _load(args)
+    study = _study(args, params)
+    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    frictions = np.arange(0.0, args.friction_max + 1e-9, args.friction_step)
+    args.model = "nonlinear"
+    options = {"dt": args.dt} if args.dt is not None else {}
+    with _executor(args) as executor:
+        fs = friction_sweep(
+            functools.partial(make_model, "nonlinear", **options),
+            params,
+            frictions,
+            weights,
+            study=study,
+            executor=executor,
+        )
+    fig, axes = new_figure(
+        figsize=(4.2 * len(fs.roads), 3.8), ncols=len(fs.roads), sharey=True, squeeze=False
+    )
+    plot_friction_sweep(fs, axes[0])
+    data = {
+        **fs.record(),
+        "assumed": assumed_in_use(params),
+        "units": {"friction": "N", "gamma": "-", "speeds_kmh": "km/h", "c1kr": "N s/m"},
+    }
+    data["files"] = _write_study(args, "friction_sweep", fig, data)
+    rows = []
+    for i, f in enumerate(fs.friction):
+        for r, road in enumerate(fs.roads):
+            rows.append(
+                [f, road]
+                + [
+                    round(float(fs.gamma[i, r, v]), 4)
+                    if fs.feasible[i, r, v]
+                    else f"{fs.gamma[i, r, v]:.3f} (infeasible)"
+                    for v in range(len(fs.speeds_kmh))
+                ]
+            )
+    text = (
+        f"optimum gamma* (Ipopt) against dry friction F_T, weights {weights[0]:g}/{weights[1]:g}, "
+        f"roads of {params.road.length:g} m\n"
+        + _table(["F_T N", "road", *[f"{v:g} km/h" for v in fs.speeds_kmh]], rows)
+    )
+    _emit(args, data, text)
+    return 0
+
+
+def cmd_pareto(args: argparse.Namespace) -> int:
+    """``quartercar pareto``: the comfort-safety trade-off at one road and speed."""
+    from .design import pareto_front, plot_pareto
+    from .plotting import new_figure
+
+    params = _load(args)
+    study = _study(args, params)
+    road_name, speed = _single_case(study, "pareto")
+    with _executor(args) as executor:
+        model = _model(args, params, executor)
+        front = pareto_front(
+            model, params, params.road.with_class(road_name), speed, args.n_weights, study
+        )
+    fig, ax = new_figure(figsize=(6.5, 4.5))
+    plot_pareto([front], ax)
+    data = {
+        **front.record(),
+        "assumed": assumed_in_use(params),
+        "units": {"sigma_a": "m/s^2", "sigma_F": "N", "gamma": "-", "speed_kmh": "km/h"},
+    }
+    data["files"] = _write_study(args, "pareto", fig, data)
+    rows = [
+        [f"{o.weights[0]:g}/{o.weights[1]:g}", round(o.gamma, 4), o.sigma_a, o.sigma_F, o.feasible]
+        for o in front.optima
+    ]
+    text = (
+        f"{model.name} model, road {road_name}, {speed:g} km/h: optima along the Pareto front\n"
+        + _table(["wk/wb", "gamma", "sigma_a m/s2", "sigma_F N", "feasible"], rows)
+    )
+    _emit(args, data, text)
+    return 0
+
+
+def cmd_confidence(args: argparse.Namespace) -> int:
+    """``quartercar confidence``: gamma* over independent realisations (non-linear)."""
+    import functools
+
+    from .design import optimum_spread, plot_spread
+    from .optimize import make_model
+    from .plotting import new_figure
+
+    params = _load(args)
+    study = _study(args, params)
+    road_name, speed = _single_case(study, "confidence")
+    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    args.model = "nonlinear"
+    options: dict[str, Any] = {"friction": args.friction}
+    if args.dt is not None:
+        options["dt"] = args.dt
+    road = params.road.with_class(road_name)
+    with _executor(args) as executor:
+        spread = optimum_spread(
+            functools.partial(make_model, "nonlinear", **options),
+            params,
+            road,
+            speed,
+            args.lengths,
+            args.realisations,
+            weights,
+            study,
+            executor,
+            first_seed=params.road.seed,
+        )
+    fig, ax = new_figure(figsize=(6.5, 4.2))
+    plot_spread(spread, ax)
+    data = {
+        **spread.record(),
+        "assumed": assumed_in_use(params),
+        "units": {"lengths": "m", "gamma": "-", "speed_kmh": "km/h"},
+    }
+    data["files"] = _write_study(args, "confidence", fig, data)
+    rows = [
+        [length, round(float(m), 4), float(sd), f"{lo:.3f}..{hi:.3f}", f"{a:.3f}..{b:.3f}"]
+        for length, m, sd, (lo, hi), (a, b) in zip(
+            spread.lengths, spread.mean, spread.std, spread.ci_mean, spread.interval, strict=True
+        )
+    ]
+    text = (
+        f"non-linear model, road {road_name}, {speed:g} km/h, {args.realisations} realisations "
+        f"per length\n"
+        + _table(["length m", "mean gamma*", "std", "95% CI of mean", "95% one road"], rows)
+    )
+    _emit(args, data, text)
+    return 0
+
+
 _COMMANDS = {
     "sweep": cmd_sweep,
     "optimize": cmd_optimize,
     "simulate": cmd_simulate,
     "sensitivity": cmd_sensitivity,
+    "friction": cmd_friction,
+    "pareto": cmd_pareto,
+    "confidence": cmd_confidence,
     "paper": cmd_paper,
 }
 

@@ -23,8 +23,57 @@ EXPECTED = {
 }
 
 
+#: Drivers of the design studies (thin calls of CLI sub-commands), with
+#: fast arguments and the files they write.
+DESIGN = {
+    "friction_sweep.py": (
+        [
+            "--speed",
+            "30",
+            "--friction-step",
+            "150",
+            "--length",
+            "200",
+            "--gamma-step",
+            "0.1",
+            "--jobs",
+            "1",
+        ],
+        {"friction_sweep.png", "friction_sweep.pdf", "friction_sweep.json"},
+    ),
+    "pareto_front.py": (["--n-weights", "3"], {"pareto.png", "pareto.pdf", "pareto.json"}),
+    "optimum_spread.py": (
+        ["--realisations", "2", "--lengths", "150", "300", "--gamma-step", "0.1", "--jobs", "1"],
+        {"confidence.png", "confidence.pdf", "confidence.json"},
+    ),
+    "sensitivity_tornado.py": ([], {"sensitivity.png", "sensitivity.pdf", "sensitivity.json"}),
+}
+
+
 def test_every_driver_is_listed() -> None:
-    assert {p.name for p in STUDIES.glob("*.py")} == set(EXPECTED)
+    assert {p.name for p in STUDIES.glob("*.py")} == set(EXPECTED) | set(DESIGN) | {
+        "iso2631_shift.py"
+    }
+
+
+@pytest.mark.parametrize("name", sorted(DESIGN))
+def test_design_driver_writes_its_files(name, tmp_path, monkeypatch, capsys) -> None:
+    extra, files = DESIGN[name]
+    monkeypatch.setattr(sys, "argv", [name, "--out", str(tmp_path), *extra])
+    with pytest.raises(SystemExit) as exc:
+        runpy.run_path(str(STUDIES / name), run_name="__main__")
+    assert exc.value.code == 0, capsys.readouterr().err
+    assert {p.name for p in tmp_path.iterdir()} == files
+    for f in tmp_path.iterdir():
+        assert f.stat().st_size > 500
+
+
+def test_iso2631_driver_prints_both_tables(monkeypatch, capsys) -> None:
+    monkeypatch.setattr(sys, "argv", ["iso2631_shift.py", "--road", "C", "--speed", "60"])
+    with pytest.raises(SystemExit) as exc:
+        runpy.run_path(str(STUDIES / "iso2631_shift.py"), run_name="__main__")
+    assert exc.value.code == 0
+    assert capsys.readouterr().out.count("linear model optimum") == 2
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
@@ -50,8 +99,12 @@ def test_driver_holds_no_library_logic() -> None:
             for line in path.read_text().splitlines()
             if line.strip() and not line.startswith(("import", "from", "#"))
         ]
-        assert "from quartercar.paper import driver_main" in path.read_text()
-        assert "def " not in path.read_text() and len(code) < 12, path.name
+        text = path.read_text()
+        assert (
+            "from quartercar.paper import driver_main" in text
+            or "from quartercar.cli import main" in text
+        )
+        assert "def " not in text and len(code) < 12, path.name
 
 
 def test_driver_as_a_script_bad_input(tmp_path) -> None:
