@@ -1,13 +1,9 @@
 """The notebooks are stored without outputs and run top to bottom in quick mode.
 
-They read ``QUARTERCAR_QUICK=1`` (set here) to run a reduced study. The
-non-linear notebook needs ``quartercar.simulate``, which the non-linear model
-issue provides; until it lands that test is skipped.
-"""
+They read ``QUARTERCAR_QUICK=1`` (set here) to run a reduced study."""
 
 from __future__ import annotations
 
-import importlib.util
 import os
 from pathlib import Path
 
@@ -55,20 +51,13 @@ def test_01_linear_quickstart_runs(tmp_path, monkeypatch) -> None:
     assert len(images) >= 3
 
 
-def _simulate_here() -> bool:
-    """Whether this tree has quartercar.simulate (not another checkout's, e.g. an
-    editable install of a different worktree in a shared environment)."""
-    spec = importlib.util.find_spec("quartercar.simulate")
-    return spec is not None and Path(spec.origin).resolve().is_relative_to(ROOT)
-
-
-@pytest.mark.skipif(
-    not _simulate_here(),
-    reason="quartercar.simulate (the non-linear model issue) has not landed in this tree yet",
-)
 def test_02_nonlinear_and_friction_runs(tmp_path, monkeypatch) -> None:
-    _execute("02_nonlinear_and_friction", tmp_path, monkeypatch)
+    nb = _execute("02_nonlinear_and_friction", tmp_path, monkeypatch)
+    images = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
+    assert images
 
 
 def test_03_design_studies_runs(tmp_path, monkeypatch) -> None:
-    _execute("03_design_studies", tmp_path, monkeypatch)
+    nb = _execute("03_design_studies", tmp_path, monkeypatch)
+    images = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
+    assert len(images) >= 4
