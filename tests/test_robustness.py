@@ -1,0 +1,164 @@
+"""Robustness: failures surfaced, never a traceback, never a NaN; property tests."""
+
+from __future__ import annotations
+
+import math
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from scipy.interpolate import PPoly
+
+import quartercar.cli as cli
+from quartercar.errors import QuartercarError
+from quartercar.parameters import Road, Vehicle
+from quartercar.realisation import RoadProfile, random_profile
+from quartercar.simulate import simulate
+
+SHORT = settings(
+    max_examples=10, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+
+
+def test_internal_error_exits_1_and_points_to_debug(monkeypatch, capsys) -> None:
+    def broken(args):
+        raise RuntimeError("something nobody expected")
+
+    monkeypatch.setitem(cli._COMMANDS, "sweep", broken)
+    assert cli.main(["sweep"]) == 1
+    err = capsys.readouterr().err
+    assert "internal error" in err and "--debug" in err and "Traceback" not in err
+    with pytest.raises(RuntimeError, match="nobody expected"):
+        cli.main(["sweep", "--debug"])
+
+
+def test_keyboard_interrupt_exits_130(monkeypatch, capsys) -> None:
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setitem(cli._COMMANDS, "optimize", interrupted)
+    assert cli.main(["optimize"]) == 130
+    assert "interrupted" in capsys.readouterr().err
+
+
+def test_sigterm_during_paper_leaves_no_partial_results(tmp_path: Path) -> None:
+    """A real `quartercar paper` killed by SIGTERM: no results, no temp files."""
+    out = tmp_path / "res"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "quartercar.cli",
+            "paper",
+            "--quick",
+            "--jobs",
+            "1",
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(2.0)  # inside the study (the quick study takes longer than this)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode in (130, 143), err
+    assert "Traceback" not in err
+    assert not out.exists() or list(out.iterdir()) == []
+
+
+def _flipped(profile: RoadProfile) -> RoadProfile:
+    sp = profile.spline
+    return replace(profile, spline=PPoly(-sp.c, sp.x, extrapolate="periodic"), name="flipped")
+
+
+def test_statistics_do_not_depend_on_the_sign_of_zeta(paper) -> None:
+    """Linear model: zeta -> -zeta flips every response, so every sigma is unchanged."""
+    prof = random_profile(Road.iso("C", length=300.0, seed=8), 60 / 3.6, 0.2)
+    up = simulate(paper, prof, 60.0, 0.3, model="linear")
+    down = simulate(paper, _flipped(prof), 60.0, 0.3, model="linear")
+    np.testing.assert_allclose(up.sigmas, down.sigmas, rtol=1e-12)
+
+
+def test_same_seed_gives_bit_identical_results(paper) -> None:
+    road = Road.iso("D", length=200.0, seed=11)
+    a = simulate(paper, road, 90.0, 0.2).sigmas
+    b = simulate(paper, replace(road), 90.0, 0.2).sigmas
+    assert np.array_equal(a, b)
+    c = simulate(paper, replace(road, seed=12), 90.0, 0.2).sigmas
+    assert not np.array_equal(a, c)
+
+
+@SHORT
+@given(factor=st.floats(1e-2, 1e2))
+def test_simulated_linear_sigma_scales_with_sqrt_sd0(paper, factor: float) -> None:
+    base = Road.iso("C", length=150.0, seed=2)
+    a = simulate(paper, base, 60.0, 0.3, model="linear").sigmas
+    b = simulate(paper, replace(base, sd0=base.sd0 * factor), 60.0, 0.3, model="linear").sigmas
+    np.testing.assert_allclose(b, math.sqrt(factor) * a, rtol=1e-9)
+
+
+@SHORT
+@given(
+    m1=st.floats(200, 2000),
+    m2=st.floats(20, 200),
+    k1=st.floats(1e4, 2e5),
+    c2=st.floats(0, 1000),
+    gamma=st.floats(0.05, 1.5),
+    friction=st.floats(0, 500),
+    road=st.sampled_from("ABCDE"),
+    speed=st.floats(10, 150),
+)
+def test_nonlinear_never_returns_nan(
+    paper,
+    m1,
+    m2,
+    k1,
+    c2,
+    gamma,
+    friction,
+    road,
+    speed,
+) -> None:
+    """Random valid parameters: finite statistics, or a QuartercarError (never NaN)."""
+    vehicle = Vehicle(m1=m1, m2=m2, k1=k1, k2=2e5, c2=c2)
+    nl = replace(paper.nonlinear, tyre_static_deflection=(m1 + m2) * 9.81 / 2e5)
+    try:
+        params = replace(paper, vehicle=vehicle, nonlinear=nl)
+        res = simulate(params, Road.iso(road, length=100.0), speed, gamma, friction=friction)
+    except QuartercarError:
+        return
+    assert np.all(np.isfinite(res.sigmas)) and np.all(res.sigmas >= 0)
+    assert 0.0 <= res.lift_off_fraction <= 1.0
+
+
+flag_values = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True).map(str),
+    st.integers(-5, 5).map(str),
+    st.sampled_from(["", "x", "-1", "1e400"]),
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    flag=st.sampled_from(
+        ["--speed", "--gamma-min", "--gamma-max", "--gamma-step", "--travel-limit", "--road"]
+    ),
+    value=flag_values,
+)
+def test_random_cli_values_never_crash(flag: str, value: str) -> None:
+    """Any value of a flag: success (0) or one clear error (2), never an internal error."""
+    argv = ["optimize", "--road", "C", "--speed", "60", "--weights", "0.5", "0.5", flag, value]
+    try:
+        code = cli.main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    assert code in (0, 2)
