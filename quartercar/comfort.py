@@ -13,8 +13,12 @@ r"""ISO 2631-1 frequency weighting ``W_k`` of vertical whole-body acceleration.
   ``Q6 = 0.91``): ``H_s = (s^2 + s w5/Q5 + w5^2) / (s^2 + s w6/Q6 + w6^2)``;
 
 with gain 1. The weighted acceleration's std is the option
-``comfort="iso2631"`` of the spectral statistics: the integrand of
-``sigma_a`` is multiplied by ``|W_k(i omega)|^2``.
+``weighting="iso2631"`` of the spectral statistics (the integrand of
+``sigma_a`` is multiplied by ``|W_k(i omega)|^2``) and of the time-domain
+simulation (:mod:`quartercar.simulate`), where the filter is a state
+extension: :func:`wk_state_space` realises ``W_k`` as a cascade of the four
+second-order sections ``H_h -> H_t -> H_s -> H_l``, each in controllable
+canonical form, 8 states, strictly proper (``D = 0``, because ``H_l`` is).
 """
 
 from __future__ import annotations
@@ -24,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["WK_PARAMETERS", "wk_gain2", "wk_gain"]
+__all__ = ["WK_PARAMETERS", "wk_gain2", "wk_gain", "wk_state_space"]
 
 #: The standard's parameters: corner frequencies [Hz] and quality factors.
 WK_PARAMETERS: dict[str, float] = {
@@ -69,3 +73,46 @@ def wk_gain(frequency_hz: Any) -> Any:
     """``|W_k|`` at frequency [Hz] (numpy), for tables and plots."""
     f = np.asarray(frequency_hz, dtype=float)
     return np.sqrt(wk_gain2(2 * math.pi * f))
+
+
+def _omegas() -> tuple[float, ...]:
+    p = WK_PARAMETERS
+    return tuple(2 * math.pi * p[k] for k in ("f1", "f2", "f3", "f4", "f5", "f6"))
+
+
+def _sections() -> list[tuple[tuple[float, float, float], tuple[float, float]]]:
+    """``((b2, b1, b0), (a1, a0))`` of ``(b2 s^2 + b1 s + b0) / (s^2 + a1 s + a0)``."""
+    p = WK_PARAMETERS
+    w1, w2, w3, w4, w5, w6 = _omegas()
+    return [
+        ((1.0, 0.0, 0.0), (w1 / p["Q1"], w1**2)),  # H_h
+        ((0.0, w4**2 / w3, w4**2), (w4 / p["Q4"], w4**2)),  # H_t
+        ((1.0, w5 / p["Q5"], w5**2), (w6 / p["Q6"], w6**2)),  # H_s
+        ((0.0, 0.0, w2**2), (w2 / p["Q2"], w2**2)),  # H_l
+    ]
+
+
+def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """A state-space realisation ``(A, B, C, D)`` of ``W_k``.
+
+    ``w' = A w + B a``, ``a_w = C w + D a``.
+
+    ``A`` is 8 x 8, ``B`` 8 x 1, ``C`` 1 x 8 and ``D = 0``; the input is the
+    unweighted acceleration [m/s^2], the output the weighted one [m/s^2].
+    """
+    a = np.zeros((0, 0))
+    b = np.zeros((0, 1))
+    c = np.zeros((1, 0))
+    d = 1.0
+    for (b2, b1, b0), (a1, a0) in _sections():
+        ai = np.array([[0.0, 1.0], [-a0, -a1]])
+        bi = np.array([[0.0], [1.0]])
+        ci = np.array([[b0 - b2 * a0, b1 - b2 * a1]])
+        di = b2
+        # series connection: the section is driven by the output c w + d u so far
+        n = a.shape[0]
+        a = np.block([[a, np.zeros((n, 2))], [bi @ c, ai]])
+        b = np.vstack([b, bi * d])
+        c = np.hstack([di * c, ci])
+        d = di * d
+    return a, b, c, float(d)

@@ -61,7 +61,9 @@ from .roads import spatial_band, spatial_psd, tyre_filter
 __all__ = [
     "POINTS_PER_WAVELENGTH",
     "RoadProfile",
+    "amplitude_derivative",
     "harmonics",
+    "profile_derivative",
     "random_profile",
 ]
 
@@ -239,8 +241,17 @@ def random_profile(road: Road, speed: float, contact_length: float) -> RoadProfi
 
 @lru_cache(maxsize=16)
 def _random_profile(road: Road, speed: float, contact_length: float) -> RoadProfile:
-    om, amp = harmonics(road, speed, contact_length)
-    k_max = om.size - 1
+    amp = harmonics(road, speed, contact_length)[1]
+    spline = _harmonic_spline(road, amp)
+    return RoadProfile(spline, 0.0, road.length, True, f"road {road.name}, seed {road.seed}")
+
+
+def _harmonic_spline(road: Road, amp: np.ndarray) -> PPoly:
+    """Periodic spline of ``sum_k amp_k cos(Omega_k x + phi_k)`` with the road's phases.
+
+    Linear in ``amp``; the grid depends only on the number of harmonics.
+    """
+    k_max = amp.size - 1
     rng = np.random.default_rng(road.seed)
     phases = rng.uniform(0.0, 2 * math.pi, k_max)
     # grid: >= POINTS_PER_WAVELENGTH points per shortest wavelength in the band
@@ -248,8 +259,65 @@ def _random_profile(road: Road, speed: float, contact_length: float) -> RoadProf
     n += n % 2
     coef = np.zeros(n // 2 + 1, dtype=complex)
     coef[1 : k_max + 1] = 0.5 * n * amp[1:] * np.exp(1j * phases)
-    spline = _periodic_spline(coef, n, road.length)
-    return RoadProfile(spline, 0.0, road.length, True, f"road {road.name}, seed {road.seed}")
+    return _periodic_spline(coef, n, road.length)
+
+
+#: Parameters :func:`profile_derivative` differentiates the random profile by.
+PROFILE_DERIVATIVES = ("contact_length", "speed")
+
+
+def amplitude_derivative(road: Road, speed: float, contact_length: float, wrt: str) -> np.ndarray:
+    """``dA_k / d(wrt)`` of :func:`harmonics` (analytic), per m or per m/s.
+
+    * ``"contact_length"``: the tyre filter, ``A_k = sqrt(2 S_d width_k)
+      |sinc(Omega_k l_op)|``, ``l_op = contact_length / 2``;
+    * ``"speed"``: the band edge, when ``band_hz`` sets it
+      (``Omega_hi = 2 pi band_hz / v``): only the partial width of the bin
+      holding ``Omega_hi`` changes, ``dA/dv = A / (2 width) dwidth/dv``.
+      (A bin that enters or leaves the band at a bin boundary is a kink of
+      ``A`` (``A ~ sqrt(width)``); there the derivative is one-sided.)
+    """
+    om, amp = harmonics(road, speed, contact_length)
+    out = np.zeros_like(amp)
+    if wrt == "contact_length":
+        x = 0.5 * om[1:] * contact_length
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sinc = np.where(x > 1e-8, np.sin(x) / np.where(x > 1e-8, x, 1.0), 1.0)
+            dsinc = np.where(
+                x > 1e-8, (x * np.cos(x) - np.sin(x)) / np.where(x > 1e-8, x, 1.0) ** 2, 0.0
+            )
+        base = np.zeros_like(x)  # sqrt(2 S_d width) = A / |sinc|
+        nz = np.abs(sinc) > 0
+        base[nz] = amp[1:][nz] / np.abs(sinc[nz])
+        out[1:] = base * np.sign(sinc) * dsinc * 0.5 * om[1:]
+        return out
+    if wrt == "speed":
+        lo, hi = spatial_band(road, speed)
+        hi_wave = 2.0 * math.pi / road.wavelength_min if road.wavelength_min > 0 else math.inf
+        if not hi < hi_wave:  # the wavelength limit sets the edge: no speed dependence
+            return out
+        d_om = 2 * math.pi / road.length
+        inside = (om - 0.5 * d_om < hi) & (hi < om + 0.5 * d_om) & (om - 0.5 * d_om >= lo)
+        width = np.clip(np.minimum(om + 0.5 * d_om, hi) - np.maximum(om - 0.5 * d_om, lo), 0, None)
+        k = np.flatnonzero(inside & (width > 0))
+        k = k[k > 0]
+        out[k] = amp[k] / (2 * width[k]) * (-hi / speed)
+        return out
+    raise ParameterError(f"wrt must be one of {', '.join(PROFILE_DERIVATIVES)}, got {wrt!r}")
+
+
+def profile_derivative(road: Road, speed: float, contact_length: float, wrt: str) -> RoadProfile:
+    """The derivative ``dh/d(wrt)`` of the random profile at fixed ``x``, as a profile.
+
+    The profile is linear in the amplitudes ``A_k`` (same phases, same grid),
+    so its derivative is the spline of the amplitudes' derivatives
+    (:func:`amplitude_derivative`): exact for the realised (spline) road.
+    ``wrt`` is ``"contact_length"`` (per m) or ``"speed"`` (per m/s, the band
+    edge's motion only; ``zeta' = v h'`` is differentiated by the caller).
+    """
+    damp = amplitude_derivative(road, speed, contact_length, wrt)
+    spline = _harmonic_spline(road, damp)
+    return RoadProfile(spline, 0.0, road.length, True, f"d/d{wrt} of road {road.name}")
 
 
 def _periodic_spline(coef: np.ndarray, n: int, length: float) -> PPoly:

@@ -85,13 +85,14 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from functools import cache, lru_cache
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
+from .comfort import wk_state_space
 from .compile import compiled
 from .errors import ParameterError, SimulationDivergedError
 from .models.linear import LINEAR_PARAMS, critical_damping, linear_model
@@ -106,6 +107,9 @@ __all__ = [
     "DEFAULT_SETTLE",
     "MODELS",
     "STEPS_PER_BLOCK",
+    "WEIGHTINGS",
+    "JetDirection",
+    "SigmaJet",
     "SimulationResult",
     "simulate",
     "simulate_sweep",
@@ -124,6 +128,8 @@ BLOCKS_PER_CHUNK = 100
 CHUNK_STEPS = STEPS_PER_BLOCK * BLOCKS_PER_CHUNK
 #: The models: ``"nonlinear"`` and ``"linear"``.
 MODELS = ("nonlinear", "linear")
+#: Comfort weightings of sigma_a: none, or ISO 2631-1 W_k (:mod:`quartercar.comfort`).
+WEIGHTINGS = ("none", "iso2631")
 
 # accumulator layout
 _X, _U, _CNT = slice(0, 4), slice(4, 6), 6
@@ -222,79 +228,194 @@ def _model_functions(model: str) -> tuple[ca.Function, int]:
     return f, p.numel()
 
 
-def _block(model: str) -> tuple[ca.SX, list[ca.SX], int]:
-    """SX expression of :data:`STEPS_PER_BLOCK` RK4 steps and its symbols.
+@cache
+def _filter(weighting: str) -> tuple[ca.DM, ca.DM, ca.DM] | None:
+    """``(A, B, C)`` of the comfort filter of ``weighting`` (None for ``"none"``)."""
+    if weighting not in WEIGHTINGS:
+        raise ParameterError(f"weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
+    if weighting == "none":
+        return None
+    a, b, c, d = wk_state_space()
+    assert d == 0.0  # strictly proper: the weighted output needs no feedthrough
+    return ca.DM(a), ca.DM(b), ca.DM(c)
 
-    Returns ``(acc_out, [acc, U, c1, p, q], n_p)``.
+
+def _n_acc(weighting: str) -> int:
+    """Accumulator length: :data:`_N_ACC`, plus the comfort filter's states."""
+    filt = _filter(weighting)
+    return _N_ACC + (0 if filt is None else filt[0].size1())
+
+
+def _block(
+    model: str, weighting: str = "none", steps: int = STEPS_PER_BLOCK
+) -> tuple[ca.SX, list[ca.SX], int]:
+    """SX expression of ``steps`` RK4 steps and its symbols.
+
+    Returns ``(acc_out, [acc, U, c1, p, q], n_p)``. With a comfort
+    ``weighting``, the filter's states follow the accumulator's first
+    :data:`_N_ACC` entries, are integrated by the same RK4 steps (driven by
+    the body acceleration), and the filter output replaces the body
+    acceleration in the sums.
     """
     f, n_p = _model_functions(model)
-    acc = ca.SX.sym("acc", _N_ACC)
-    cols = ca.SX.sym("U", 4, STEPS_PER_BLOCK)
+    filt = _filter(weighting)
+    acc = ca.SX.sym("acc", _n_acc(weighting))
+    cols = ca.SX.sym("U", 4, steps)
     c1 = ca.SX.sym("c1")
     p = ca.SX.sym("p", n_p)
     q = ca.SX.sym("q", _N_Q)
     dt, n0, n1 = q[0], q[1], q[2]
+    if filt is not None:
+        fa, fb, fc = filt
+
+        def rhs(xx: ca.SX, ww: ca.SX, u: ca.SX) -> tuple[ca.SX, list]:
+            """Model and filter right-hand side, and the model's outputs."""
+            out = f(xx, u, c1, p)
+            return ca.vertcat(out[0], ca.mtimes(fa, ww) + fb * out[1]), out
+
     a = acc
-    for j in range(STEPS_PER_BLOCK):
+    for j in range(steps):
         x, u0, cnt = a[_X], a[_U], a[_CNT]
         uh, ue = cols[0:2, j], cols[2:4, j]
-        k1, ya, yf, yu, lift, fz = f(x, u0, c1, p)
-        k2 = f(x + 0.5 * dt * k1, uh, c1, p)[0]
-        k3 = f(x + 0.5 * dt * k2, uh, c1, p)[0]
-        k4 = f(x + dt * k3, ue, c1, p)[0]
-        xn = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        if filt is None:
+            k1, ya, yf, yu, lift, fz = f(x, u0, c1, p)
+            k2 = f(x + 0.5 * dt * k1, uh, c1, p)[0]
+            k3 = f(x + 0.5 * dt * k2, uh, c1, p)[0]
+            k4 = f(x + dt * k3, ue, c1, p)[0]
+            xn = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            tail: list[ca.SX] = []
+        else:
+            wf = a[_N_ACC:]
+            xw = ca.vertcat(x, wf)
+            k1, (_, _, yf, yu, lift, fz) = rhs(x, wf, u0)
+            xs = xw + 0.5 * dt * k1
+            k2 = rhs(xs[:4], xs[4:], uh)[0]
+            xs = xw + 0.5 * dt * k2
+            k3 = rhs(xs[:4], xs[4:], uh)[0]
+            xs = xw + dt * k3
+            k4 = rhs(xs[:4], xs[4:], ue)[0]
+            xwn = xw + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            xn = xwn[:4]
+            tail = [xwn[4:]]
+            ya = ca.mtimes(fc, wf)  # weighted acceleration at the step start
         w = ca.if_else(cnt >= n0, ca.if_else(cnt < n1, 1.0, 0.0), 0.0)
         sums = a[_SUMS] + w * ca.vertcat(ya, ya * ya, yf, yf * yf, yu, yu * yu, lift)
         minfz = ca.if_else(w > 0, ca.fmin(a[_MINFZ], fz), a[_MINFZ])
-        a = ca.vertcat(xn, ue, cnt + 1, sums, minfz)
+        a = ca.vertcat(xn, ue, cnt + 1, sums, minfz, *tail)
     return a, [acc, cols, c1, p, q], n_p
 
 
+def _suffix(weighting: str) -> str:
+    return "" if weighting == "none" else f"_{weighting}"
+
+
 @cache
-def _chunk(model: str, derivatives: bool = False) -> tuple[ca.Function, int]:
+def _chunk(
+    model: str, derivatives: bool = False, weighting: str = "none"
+) -> tuple[ca.Function, int]:
     """The compiled chunk ``(acc, U[4 x CHUNK_STEPS], c1, p, q) -> acc``.
 
     With ``derivatives``, the library that also holds its forward and
     reverse derivatives (compiled on first demand).
     """
-    a, syms, n_p = _block(model)
+    a, syms, n_p = _block(model, weighting)
+    n_acc = _n_acc(weighting)
     block = ca.Function("block", syms, [a])
     chain = block.mapaccum("chain", BLOCKS_PER_CHUNK)
-    acc_m = ca.MX.sym("acc", _N_ACC)
+    acc_m = ca.MX.sym("acc", n_acc)
     u_m = ca.MX.sym("U", 4, CHUNK_STEPS)
     c1_m = ca.MX.sym("c1")
     p_m = ca.MX.sym("p", n_p)
     q_m = ca.MX.sym("q", _N_Q)
     out = chain(acc_m, u_m, c1_m, p_m, q_m)[:, -1]
-    chunk = ca.Function(f"qc_{model}_rk4", [acc_m, u_m, c1_m, p_m, q_m], [out])
+    chunk = ca.Function(f"qc_{model}{_suffix(weighting)}_rk4", [acc_m, u_m, c1_m, p_m, q_m], [out])
     return compiled(chunk, derivatives), n_p
 
 
 @cache
-def _tangent_chunk(model: str) -> ca.Function:
+def _tangent_chunk(model: str, weighting: str = "none") -> ca.Function:
     """Compiled chunk of the state and its tangent with respect to ``c1``.
 
     ``(acc, dacc, U, c1, p, q) -> (acc, dacc)``: forward-mode AD of the RK4
     block (a Jacobian-vector product generated in SX), so one pass gives the
     statistics and their derivative, about twice the cost of a plain run.
     """
-    a, (acc, cols, c1, p, q), n_p = _block(model)
-    dacc = ca.SX.sym("dacc", _N_ACC)
+    a, (acc, cols, c1, p, q), n_p = _block(model, weighting)
+    n_acc = _n_acc(weighting)
+    dacc = ca.SX.sym("dacc", n_acc)
     da = ca.jtimes(a, ca.vertcat(acc, c1), ca.vertcat(dacc, 1.0))
     block = ca.Function("block_t", [acc, dacc, cols, c1, p, q], [a, da])
     chain = block.mapaccum("chain_t", BLOCKS_PER_CHUNK, 2)
-    acc_m = ca.MX.sym("acc", _N_ACC)
-    dacc_m = ca.MX.sym("dacc", _N_ACC)
+    acc_m = ca.MX.sym("acc", n_acc)
+    dacc_m = ca.MX.sym("dacc", n_acc)
     u_m = ca.MX.sym("U", 4, CHUNK_STEPS)
     c1_m = ca.MX.sym("c1")
     p_m = ca.MX.sym("p", n_p)
     q_m = ca.MX.sym("q", _N_Q)
     out_a, out_d = chain(acc_m, dacc_m, u_m, c1_m, p_m, q_m)
     chunk = ca.Function(
-        f"qc_{model}_rk4_tangent",
+        f"qc_{model}{_suffix(weighting)}_rk4_tangent",
         [acc_m, dacc_m, u_m, c1_m, p_m, q_m],
         [out_a[:, -1], out_d[:, -1]],
     )
+    return compiled(chunk)
+
+
+#: Steps inlined into one SX block of the second-order (jet) chunk (smaller
+#: than :data:`STEPS_PER_BLOCK` to keep its generated C small).
+JET_STEPS_PER_BLOCK = 2
+
+
+@cache
+def _jet_chunk(model: str, weighting: str = "none") -> ca.Function:
+    """Compiled chunk of the state, two tangents and their mixed second derivative.
+
+    ``(acc, d1, d2, d12, U, dU, c1, dc1, p, dp, q, dq) -> (acc, d1, d2, d12)``.
+    Direction 1 moves ``c1`` only (``dc1[0]``: the gamma direction), direction 2
+    moves everything (``dU``, ``dc1[1]``, ``dp``, ``dq``: a parameter
+    direction); ``dc1[2]`` is the mixed second derivative of ``c1``. The outputs
+    are the accumulator, its derivatives along both directions and the mixed
+    second derivative (forward over forward, generated in SX): one pass gives
+    ``sigma``, ``d sigma / d gamma``, ``d sigma / d theta_j`` and
+    ``d^2 sigma / d gamma d theta_j``. With direction 2 = direction 1 it gives
+    ``d^2 sigma / d gamma^2``.
+    """
+    steps = JET_STEPS_PER_BLOCK
+    a, (acc, cols, c1, p, q), n_p = _block(model, weighting, steps)
+    n_acc = _n_acc(weighting)
+    d1, d2, d12 = (ca.SX.sym(n, n_acc) for n in ("d1", "d2", "d12"))
+    dcols = ca.SX.sym("dU", 4, steps)
+    dc1 = ca.SX.sym("dc1", 3)
+    dp = ca.SX.sym("dp", n_p)
+    dq = ca.SX.sym("dq", _N_Q)
+    z = ca.vertcat(acc, ca.vec(cols), c1, p, q)
+    zero_u = ca.SX.zeros(4 * steps)
+    e1 = ca.vertcat(d1, zero_u, dc1[0], ca.SX.zeros(n_p), ca.SX.zeros(_N_Q))
+    e2 = ca.vertcat(d2, ca.vec(dcols), dc1[1], dp, dq)
+    t1 = ca.jtimes(a, z, e1)
+    t2 = ca.jtimes(a, z, e2)
+    # d/d(direction 2) of t1(z, d1, dc1_0): d1 moves by d12, dc1_0 by dc1[2]
+    t12 = ca.jtimes(t1, ca.vertcat(z, d1, dc1[0]), ca.vertcat(e2, d12, dc1[2]))
+    block = ca.Function(
+        "block_j", [acc, d1, d2, d12, cols, dcols, c1, dc1, p, dp, q, dq], [a, t1, t2, t12]
+    )
+    chain = block.mapaccum("chain_j", CHUNK_STEPS // steps, 4)
+    syms = [
+        ca.MX.sym("acc", n_acc),
+        ca.MX.sym("d1", n_acc),
+        ca.MX.sym("d2", n_acc),
+        ca.MX.sym("d12", n_acc),
+        ca.MX.sym("U", 4, CHUNK_STEPS),
+        ca.MX.sym("dU", 4, CHUNK_STEPS),
+        ca.MX.sym("c1"),
+        ca.MX.sym("dc1", 3),
+        ca.MX.sym("p", n_p),
+        ca.MX.sym("dp", n_p),
+        ca.MX.sym("q", _N_Q),
+        ca.MX.sym("dq", _N_Q),
+    ]
+    outs = chain(*syms)
+    chunk = ca.Function(f"qc_{model}{_suffix(weighting)}_rk4_jet", syms, [o[:, -1] for o in outs])
     return compiled(chunk)
 
 
@@ -314,6 +435,10 @@ class _Setup:
     U: np.ndarray  # (n_chunks * CHUNK_STEPS, 4), C order
     n_chunks: int
     sampling_s: float
+    weighting: str = "none"
+    profile: RoadProfile | None = None
+    speed: float = 0.0  # [m/s]
+    t0: float = 0.0  # [s]
 
 
 def _model_params(params: Params, model: str, friction: float | None) -> np.ndarray:
@@ -342,11 +467,13 @@ def _setup(
     dt: float | None,
     length: float | None,
     settle: float | None,
+    weighting: str = "none",
 ) -> _Setup:
     if not isinstance(params, Params):
         raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
     if model not in MODELS:
         raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    _filter(weighting)  # validates it
     speed_kmh = _check_number("speed_kmh", speed_kmh, unit=" [km/h]")
     dt = DEFAULT_DT if dt is None else _check_number("dt", dt, unit=" [s]")
     settle = (
@@ -390,12 +517,28 @@ def _setup(
     t_start = time.perf_counter()
     samples, n_chunks = _samples(profile, speed, dt, steps, t0)
     sampling_s = time.perf_counter() - t_start
-    acc0 = np.zeros(_N_ACC)
+    acc0 = np.zeros(_n_acc(weighting))
     acc0[_U] = samples[0]
     acc0[_MINFZ] = np.inf
     q = np.array([dt, float(n_settle), float(steps)])
     U = samples[1:].reshape(-1, 4)
-    return _Setup(model, p, c1kr, dt, steps, n_counted, q, acc0, U, n_chunks, sampling_s)
+    return _Setup(
+        model,
+        p,
+        c1kr,
+        dt,
+        steps,
+        n_counted,
+        q,
+        acc0,
+        U,
+        n_chunks,
+        sampling_s,
+        weighting,
+        profile,
+        speed,
+        t0,
+    )
 
 
 @lru_cache(maxsize=4)
@@ -416,6 +559,9 @@ def _check_dt(setup: _Setup, c1: float) -> None:
     jac = _jacobian(setup.model)
     a = np.asarray(jac(np.zeros(4), np.zeros(2), c1, setup.p))
     lam = np.linalg.eigvals(a)
+    filt = _filter(setup.weighting)
+    if filt is not None:  # the filter is driven by, not coupled back into, the model
+        lam = np.concatenate([lam, np.linalg.eigvals(np.asarray(filt[0]))])
     z = lam * setup.dt
     amp = np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24)
     if np.any(amp > 1.0 + 1e-12):
@@ -444,7 +590,7 @@ def _c1(setup: _Setup, gamma: Any) -> float:
 
 def _run(setup: _Setup, c1: float) -> np.ndarray:
     """Final accumulator: the compiled chunk called chunk after chunk (no copies)."""
-    chunk = _chunk(setup.model)[0]
+    chunk = _chunk(setup.model, False, setup.weighting)[0]
     buf, trigger = chunk.buffer()
     acc = setup.acc0.copy()
     out = np.empty_like(acc)
@@ -464,10 +610,11 @@ def _run(setup: _Setup, c1: float) -> np.ndarray:
 
 def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
     """Final accumulator and its derivative with respect to ``c1`` (forward mode)."""
-    chunk = _tangent_chunk(setup.model)
+    chunk = _tangent_chunk(setup.model, setup.weighting)
     buf, trigger = chunk.buffer()
-    acc, out = setup.acc0.copy(), np.empty(_N_ACC)
-    dacc, dout = np.zeros(_N_ACC), np.empty(_N_ACC)
+    n_acc = setup.acc0.size
+    acc, out = setup.acc0.copy(), np.empty(n_acc)
+    dacc, dout = np.zeros(n_acc), np.empty(n_acc)
     c1_arr = np.array([c1])
     buf.set_arg(3, memoryview(c1_arr))
     buf.set_arg(4, memoryview(setup.p))
@@ -483,6 +630,154 @@ def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
         acc, out = out, acc
         dacc, dout = dout, dacc
     return acc, dacc
+
+
+@dataclass(frozen=True, eq=False)
+class JetDirection:
+    """A parameter direction ``theta_j`` of :meth:`SigmaJet.evaluate`.
+
+    Attributes
+    ----------
+    dp : numpy.ndarray
+        ``dp / d theta_j``, the model's parameter vector.
+    dc1kr : float
+        ``d c1kr / d theta_j`` [N s/m per unit] (``c1 = gamma c1kr``).
+    dq : numpy.ndarray
+        ``d[dt, ., .] / d theta_j`` (only the step ``dt`` may move).
+    dU0, dU : numpy.ndarray or None
+        Derivatives of the first road sample (2,) and of the road samples
+        (shape of the setup's ``U``); None: the road does not move.
+    """
+
+    dp: np.ndarray
+    dc1kr: float = 0.0
+    dq: np.ndarray = field(default_factory=lambda: np.zeros(_N_Q))
+    dU0: np.ndarray | None = None
+    dU: np.ndarray | None = None
+
+
+def _run_jet(
+    setup: _Setup, gamma: float, p: np.ndarray, c1kr: float, direction: JetDirection | None
+) -> tuple[np.ndarray, ...]:
+    """Final accumulator, its derivatives along gamma and ``direction``, and the mixed one.
+
+    ``direction=None`` is gamma itself (the mixed derivative is then the
+    second derivative in gamma).
+    """
+    chunk = _jet_chunk(setup.model, setup.weighting)
+    buf, trigger = chunk.buffer()
+    n_acc = setup.acc0.size
+    cur = [setup.acc0.copy(), np.zeros(n_acc), np.zeros(n_acc), np.zeros(n_acc)]
+    nxt = [np.empty(n_acc) for _ in range(4)]
+    if direction is None:
+        dc1 = np.array([c1kr, c1kr, 0.0])
+        dp = np.zeros_like(p)
+        dq = np.zeros(_N_Q)
+        dU = None
+    else:
+        dc1 = np.array([c1kr, gamma * direction.dc1kr, direction.dc1kr])
+        dp = np.ascontiguousarray(direction.dp, dtype=float)
+        dq = np.ascontiguousarray(direction.dq, dtype=float)
+        dU = direction.dU
+        if direction.dU0 is not None:
+            cur[2][_U] = direction.dU0
+    U = setup.U
+    if dU is None:
+        dU = np.zeros((CHUNK_STEPS, 4))
+        step_du = 0
+    else:
+        step_du = CHUNK_STEPS
+    c1_arr = np.array([gamma * c1kr])
+    p = np.ascontiguousarray(p, dtype=float)
+    buf.set_arg(6, memoryview(c1_arr))
+    buf.set_arg(7, memoryview(dc1))
+    buf.set_arg(8, memoryview(p))
+    buf.set_arg(9, memoryview(dp))
+    buf.set_arg(10, memoryview(setup.q))
+    buf.set_arg(11, memoryview(dq))
+    for i in range(setup.n_chunks):
+        for k in range(4):
+            buf.set_arg(k, memoryview(cur[k]))
+            buf.set_res(k, memoryview(nxt[k]))
+        buf.set_arg(4, memoryview(U[i * CHUNK_STEPS : (i + 1) * CHUNK_STEPS]))
+        j = i * step_du
+        buf.set_arg(5, memoryview(dU[j : j + CHUNK_STEPS]))
+        trigger()
+        cur, nxt = nxt, cur
+    return tuple(cur)
+
+
+def _jet_sigmas(
+    setup: _Setup, acc: np.ndarray, d1: np.ndarray, d2: np.ndarray, d12: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``sigma``, ``d1 sigma``, ``d2 sigma`` and ``d1 d2 sigma`` from the sums."""
+    sig = _finish(setup, acc)[0]
+    n = setup.n_counted
+    s, s1, s2, s12 = (v[_SUMS] / n for v in (acc, d1, d2, d12))
+    mean = s[0:6:2]
+    dv1 = s1[1:6:2] - 2 * mean * s1[0:6:2]
+    dv2 = s2[1:6:2] - 2 * mean * s2[0:6:2]
+    dv12 = s12[1:6:2] - 2 * s1[0:6:2] * s2[0:6:2] - 2 * mean * s12[0:6:2]
+    return sig, dv1 / (2 * sig), dv2 / (2 * sig), dv12 / (2 * sig) - dv1 * dv2 / (4 * sig**3)
+
+
+class SigmaJet:
+    """Statistics on one bound road with first and mixed second derivatives.
+
+    Forward-over-forward AD through the compiled simulation
+    (:func:`_jet_chunk`): :meth:`evaluate` gives, in one run, ``sigma``,
+    ``d sigma / d gamma``, ``d sigma / d theta_j`` and
+    ``d^2 sigma / d gamma d theta_j`` for one parameter direction
+    (:class:`JetDirection`). The arguments are those of :func:`simulate`.
+
+    Attributes
+    ----------
+    p : numpy.ndarray
+        The model's nominal parameter vector.
+    c1kr : float
+        ``c1kr`` [N s/m] of the nominal parameters.
+    """
+
+    def __init__(
+        self,
+        params: Params,
+        road: Road | RoadProfile | None = None,
+        speed_kmh: float = 30.0,
+        *,
+        model: str = "nonlinear",
+        friction: float | None = None,
+        dt: float | None = None,
+        length: float | None = None,
+        settle: float | None = None,
+        weighting: str = "none",
+    ) -> None:
+        self.setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+        self.p = self.setup.p
+        self.c1kr = self.setup.c1kr
+        _check_dt(self.setup, self.c1kr * 0.1)
+
+    def road_samples(self, profile: RoadProfile) -> tuple[np.ndarray, np.ndarray]:
+        """``(U0, U)`` of ``profile`` on this run's time grid (layout of the setup)."""
+        st = self.setup
+        s, _ = _samples(profile, st.speed, st.dt, st.steps, st.t0)
+        return s[0], s[1:].reshape(-1, 4)
+
+    def evaluate(
+        self,
+        gamma: float,
+        direction: JetDirection | None = None,
+        p: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(sigma, d sigma/d gamma, d sigma/d theta, d^2 sigma/d gamma d theta)``.
+
+        Each is ``[sigma_a, sigma_F, sigma_uz]``-shaped. ``direction=None``
+        takes ``theta = gamma``. ``p`` overrides the model's parameter vector
+        (``c1kr`` stays that of the nominal vehicle).
+        """
+        g = _check_number("gamma", gamma, unit=" [-]")
+        pv = self.p if p is None else np.asarray(p, dtype=float)
+        acc, d1, d2, d12 = _run_jet(self.setup, g, pv, self.c1kr, direction)
+        return _jet_sigmas(self.setup, acc, d1, d2, d12)
 
 
 def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
@@ -522,6 +817,7 @@ def simulate(
     length: float | None = None,
     settle: float | None = None,
     gradient: bool = False,
+    weighting: str = "none",
 ) -> SimulationResult:
     """Simulate one run and return its statistics.
 
@@ -548,6 +844,10 @@ def simulate(
         Settling time [s] before the statistics, default :data:`DEFAULT_SETTLE`.
     gradient : bool
         Also compute ``d sigma / d gamma`` by forward-mode AD.
+    weighting : {"none", "iso2631"}
+        ``"iso2631"``: sigma_a is the std of the ISO 2631-1 W_k-weighted body
+        acceleration, the filter integrated as a state extension
+        (:func:`quartercar.comfort.wk_state_space`).
 
     Raises
     ------
@@ -557,7 +857,7 @@ def simulate(
         If ``dt`` is too large or the state becomes non-finite.
     """
     t_start = time.perf_counter()
-    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle)
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
     c1 = _c1(setup, gamma)
     _check_dt(setup, c1)
     if gradient:
@@ -590,13 +890,14 @@ def simulate_sweep(
     dt: float | None = None,
     length: float | None = None,
     settle: float | None = None,
+    weighting: str = "none",
 ) -> np.ndarray:
     """``[sigma_a, sigma_F, sigma_uz]`` for each ``gamma``, shape ``(n, 3)``.
 
     The road is sampled once and shared by every ``gamma`` (common random
     numbers); the arguments are those of :func:`simulate`.
     """
-    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle)
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
     g = np.atleast_1d(np.asarray(gammas, dtype=float))
     if g.ndim != 1 or g.size == 0:
         raise ParameterError(f"gammas must be a non-empty 1-D sequence, got {gammas!r}")
@@ -693,6 +994,7 @@ def sigma_function(
     dt: float | None = None,
     length: float | None = None,
     settle: float | None = None,
+    weighting: str = "none",
 ) -> ca.Function:
     """The CasADi Function ``gamma -> [sigma_a, sigma_F, sigma_uz]`` (3x1).
 
@@ -700,8 +1002,9 @@ def sigma_function(
     forward-mode AD through the compiled simulation (one tangent run gives
     value and derivative, memoised per gamma), so an NLP (Ipopt with a
     limited-memory Hessian) gets exact gradients. A diverging run raises
-    :class:`~quartercar.errors.SimulationDivergedError`.
+    :class:`~quartercar.errors.SimulationDivergedError`. ``weighting`` as in
+    :func:`simulate`.
     """
-    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle)
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
     _check_dt(setup, setup.c1kr * 0.1)
     return _SigmaCallback(setup)
