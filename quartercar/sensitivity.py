@@ -116,7 +116,12 @@ def optimum_sensitivity(
         ``(fn, theta0, names)``: a CasADi Function ``(gamma, theta) ->
         sigma's``, the parameter values and a mapping from the names of
         :data:`SENSITIVITY_PARAMS` to ``(index in theta, scale)``, where
-        ``d/d(name) = scale * d/d theta[index]``.
+        ``d/d(name) = scale * d/d theta[index]``. Instead of the Function, a
+        simulated model gives an object with ``taylor(gamma0, gamma, theta)``:
+        the expansion of sigma about ``(gamma0, theta0)`` with its exact
+        (AD) first derivatives and ``d^2 sigma / d gamma d(gamma, theta)``,
+        which is all the optimality condition needs
+        (:meth:`quartercar.simulated.SimulatedModel.sensitivity_function`).
     params : Params
     road : Road
     speed_kmh : float
@@ -141,23 +146,32 @@ def optimum_sensitivity(
     gamma_a = float(g[int(np.argmax(s[:, 0]))])
     gamma_f = float(g[int(np.argmax(s[:, 1]))])
 
-    sym = ca.SX if fn.is_a("SXFunction") else ca.MX
+    # a model whose statistics come from simulation gives, instead of a
+    # Function, an object whose ``taylor(gamma0, gamma, theta)`` is the local
+    # expansion of sigma about (gamma0, theta0) that holds every derivative the
+    # optimality condition needs there (forward AD through the simulation)
+    jets = hasattr(fn, "taylor")
+    sym = ca.SX if jets or fn.is_a("SXFunction") else ca.MX
     gam = sym.sym("gamma")
     th = sym.sym("theta", theta0.size)
-    sig = fn(gam, th)
-    norm = [fn(gamma_a, th)[0], fn(gamma_f, th)[1], 0.0, 0.0]
+
+    def sigma(g0: float, g: Any) -> Any:
+        return fn.taylor(g0, g, th) if jets else fn(g, th)
+
     if opt.gamma - g[0] < _BOUND_TOL or g[-1] - opt.gamma < _BOUND_TOL:
         condition = "bound"
         residual = None
     elif opt.feasible and abs(opt.travel_margin) <= _ACTIVE_TOL * r_zg:
         condition = "travel constraint"
-        residual = TRAVEL_FACTOR * sig[2] - r_zg
+        residual = TRAVEL_FACTOR * sigma(opt.gamma, gam)[2] - r_zg
     elif opt.feasible:
         condition = "interior"
+        sig = sigma(opt.gamma, gam)
+        norm = [sigma(gamma_a, gamma_a)[0], sigma(gamma_f, gamma_f)[1], 0.0, 0.0]
         residual = ca.gradient(qz(sig[0], sig[1], norm, weights), gam)
     else:  # infeasible, interior minimum of the travel measure
         condition = "interior"
-        residual = ca.gradient(sig[2], gam)
+        residual = ca.gradient(sigma(opt.gamma, gam)[2], gam)
 
     theta_values = {
         name: float(theta0[idx]) / scale if idx is not None else 0.0

@@ -10,23 +10,56 @@ then uses a limited-memory Hessian).
 
 Cases (road, speed) of the sweep run on a ``concurrent.futures.Executor``
 when one is given; results do not depend on it.
+
+Sensitivities (:meth:`SimulatedModel.sensitivity_function`)
+------------------------------------------------------------
+For :func:`quartercar.sensitivity.optimum_sensitivity`, every derivative is
+forward-mode AD through the compiled simulation (:class:`SigmaJet`: a
+second-order, forward-over-forward chunk; one run per parameter direction
+gives ``d sigma/d theta_j`` and ``d^2 sigma/d gamma d theta_j``), no
+re-solving and no finite differences. How each parameter enters the run:
+
+* ``m1, m2, k1, k2, c2``: the model's parameter vector, including the tyre
+  coefficients ``b1, b2`` they fix (``Fs2(delta0) = (m1 + m2) g``,
+  ``Fs2'(delta0) = k2``, both linear in ``m1 + m2`` and ``k2``), and
+  ``c1 = gamma c1kr(m1, m2, k1, k2)``;
+* ``friction`` ``F_T``: the parameter vector (non-linear model; the linear
+  one has none, its derivative is reported as 0);
+* ``sd0``: the road's amplitudes scale with ``sqrt(sd0)``, so the road
+  samples move by ``U / (2 sd0)``;
+* ``contact_length``: the tyre filter changes the harmonic amplitudes; the
+  profile is linear in them, so its derivative is the spline of their
+  analytic derivatives (:func:`quartercar.realisation.profile_derivative`);
+* ``speed_kmh``: differentiated at a fixed *spatial* step
+  ``dx = v dt`` and a fixed number of steps (``dt = dx / v``, the settling
+  distance fixed): the road samples stay at the same places, the step moves
+  by ``d dt/dv = -dt/v``, ``zeta' = v h'(x)`` by ``h' = zeta'/v``, and the
+  band edge ``Omega_hi = 2 pi band_hz / v`` (when it is the tighter limit)
+  changes the width of its bin. With the default fixed ``dt`` the number of
+  counted steps ``round(L / (v dt))`` is piecewise constant in ``v``, so that
+  procedure is not differentiable as such; both discretise the same
+  statistic, and their derivatives agree to the integrator's accuracy.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from concurrent.futures import Executor
+from dataclasses import replace
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
-from .errors import NumericsError
+from .errors import NumericsError, ParameterError
+from .models.linear import critical_damping
+from .models.nonlinear import NONLINEAR_PARAMS
 from .parallel import run_all
 from .parameters import Params, Road
-from .simulate import sigma_function, simulate_sweep
+from .realisation import profile_derivative
+from .simulate import JetDirection, SigmaJet, sigma_function, simulate_sweep
 
-__all__ = ["SimulatedModel"]
+__all__ = ["THETA_NAMES", "SimulatedModel", "SimulatedSensitivity"]
 
 
 def _sweep_case(task: tuple) -> np.ndarray:
@@ -60,6 +93,8 @@ class SimulatedModel:
         Settling time [s] before the statistics.
     executor : concurrent.futures.Executor, optional
         Runs the (road, speed) cases of a sweep in parallel.
+    weighting : {"none", "iso2631"}
+        ``"iso2631"``: sigma_a is the ISO 2631-1 W_k-weighted acceleration.
     """
 
     def __init__(
@@ -71,6 +106,7 @@ class SimulatedModel:
         length: float | None = None,
         settle: float | None = None,
         executor: Executor | None = None,
+        weighting: str = "none",
     ) -> None:
         self.params = params
         self.name = model
@@ -85,6 +121,9 @@ class SimulatedModel:
             "length": length,
             "settle": settle,
         }
+        if weighting != "none":
+            self.options["weighting"] = weighting
+        self.weighting = weighting
         if model == "nonlinear":
             self.options["friction"] = self.friction
         self.executor = executor
@@ -124,3 +163,160 @@ class SimulatedModel:
         if not np.all(np.isfinite(sigmas)):
             raise NumericsError("the simulation gave non-finite statistics; try a smaller dt")
         return sigmas
+
+    def sensitivity_function(
+        self, road: Road, speed_kmh: float
+    ) -> tuple[SimulatedSensitivity, np.ndarray, dict[str, tuple[int | None, float]]]:
+        """What :func:`~quartercar.sensitivity.optimum_sensitivity` needs.
+
+        Returns ``(jets, theta0, names)``: a :class:`SimulatedSensitivity`
+        (sigma's derivatives by forward AD through the simulation), the
+        parameter values ``theta0`` in the order of
+        :data:`~quartercar.sensitivity.SENSITIVITY_PARAMS` (speed in km/h)
+        and where each sits (scale 1). Friction maps to None for the linear
+        model.
+        """
+        jets = SimulatedSensitivity(self, road, float(speed_kmh))
+        names: dict[str, tuple[int | None, float]] = {
+            n: (i, 1.0) for i, n in enumerate(THETA_NAMES)
+        }
+        if self.name == "linear":
+            names["friction"] = (None, 1.0)
+        return jets, jets.theta0, names
+
+
+#: The parameters of :class:`SimulatedSensitivity`, in order (speed in km/h).
+THETA_NAMES: tuple[str, ...] = (
+    "m1",
+    "m2",
+    "k1",
+    "k2",
+    "c2",
+    "contact_length",
+    "friction",
+    "sd0",
+    "speed_kmh",
+)
+
+
+class SimulatedSensitivity:
+    """Derivatives of the simulated sigma's with respect to gamma and theta.
+
+    ``theta`` is :data:`THETA_NAMES` (SI units, speed in km/h). At each
+    gamma asked for, 1 + 9 runs of the second-order chunk (memoised) give
+    ``sigma``, ``d sigma / d(gamma, theta)`` and
+    ``d^2 sigma / d gamma d(gamma, theta)``; see the module docstring for how
+    each parameter enters.
+    """
+
+    def __init__(self, model: SimulatedModel, road: Road, speed_kmh: float) -> None:
+        if not isinstance(road, Road):
+            raise ParameterError("sensitivities need a random road (a quartercar Road)")
+        opts = dict(model.options)
+        if opts.get("length") is not None:
+            road = replace(road, length=float(opts["length"]))
+        self.jet = SigmaJet(model.params, road, speed_kmh, **opts)
+        veh = model.params.vehicle
+        friction = model.friction if model.friction is not None else 0.0
+        self.theta0 = np.array(
+            [
+                veh.m1,
+                veh.m2,
+                veh.k1,
+                veh.k2,
+                veh.c2,
+                veh.contact_length,
+                friction,
+                road.sd0,
+                speed_kmh,
+            ],
+            dtype=float,
+        )
+        self.directions = self._directions(model, road, speed_kmh)
+        self._memo: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+    def _directions(
+        self, model: SimulatedModel, road: Road, speed_kmh: float
+    ) -> list[JetDirection | None]:
+        veh = model.params.vehicle
+        jet = self.jet
+        n_p = jet.p.size
+        # c1kr(m1, m2, k1, k2) by AD
+        sym = ca.SX.sym("mk", 4)
+        dkr = ca.Function("dkr", [sym], [ca.jacobian(critical_damping(*ca.vertsplit(sym)), sym)])
+        dc1kr = np.asarray(dkr([veh.m1, veh.m2, veh.k1, veh.k2])).ravel()
+        if model.name == "nonlinear":
+            idx = {n: i for i, n in enumerate(NONLINEAR_PARAMS)}
+            d0 = model.params.nonlinear.tyre_static_deflection
+        else:
+            idx = {n: i for i, n in enumerate(("m1", "m2", "k1", "k2", "c2", "g"))}
+            d0 = None
+        out: list[JetDirection | None] = []
+        for j, name in enumerate(("m1", "m2", "k1", "k2", "c2")):
+            dp = np.zeros(n_p)
+            dp[idx[name]] = 1.0
+            if d0 is not None and name in ("m1", "m2"):  # via the static tyre load
+                dp[idx["b1"]] = 2.0 * veh.g / d0
+                dp[idx["b2"]] = -veh.g / d0**2
+            if d0 is not None and name == "k2":
+                dp[idx["b1"]] = -1.0
+                dp[idx["b2"]] = 1.0 / d0
+            out.append(JetDirection(dp, float(dc1kr[j]) if j < 4 else 0.0))
+        speed = speed_kmh / 3.6
+        zero = np.zeros(n_p)
+        # contact_length: the tyre filter's effect on the amplitudes
+        du0, du = jet.road_samples(
+            profile_derivative(road, speed, veh.contact_length, "contact_length")
+        )
+        out.append(JetDirection(zero, dU0=du0, dU=du))
+        # friction
+        if model.name == "nonlinear":
+            dp = np.zeros(n_p)
+            dp[idx["friction"]] = 1.0
+            out.append(JetDirection(dp))
+        else:
+            out.append(None)
+        # sd0: amplitudes ~ sqrt(sd0)
+        st = jet.setup
+        out.append(JetDirection(zero, dU0=st.acc0[4:6] / (2 * road.sd0), dU=st.U / (2 * road.sd0)))
+        # speed [km/h], at a fixed spatial step: dt = dx / v
+        du0, du = jet.road_samples(profile_derivative(road, speed, veh.contact_length, "speed"))
+        du0 = du0.copy()
+        du = du.copy()
+        du0[1] += st.acc0[5] / speed
+        du[:, 1] += st.U[:, 1] / speed
+        du[:, 3] += st.U[:, 3] / speed
+        dq = np.zeros(st.q.size)
+        dq[0] = -st.dt / speed_kmh
+        out.append(JetDirection(zero, dq=dq, dU0=du0 / 3.6, dU=du / 3.6))
+        return out
+
+    def derivatives(self, gamma: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(sigma (3,), J (3, 10), H (3, 10))`` at ``gamma``.
+
+        ``J = d sigma / d(gamma, theta)``, ``H = d^2 sigma / d gamma d(gamma, theta)``.
+        """
+        key = float(gamma)
+        if key not in self._memo:
+            n = len(self.directions)
+            jac = np.zeros((3, n + 1))
+            hess = np.zeros((3, n + 1))
+            sig, jac[:, 0], _, hess[:, 0] = self.jet.evaluate(key)
+            for j, d in enumerate(self.directions):
+                if d is not None:
+                    _, _, jac[:, j + 1], hess[:, j + 1] = self.jet.evaluate(key, d)
+            self._memo[key] = (sig, jac, hess)
+        return self._memo[key]
+
+    def taylor(self, gamma0: float, gamma: Any, theta: Any) -> Any:
+        """Expansion of sigma about ``(gamma0, theta0)``, exact in value, gradient and
+        ``d^2/d gamma d(gamma, theta)`` there (SX expression of ``gamma``, ``theta``)."""
+        sig, jac, hess = self.derivatives(gamma0)
+        dg = gamma - gamma0
+        dth = theta - ca.DM(self.theta0)
+        return (
+            ca.DM(sig)
+            + ca.DM(jac[:, 0]) * dg
+            + ca.mtimes(ca.DM(jac[:, 1:]), dth)
+            + dg * (0.5 * ca.DM(hess[:, 0]) * dg + ca.mtimes(ca.DM(hess[:, 1:]), dth))
+        )
