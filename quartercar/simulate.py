@@ -64,6 +64,25 @@ one pass gives both. :func:`sigma_function` returns the CasADi Function
 ``gamma -> [sigma_a, sigma_F, sigma_uz]`` with the road samples bound and
 that derivative as its Jacobian, for an NLP with exact gradients.
 
+Second-order derivatives (:class:`SigmaJet`, for the sensitivity of the
+optimum and the asymmetric damper) come from a third compiled chunk, the
+*jet chunk*: forward over forward in SX, it carries the accumulator, its
+tangents along gamma and along one parameter direction (which may move the
+model parameters, ``c1kr``, the step ``dt`` and the road samples) and their
+mixed second derivative, about 4-5 times the cost of a plain run. It inlines
+:data:`JET_STEPS_PER_BLOCK` = 2 steps per SX block to keep its C small.
+
+Comfort weighting
+-----------------
+With ``weighting="iso2631"`` the ISO 2631-1 ``W_k`` filter
+(:func:`quartercar.comfort.wk_state_space`, 8 states) is a state extension
+driven by ``z1''`` and integrated by the same RK4 steps; its output, the
+weighted acceleration, replaces ``z1''`` in the sums, so ``sigma_a`` is the
+weighted one (sigma_F and sigma_uz are unchanged). Its fastest poles (the
+100 Hz band limit, ``|lambda| = 628 1/s``, ``|lambda| dt = 1.26`` at 2 ms) lie
+inside RK4's stability region; the step check includes them. This is a
+separate compiled structure (``qc_<model>_iso2631_rk4*``).
+
 Step size
 ---------
 The default :data:`DEFAULT_DT` = 2 ms is justified by the convergence study

@@ -1,0 +1,64 @@
+"""ISO 2631-1 W_k as a state extension of the time-domain simulation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from quartercar.comfort import wk_gain, wk_gain2, wk_state_space
+from quartercar.errors import ParameterError
+from quartercar.parameters import Road
+from quartercar.simulate import simulate, simulate_sweep
+from quartercar.simulated import SimulatedModel
+from quartercar.spectral import spectral_sigmas
+
+
+def _response2(omega: np.ndarray) -> np.ndarray:
+    a, b, c, d = wk_state_space()
+    eye = np.eye(a.shape[0])
+    h = [(c @ np.linalg.solve(1j * w * eye - a, b))[0, 0] + d for w in omega]
+    return np.abs(np.array(h)) ** 2
+
+
+def test_state_space_frequency_response_is_wk() -> None:
+    a, b, c, d = wk_state_space()
+    assert a.shape == (8, 8) and b.shape == (8, 1) and c.shape == (1, 8) and d == 0.0
+    assert np.all(np.linalg.eigvals(a).real < 0)  # stable
+    omega = np.logspace(-2, 4, 200)
+    assert np.allclose(_response2(omega), wk_gain2(omega), rtol=1e-9, atol=0)
+    # the standard's tabulated |W_k|
+    for f, ref in ((0.5, 0.418), (1.0, 0.482), (6.3, 1.054)):
+        assert math.sqrt(_response2(np.array([2 * math.pi * f]))[0]) == pytest.approx(ref, abs=2e-3)
+        assert wk_gain(f) == pytest.approx(ref, abs=2e-3)
+
+
+@pytest.mark.parametrize(("cls", "speed"), [("B", 30.0), ("D", 90.0)])
+def test_weighted_linear_simulation_matches_spectral(paper, cls: str, speed: float) -> None:
+    road = Road.iso(cls)  # 2 km
+    gammas = [0.1, 0.3, 0.6]
+    td = simulate_sweep(paper, road, speed, gammas, model="linear", weighting="iso2631")
+    ref = spectral_sigmas(paper.vehicle, road, speed / 3.6, gammas, weighting="iso2631")
+    assert np.all(np.abs(td / ref - 1) <= 0.02)
+    # the weighting changes sigma_a only, and changes it
+    plain = simulate_sweep(paper, road, speed, gammas, model="linear")
+    assert np.allclose(td[:, 1:], plain[:, 1:], rtol=1e-12)
+    assert np.all(np.abs(td[:, 0] / plain[:, 0] - 1) > 0.05)
+
+
+def test_weighted_gradient_and_model(paper) -> None:
+    road = Road.iso("C", length=300.0)
+    res = simulate(paper, road, 60.0, 0.3, weighting="iso2631", gradient=True)
+    h = 1e-5
+    up = simulate(paper, road, 60.0, 0.3 + h, weighting="iso2631").sigmas
+    dn = simulate(paper, road, 60.0, 0.3 - h, weighting="iso2631").sigmas
+    assert np.allclose(res.gradient, (up - dn) / (2 * h), rtol=1e-5)
+    model = SimulatedModel(paper, weighting="iso2631")
+    grid = model.grid([road], [60.0], np.array([0.3]))
+    assert np.allclose(grid[0, 0, 0], res.sigmas, rtol=1e-12)
+
+
+def test_unknown_weighting_is_an_error(paper) -> None:
+    with pytest.raises(ParameterError, match="weighting must be one of"):
+        simulate(paper, Road.iso("C", length=300.0), 60.0, 0.3, weighting="iso")
