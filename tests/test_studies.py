@@ -20,6 +20,7 @@ EXPECTED = {
     "fig4_qz.py": {"fig4.png", "fig4.pdf"},
     "fig5_qz_no_friction.py": {"fig5.png", "fig5.pdf"},
     "table_optima.py": {"report.md", "results.json", "results.csv"},
+    "asymmetric_damper.py": {"asymmetric.json", "asymmetric.png", "asymmetric.pdf"},
 }
 
 
@@ -50,7 +51,10 @@ def test_driver_holds_no_library_logic() -> None:
             for line in path.read_text().splitlines()
             if line.strip() and not line.startswith(("import", "from", "#"))
         ]
-        assert "from quartercar.paper import driver_main" in path.read_text()
+        text = path.read_text()
+        assert any(
+            f"from quartercar.{m} import driver_main" in text for m in ("paper", "asymmetric")
+        )
         assert "def " not in path.read_text() and len(code) < 12, path.name
 
 

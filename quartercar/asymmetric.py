@@ -1,0 +1,715 @@
+r"""Asymmetric damper: optimum relative damping and rebound/compression ratio.
+
+The paper's announced next stage, for the non-linear model: the damper's
+slope is ``c1 kappa_c`` in compression and ``c1 kappa_r`` in rebound
+(``compression_factor``, ``rebound_factor`` of
+:class:`~quartercar.parameters.NonlinearParams`), and both ``gamma`` and the
+ratio ``r = kappa_r / kappa_c`` are design variables.
+
+Parameterisation
+----------------
+``kappa_c = 2 / (1 + r)``, ``kappa_r = 2 r / (1 + r)``: the mean of the two
+slopes stays ``c1 = gamma c1kr`` (``c1kr`` of the linear model, as
+everywhere), so ``gamma`` keeps its meaning and ``r = 1`` is the symmetric
+damper of the paper. The NLP works in ``s = ln r`` (the ratio's bounds
+``(0.25, 4)`` become a symmetric interval), and the grid is geometric in
+``r``, so "one grid cell" is a step in ``gamma`` and a step in ``ln r``.
+
+Objective
+---------
+The same Qz (eq. 8-12) for one road and speed, under the same travel
+constraint ``6 sigma_uz <= r_zg``. Normalisation (``normalisation=``):
+
+* ``"symmetric"`` (default): the constants of the symmetric damper's sweep
+  over the gamma grid (``r = 1``), i.e. exactly those of the one-variable
+  problem of :mod:`quartercar.optimize` for this case, so the two Qz are
+  comparable and ``Qz(gamma, r = 1)`` is the paper's Qz;
+* ``"domain"``: the same rule applied to the whole 2-D design domain
+  (maxima and minimum over the ``(gamma, r)`` grid).
+
+Solution
+--------
+Ipopt (``casadi.nlpsol``) over ``(gamma, s)`` with exact gradients:
+``d sigma / d gamma`` and ``d sigma / d s`` from one forward-AD run of the
+compiled simulation (:class:`quartercar.simulate.SigmaJet`), memoised per
+point; limited-memory Hessian. It starts from the 2-D grid optimum and is
+checked against it: within one grid cell and Qz not below the best grid Qz.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from .criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
+from .errors import ParameterError, QuartercarError, SolverError
+from .models.nonlinear import NONLINEAR_PARAMS
+from .optimize import QZ_TOLERANCE, IpoptSettings
+from .parameters import Params, Road, Study
+from .simulate import JetDirection, SigmaJet, simulate_sweep
+
+__all__ = [
+    "AsymmetricGrid",
+    "AsymmetricOptimum",
+    "damper_factors",
+    "asymmetric_grid",
+    "optimize_asymmetric",
+    "plot_asymmetric",
+    "driver_main",
+]
+
+_IC = NONLINEAR_PARAMS.index("compression_factor")
+_IR = NONLINEAR_PARAMS.index("rebound_factor")
+
+
+def damper_factors(ratio: Any) -> tuple[Any, Any]:
+    """``(kappa_c, kappa_r) = (2 / (1 + r), 2 r / (1 + r))`` for ``r = kappa_r / kappa_c``."""
+    return 2.0 / (1.0 + ratio), 2.0 * ratio / (1.0 + ratio)
+
+
+def _check_bounds(ratio_bounds: tuple[float, float]) -> tuple[float, float]:
+    lo, hi = (float(v) for v in ratio_bounds)
+    if not (0 < lo <= 1.0 <= hi < math.inf) or lo == hi:
+        raise ParameterError(
+            f"ratio_bounds must be (lo, hi) with 0 < lo <= 1 <= hi, lo < hi, got {ratio_bounds!r}"
+        )
+    return lo, hi
+
+
+def _with_ratio(params: Params, ratio: float) -> Params:
+    kc, kr = damper_factors(ratio)
+    nl = replace(params.nonlinear, compression_factor=float(kc), rebound_factor=float(kr))
+    return replace(params, nonlinear=nl)
+
+
+@dataclass(frozen=True)
+class AsymmetricGrid:
+    """Sigma's of the non-linear model on a ``(gamma, r)`` grid for one road and speed.
+
+    Attributes
+    ----------
+    gammas : numpy.ndarray
+        Relative damping grid [-] (``c1 = gamma c1kr`` is the mean slope).
+    ratios : numpy.ndarray
+        Rebound/compression ratios ``r`` [-], geometric, holding 1.
+    sigma : numpy.ndarray
+        Shape ``(n_gamma, n_ratio, 3)``: sigma_a [m/s^2], sigma_F [N], sigma_uz [m].
+    norm : Normalisation
+        The constants of the chosen normalisation.
+    qz : numpy.ndarray
+        Qz [%] on the grid, shape ``(n_gamma, n_ratio)``.
+    feasible : numpy.ndarray
+        ``6 sigma_uz <= r_zg`` on the grid.
+    road, speed_kmh, weights, travel_limit, normalisation, friction
+        The case.
+    """
+
+    gammas: np.ndarray
+    ratios: np.ndarray
+    sigma: np.ndarray
+    norm: Normalisation
+    qz: np.ndarray
+    feasible: np.ndarray
+    road: str
+    speed_kmh: float
+    weights: tuple[float, float]
+    travel_limit: float
+    normalisation: str
+    friction: float
+
+    def reweighted(self, weights: tuple[float, float]) -> AsymmetricGrid:
+        """The same grid with another weight set (Qz recomputed, no simulation)."""
+        Study(weights=(tuple(weights),))  # validates the weights
+        w = (float(weights[0]), float(weights[1]))
+        q = np.asarray(qz(self.sigma[:, :, 0], self.sigma[:, :, 1], self.norm, w))
+        return replace(self, weights=w, qz=q)
+
+    def best(self) -> tuple[int, int]:
+        """Indices ``(i_gamma, i_ratio)`` of the best feasible grid point.
+
+        If no point is feasible: the one with the smallest sigma_uz.
+        """
+        if self.feasible.any():
+            flat = np.argmax(np.where(self.feasible, self.qz, -np.inf))
+        else:
+            flat = np.argmin(self.sigma[:, :, 2])
+        i, j = np.unravel_index(flat, self.qz.shape)
+        return int(i), int(j)
+
+
+@dataclass(frozen=True)
+class AsymmetricOptimum:
+    """The optimum asymmetric damper for one road, speed and weight set.
+
+    Attributes
+    ----------
+    gamma : float
+        Optimum relative damping [-] (mean slope ``c1 = gamma c1kr``).
+    ratio : float
+        Optimum rebound/compression ratio ``r = kappa_r / kappa_c`` [-].
+    kappa_c, kappa_r : float
+        ``2/(1+r)``, ``2r/(1+r)`` [-].
+    c1 : float
+        Mean slope ``gamma c1kr`` [N s/m].
+    c1_compression, c1_rebound : float
+        ``kappa_c c1``, ``kappa_r c1`` [N s/m].
+    Qz : float
+        Objective at the optimum [%].
+    gamma_grid, ratio_grid, Qz_grid : float
+        Best feasible 2-D grid point and its Qz [%].
+    gamma_symmetric, Qz_symmetric : float
+        Best symmetric damper (``r = 1``) by the same NLP restricted to
+        ``r = 1`` (started from the r = 1 grid column) [-], [%].
+    feasible : bool
+        Whether ``6 sigma_uz <= r_zg`` can be met on the grid.
+    sigma_a, sigma_F, sigma_uz : float
+        At the optimum [m/s^2], [N], [m].
+    travel_margin : float
+        ``r_zg - 6 sigma_uz`` [m].
+    solver_status : str
+    agrees_with_grid : bool
+        Within one grid cell (a gamma step and a ``ln r`` step) of the grid
+        optimum, and Qz not below the best grid Qz.
+    road, speed_kmh, weights, friction, normalisation
+        The case (speed in km/h, friction F_T in N).
+    """
+
+    road: str
+    speed_kmh: float
+    weights: tuple[float, float]
+    gamma: float
+    ratio: float
+    kappa_c: float
+    kappa_r: float
+    c1: float
+    c1_compression: float
+    c1_rebound: float
+    Qz: float
+    gamma_grid: float
+    ratio_grid: float
+    Qz_grid: float
+    gamma_symmetric: float
+    Qz_symmetric: float
+    feasible: bool
+    sigma_a: float
+    sigma_F: float
+    sigma_uz: float
+    travel_margin: float
+    solver_status: str
+    agrees_with_grid: bool
+    friction: float
+    normalisation: str
+
+    def record(self) -> dict[str, Any]:
+        """A JSON-ready dict (SI units, speed in km/h)."""
+        d = asdict(self)
+        d["weights"] = list(self.weights)
+        return d
+
+
+def _ratio_grid(ratio_bounds: tuple[float, float], n_ratio: int) -> np.ndarray:
+    """Geometric grid over the bounds holding ``r = 1`` (``n_ratio`` odd if symmetric)."""
+    lo, hi = _check_bounds(ratio_bounds)
+    if isinstance(n_ratio, bool) or not isinstance(n_ratio, int) or n_ratio < 3:
+        raise ParameterError(f"n_ratio must be an integer >= 3, got {n_ratio!r}")
+    s = np.linspace(math.log(lo), math.log(hi), n_ratio)
+    k = int(np.argmin(np.abs(s)))
+    s[k] = 0.0  # exactly the symmetric damper
+    return np.exp(s)
+
+
+def _resolve(params: Params, study: Study | None, travel_limit: float | None) -> tuple:
+    if not isinstance(params, Params):
+        raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
+    study = study or params.study
+    r_zg = float(travel_limit if travel_limit is not None else study.travel_limit)
+    if not (math.isfinite(r_zg) and r_zg > 0):
+        raise ParameterError(f"travel_limit must be positive [m], got {travel_limit!r}")
+    return study, r_zg
+
+
+def asymmetric_grid(
+    params: Params,
+    road: Road,
+    speed_kmh: float,
+    weights: tuple[float, float],
+    ratio_bounds: tuple[float, float] = (0.25, 4.0),
+    n_ratio: int = 9,
+    *,
+    study: Study | None = None,
+    travel_limit: float | None = None,
+    normalisation_mode: str = "symmetric",
+    friction: float | None = None,
+    dt: float | None = None,
+    length: float | None = None,
+    settle: float | None = None,
+) -> AsymmetricGrid:
+    """Sigma's and Qz of the non-linear model on the ``(gamma, r)`` grid.
+
+    ``gamma`` on the grid of ``study`` (default ``params.study``), ``r`` on
+    ``n_ratio`` geometric points over ``ratio_bounds`` (holding 1). One road
+    realisation shared by every point (common random numbers). The
+    simulation options are those of :func:`quartercar.simulate.simulate`.
+    """
+    study, r_zg = _resolve(params, study, travel_limit)
+    if normalisation_mode not in ("symmetric", "domain"):
+        raise ParameterError(
+            f"normalisation must be 'symmetric' or 'domain', got {normalisation_mode!r}"
+        )
+    Study(weights=(tuple(weights),))  # validates the weights
+    gammas = np.asarray(study.gammas, dtype=float)
+    ratios = _ratio_grid(ratio_bounds, n_ratio)
+    f_t = float(params.nonlinear.friction if friction is None else friction)
+    sigma = np.empty((gammas.size, ratios.size, 3))
+    for j, r in enumerate(ratios):
+        sigma[:, j] = simulate_sweep(
+            _with_ratio(params, float(r)),
+            road,
+            speed_kmh,
+            gammas,
+            model="nonlinear",
+            friction=f_t,
+            dt=dt,
+            length=length,
+            settle=settle,
+        )
+    if normalisation_mode == "symmetric":
+        k = int(np.flatnonzero(ratios == 1.0)[0])
+        (norm,) = normalisation(sigma[None, :, k, 0], sigma[None, :, k, 1])
+    else:
+        (norm,) = normalisation(
+            sigma[None, :, :, 0].reshape(1, -1), sigma[None, :, :, 1].reshape(1, -1)
+        )
+    q = qz(sigma[:, :, 0], sigma[:, :, 1], norm, weights)
+    return AsymmetricGrid(
+        gammas=gammas,
+        ratios=ratios,
+        sigma=sigma,
+        norm=norm,
+        qz=np.asarray(q),
+        feasible=TRAVEL_FACTOR * sigma[:, :, 2] <= r_zg,
+        road=road.name,
+        speed_kmh=float(speed_kmh),
+        weights=(float(weights[0]), float(weights[1])),
+        travel_limit=r_zg,
+        normalisation=normalisation_mode,
+        friction=f_t,
+    )
+
+
+class _AsymmetricSigma(ca.Callback):
+    """``(gamma, s = ln r) -> sigma's`` with the 3x2 Jacobian by forward AD (memoised)."""
+
+    def __init__(self, jet: SigmaJet) -> None:
+        ca.Callback.__init__(self)
+        self._jet = jet
+        self._memo: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}
+        self._jac: ca.Callback | None = None
+        self.construct("sigma_asym", {"enable_fd": False})
+
+    def get_n_in(self) -> int:
+        return 1
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(2, 1)
+
+    def get_sparsity_out(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(3, 1)
+
+    def values(self, x: Any) -> tuple[np.ndarray, np.ndarray]:
+        """``(sigma's, d sigma's / d(gamma, s))`` at ``x = (gamma, s)``."""
+        xv = np.asarray(x, dtype=float).ravel()
+        key = (float(xv[0]), float(xv[1]))
+        if key not in self._memo:
+            gamma, s = key
+            r = math.exp(s)
+            p = self._jet.p.copy()
+            p[_IC], p[_IR] = damper_factors(r)
+            dp = np.zeros_like(p)
+            dk = 2.0 * r / (1.0 + r) ** 2  # d kappa_r / ds = -d kappa_c / ds
+            dp[_IC], dp[_IR] = -dk, dk
+            sig, dg, ds, _ = self._jet.evaluate(gamma, JetDirection(dp), p=p)
+            if len(self._memo) > 256:
+                self._memo.clear()
+            self._memo[key] = (sig, np.column_stack([dg, ds]))
+        return self._memo[key]
+
+    def eval(self, args: list) -> list:
+        return [ca.DM(self.values(args[0])[0])]
+
+    def has_jacobian(self) -> bool:
+        return True
+
+    def get_jacobian(self, name: str, inames: list, onames: list, opts: dict) -> ca.Callback:
+        self._jac = _AsymmetricJacobian(self, name, opts)
+        return self._jac
+
+
+class _AsymmetricJacobian(ca.Callback):
+    def __init__(self, parent: _AsymmetricSigma, name: str, opts: dict) -> None:
+        ca.Callback.__init__(self)
+        self._parent = parent
+        self.construct(name, {**opts, "enable_fd": False})
+
+    def get_n_in(self) -> int:
+        return 2
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(2, 1) if i == 0 else ca.Sparsity.dense(3, 1)
+
+    def get_sparsity_out(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(3, 2)
+
+    def eval(self, args: list) -> list:
+        return [ca.DM(self._parent.values(args[0])[1])]
+
+
+def _solve(
+    fn: _AsymmetricSigma,
+    norm: Normalisation,
+    weights: tuple[float, float],
+    r_zg: float,
+    lbx: list[float],
+    ubx: list[float],
+    x0: list[float],
+    objective: str,
+    settings: IpoptSettings,
+) -> tuple[np.ndarray, str]:
+    x = ca.MX.sym("x", 2)
+    sig = fn(x)
+    travel = TRAVEL_FACTOR * sig[2] / r_zg
+    if objective == "qz":
+        f = -qz(sig[0], sig[1], norm, weights) / 100.0
+        ubg = 0.0
+    else:
+        f = travel
+        ubg = math.inf
+    opts = settings.options("limited-memory")
+    solver = ca.nlpsol("quartercar_asym", "ipopt", {"x": x, "f": f, "g": travel - 1.0}, opts)
+    sol = solver(x0=x0, lbx=lbx, ubx=ubx, ubg=ubg)
+    stats = solver.stats()
+    status = str(stats.get("return_status", "unknown"))
+    if not stats.get("success", False):
+        raise SolverError(f"Ipopt did not converge: {status}")
+    return np.asarray(sol["x"]).ravel(), status
+
+
+def optimize_asymmetric(
+    params: Params,
+    road: Road,
+    speed_kmh: float,
+    weights: tuple[float, float],
+    ratio_bounds: tuple[float, float] = (0.25, 4.0),
+    n_ratio: int = 9,
+    *,
+    study: Study | None = None,
+    travel_limit: float | None = None,
+    normalisation_mode: str = "symmetric",
+    friction: float | None = None,
+    dt: float | None = None,
+    length: float | None = None,
+    settle: float | None = None,
+    settings: IpoptSettings = IpoptSettings(),
+    grid: AsymmetricGrid | None = None,
+) -> tuple[AsymmetricOptimum, AsymmetricGrid]:
+    """The optimum ``(gamma, r)`` of the non-linear model, and the 2-D grid that checks it.
+
+    Parameters
+    ----------
+    params : Params
+    road : Road
+        A random road (its ``length``, unless ``length`` is given).
+    speed_kmh : float
+        [km/h]
+    weights : (float, float)
+        ``(w_k, w_b)``.
+    ratio_bounds : (float, float)
+        Bounds of ``r = kappa_r / kappa_c`` [-], holding 1.
+    n_ratio : int
+        Points of the geometric ``r`` grid.
+    study : Study, optional
+        The gamma grid and bounds (default ``params.study``).
+    travel_limit : float, optional
+        ``r_zg`` [m] (default ``study.travel_limit``).
+    normalisation_mode : {"symmetric", "domain"}
+        See the module docstring.
+    friction, dt, length, settle
+        Simulation options (:func:`quartercar.simulate.simulate`).
+    settings : IpoptSettings
+    grid : AsymmetricGrid, optional
+        A grid already computed with these arguments.
+
+    Raises
+    ------
+    SolverError
+        If Ipopt fails.
+    """
+    study, r_zg = _resolve(params, study, travel_limit)
+    if grid is None:
+        grid = asymmetric_grid(
+            params,
+            road,
+            speed_kmh,
+            weights,
+            ratio_bounds,
+            n_ratio,
+            study=study,
+            travel_limit=r_zg,
+            normalisation_mode=normalisation_mode,
+            friction=friction,
+            dt=dt,
+            length=length,
+            settle=settle,
+        )
+    jet = SigmaJet(
+        params,
+        road,
+        speed_kmh,
+        model="nonlinear",
+        friction=grid.friction,
+        dt=dt,
+        length=length,
+        settle=settle,
+    )
+    fn = _AsymmetricSigma(jet)
+    g, r = grid.gammas, grid.ratios
+    i, j = grid.best()
+    feasible = bool(grid.feasible.any())
+    objective = "qz" if feasible else "travel"
+    lo, hi = _check_bounds(ratio_bounds)
+    lbx = [float(g[0]), math.log(lo)]
+    ubx = [float(g[-1]), math.log(hi)]
+    try:
+        x, status = _solve(
+            fn,
+            grid.norm,
+            grid.weights,
+            r_zg,
+            lbx,
+            ubx,
+            [float(g[i]), math.log(r[j])],
+            objective,
+            settings,
+        )
+        k = int(np.flatnonzero(r == 1.0)[0])
+        if feasible and grid.feasible[:, k].any():
+            i_sym = int(np.argmax(np.where(grid.feasible[:, k], grid.qz[:, k], -np.inf)))
+            x_sym, _ = _solve(
+                fn,
+                grid.norm,
+                grid.weights,
+                r_zg,
+                [lbx[0], 0.0],
+                [ubx[0], 0.0],
+                [float(g[i_sym]), 0.0],
+                "qz",
+                settings,
+            )
+            sig_sym = fn.values(x_sym)[0]
+            gamma_sym = float(x_sym[0])
+            qz_sym = float(qz(sig_sym[0], sig_sym[1], grid.norm, grid.weights))
+        else:
+            gamma_sym, qz_sym = math.nan, math.nan
+    except SolverError as exc:
+        raise SolverError(
+            f"{exc} (asymmetric damper, road {grid.road}, {speed_kmh:g} km/h); "
+            f"grid optimum gamma = {g[i]:.3f}, r = {r[j]:.3f}"
+        ) from None
+    sig = fn.values(x)[0]
+    q = float(qz(sig[0], sig[1], grid.norm, grid.weights))
+    gamma, ratio = float(x[0]), math.exp(float(x[1]))
+    kc, kr = damper_factors(ratio)
+    dg = float(np.max(np.diff(g))) if g.size > 1 else 0.0
+    ds = float(np.max(np.diff(np.log(r))))
+    agrees = (
+        abs(gamma - g[i]) <= dg * (1 + 1e-9)
+        and abs(math.log(ratio) - math.log(r[j])) <= ds * (1 + 1e-9)
+        and (not feasible or q >= float(grid.qz[i, j]) - QZ_TOLERANCE)
+    )
+    c1 = gamma * jet.c1kr
+    opt = AsymmetricOptimum(
+        road=grid.road,
+        speed_kmh=float(speed_kmh),
+        weights=grid.weights,
+        gamma=gamma,
+        ratio=ratio,
+        kappa_c=float(kc),
+        kappa_r=float(kr),
+        c1=c1,
+        c1_compression=c1 * kc,
+        c1_rebound=c1 * kr,
+        Qz=q,
+        gamma_grid=float(g[i]),
+        ratio_grid=float(r[j]),
+        Qz_grid=float(grid.qz[i, j]),
+        gamma_symmetric=gamma_sym,
+        Qz_symmetric=qz_sym,
+        feasible=feasible,
+        sigma_a=float(sig[0]),
+        sigma_F=float(sig[1]),
+        sigma_uz=float(sig[2]),
+        travel_margin=float(r_zg - TRAVEL_FACTOR * sig[2]),
+        solver_status=status,
+        agrees_with_grid=bool(agrees),
+        friction=grid.friction,
+        normalisation=grid.normalisation,
+    )
+    return opt, grid
+
+
+def plot_asymmetric(
+    grid: AsymmetricGrid, optimum: AsymmetricOptimum | None = None, ax: Any = None
+) -> Any:
+    """Qz over ``(gamma, r)`` (log r axis), the infeasible region hatched, the optima marked."""
+    if ax is None:
+        from .plotting import new_figure
+
+        _, ax = new_figure(figsize=(6.4, 4.6))
+    gg, rr = np.meshgrid(grid.gammas, grid.ratios, indexing="ij")
+    cs = ax.contourf(gg, rr, grid.qz, levels=20, cmap="viridis")
+    ax.figure.colorbar(cs, ax=ax, label="$Q_z$ [%]")
+    if not grid.feasible.all():
+        ax.contourf(
+            gg, rr, (~grid.feasible).astype(float), levels=[0.5, 1.5], colors="none", hatches=["//"]
+        )
+        ax.contour(gg, rr, grid.feasible.astype(float), levels=[0.5], colors="w", linewidths=1.0)
+    i, j = grid.best()
+    ax.plot(
+        grid.gammas[i], grid.ratios[j], "s", mfc="none", mec="w", ms=10, label="2-D grid optimum"
+    )
+    if optimum is not None:
+        ax.plot(optimum.gamma, optimum.ratio, "r*", ms=12, label="NLP optimum")
+        if math.isfinite(optimum.gamma_symmetric):
+            ax.plot(optimum.gamma_symmetric, 1.0, "wo", ms=6, label="symmetric optimum")
+    ax.axhline(1.0, color="w", lw=0.6, ls=":")
+    ax.set_yscale("log")
+    ax.set_yticks(grid.ratios, [f"{r:.3g}" for r in grid.ratios])
+    ax.minorticks_off()
+    ax.set_xlabel(r"relative damping $\gamma$ (mean slope) [-]")
+    ax.set_ylabel(r"rebound/compression ratio $r = \kappa_r/\kappa_c$ [-]")
+    ax.set_title(
+        f"non-linear, $F_T$ = {grid.friction:g} N, road {grid.road}, {grid.speed_kmh:g} km/h, "
+        f"w = {grid.weights[0]:g}/{grid.weights[1]:g}"
+    )
+    ax.legend(loc="upper right", fontsize=8)
+    return ax
+
+
+# ---------------------------------------------------------------- study driver
+
+#: The cases of the full study: roads and speeds [km/h].
+STUDY_ROADS = ("B", "C", "D")
+STUDY_SPEEDS = (30.0, 60.0, 90.0, 120.0)
+QUICK_NOTE = "QUICK MODE: road C, 60 km/h, 300 m road, coarse grids"
+
+
+def run_study(
+    out: str | Path,
+    params: Params,
+    quick: bool = False,
+    weights: Sequence[tuple[float, float]] | None = None,
+) -> list[Path]:
+    """The asymmetric-damper study: optima for every road and speed, figure of one case.
+
+    Writes ``asymmetric.json`` (every optimum, SI units) and
+    ``asymmetric.png`` / ``asymmetric.pdf`` (Qz over ``(gamma, r)`` for
+    road C at 60 km/h and the first weight set), atomically.
+    """
+    from .io import atomic_save, atomic_write_json
+
+    out = Path(out)
+    weights = [tuple(w) for w in (weights or params.study.weights)]
+    if quick:
+        cases = [("C", 60.0)]
+        study = replace(params.study, gamma_step=0.1)
+        n_ratio, length = 5, 300.0
+        weights = weights[:1]
+    else:
+        cases = [(r, v) for r in STUDY_ROADS for v in STUDY_SPEEDS]
+        study, n_ratio, length = params.study, 9, None
+    rows = []
+    shown = None
+    for road_class, speed in cases:
+        road = params.road.with_class(road_class)
+        base = asymmetric_grid(
+            params, road, speed, weights[0], n_ratio=n_ratio, study=study, length=length
+        )
+        for w in weights:
+            opt, g = optimize_asymmetric(
+                params,
+                road,
+                speed,
+                w,
+                n_ratio=n_ratio,
+                study=study,
+                length=length,
+                grid=base.reweighted(w),
+            )
+            rows.append(opt.record())
+            if shown is None and road_class == "C" and speed == 60.0:
+                shown = (g, opt)
+    files = [out / "asymmetric.json"]
+    atomic_write_json(
+        files[0],
+        {
+            "note": QUICK_NOTE if quick else "full study",
+            "parameterisation": "kappa_c = 2/(1+r), kappa_r = 2r/(1+r)",
+            "results": rows,
+        },
+    )
+    if shown is not None:
+        ax = plot_asymmetric(*shown)
+        fig = ax.figure
+        fig.tight_layout()
+        for ext in ("png", "pdf"):
+            path = out / f"asymmetric.{ext}"
+            atomic_save(path, lambda fh, ext=ext: fig.savefig(fh, format=ext, dpi=150))
+            files.append(path)
+    return files
+
+
+def driver_main(argv: Sequence[str] | None, description: str | None = None) -> int:
+    """Entry point of ``studies/asymmetric_damper.py``: ``--out DIR [--quick] [--params F]``.
+
+    Returns the exit status (0, 2 for bad input, 130 when interrupted).
+    """
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--out", default="results", metavar="DIR", help="output folder")
+    parser.add_argument("--quick", action="store_true", help="reduced study (tests, notebooks)")
+    parser.add_argument("--params", metavar="FILE", help="TOML parameter file")
+    args = parser.parse_args(argv)
+    try:
+        if args.params:
+            from .config import load_params
+
+            params = load_params(args.params)
+        else:
+            from .parameters import paper_case
+
+            params = paper_case()
+        files = run_study(args.out, params, quick=args.quick)
+    except QuartercarError as exc:
+        sys.stderr.write(f"{parser.prog}: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write(f"{parser.prog}: interrupted\n")
+        return 130
+    if args.quick:
+        print(QUICK_NOTE)
+    for f in files:
+        print(f)
+    return 0

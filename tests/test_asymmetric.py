@@ -1,0 +1,94 @@
+"""Asymmetric damper: two-variable NLP over (gamma, r) against the 2-D grid."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from quartercar.asymmetric import (
+    _AsymmetricSigma,
+    asymmetric_grid,
+    damper_factors,
+    optimize_asymmetric,
+    plot_asymmetric,
+)
+from quartercar.errors import ParameterError
+from quartercar.optimize import optimize, sweep
+from quartercar.parameters import Road
+from quartercar.simulate import SigmaJet, simulate
+from quartercar.simulated import SimulatedModel
+
+WEIGHTS = (0.5, 0.5)
+
+
+def test_damper_factors_keep_the_mean() -> None:
+    for r in (0.25, 1.0, 3.0):
+        kc, kr = damper_factors(r)
+        assert kr / kc == pytest.approx(r) and (kc + kr) / 2 == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize(("cls", "speed"), [("C", 60.0), ("D", 90.0)])
+def test_nlp_agrees_with_2d_grid(paper, cls: str, speed: float) -> None:
+    road = Road.iso(cls, length=300.0)
+    opt, grid = optimize_asymmetric(paper, road, speed, WEIGHTS)
+    assert opt.solver_status == "Solve_Succeeded" and opt.feasible
+    i, j = grid.best()
+    assert abs(opt.gamma - grid.gammas[i]) <= 0.02 + 1e-12
+    assert abs(math.log(opt.ratio / grid.ratios[j])) <= math.log(4.0) / 4 + 1e-12
+    assert opt.Qz >= grid.qz[i, j] - 1e-6
+    assert opt.Qz >= opt.Qz_symmetric - 1e-6  # the symmetric damper is a special case
+    assert opt.agrees_with_grid
+    assert opt.travel_margin >= -1e-9
+    if cls == "D":  # the travel constraint holds this optimum
+        assert abs(opt.travel_margin) < 1e-6
+    # the symmetric restriction is the one-variable problem of quartercar.optimize
+    model = SimulatedModel(paper)
+    res = sweep(model, paper, roads=[road], speeds_kmh=[speed])
+    (one,) = optimize(model, res, [WEIGHTS], None, paper)
+    assert opt.gamma_symmetric == pytest.approx(one.gamma, abs=1e-5)
+    assert opt.Qz_symmetric == pytest.approx(one.Qz, abs=1e-5)
+    ax = plot_asymmetric(grid, opt)
+    assert ax.get_yscale() == "log"
+
+
+def test_gradient_in_gamma_and_ratio(paper) -> None:
+    road = Road.iso("C", length=300.0)
+    fn = _AsymmetricSigma(SigmaJet(paper, road, 60.0))
+    x = np.array([0.3, math.log(1.7)])
+    sig, jac = fn.values(x)
+
+    def sim(gamma: float, s: float) -> np.ndarray:
+        kc, kr = damper_factors(math.exp(s))
+        nl = replace(paper.nonlinear, compression_factor=kc, rebound_factor=kr)
+        return simulate(replace(paper, nonlinear=nl), road, 60.0, gamma).sigmas
+
+    assert np.allclose(sig, sim(*x), rtol=1e-12)
+    h = 1e-5
+    fd = np.column_stack(
+        [
+            (sim(x[0] + h, x[1]) - sim(x[0] - h, x[1])) / (2 * h),
+            (sim(x[0], x[1] + h) - sim(x[0], x[1] - h)) / (2 * h),
+        ]
+    )
+    assert np.allclose(jac, fd, rtol=1e-5)
+
+
+def test_grid_holds_the_symmetric_damper(paper) -> None:
+    study = replace(paper.study, gamma_step=0.1)
+    road = Road.iso("B", length=300.0)
+    grid = asymmetric_grid(paper, road, 30.0, WEIGHTS, n_ratio=5, study=study)
+    assert grid.ratios[2] == 1.0 and grid.ratios[0] == pytest.approx(0.25)
+    sym = simulate(paper, road, 30.0, 0.3).sigmas
+    assert np.allclose(grid.sigma[2, 2], sym, rtol=1e-12)
+    dom = asymmetric_grid(
+        paper, road, 30.0, WEIGHTS, n_ratio=5, study=study, normalisation_mode="domain"
+    )
+    assert dom.norm.sigma_a_max == pytest.approx(grid.sigma[:, :, 0].max())
+
+
+def test_bad_ratio_bounds(paper) -> None:
+    with pytest.raises(ParameterError, match="ratio_bounds"):
+        asymmetric_grid(paper, Road.iso("B", length=300.0), 30.0, WEIGHTS, ratio_bounds=(2, 4))
