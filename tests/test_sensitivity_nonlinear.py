@@ -82,3 +82,17 @@ def test_second_derivative_in_gamma(paper) -> None:
     # a zero direction moves nothing
     _, _, d2, d12 = jet.evaluate(0.3, JetDirection(np.zeros_like(jet.p)))
     assert np.all(d2 == 0.0) and np.all(d12 == 0.0)
+
+
+def test_simulated_linear_model_reproduces_spectral_sensitivities(paper) -> None:
+    """Two independent routes: AD through the simulation vs AD through the spectral integrals."""
+    from quartercar.optimize import LinearSpectral
+
+    road = Road.iso("C")  # 2 km
+    sim = optimum_sensitivity(SimulatedModel(paper, "linear"), paper, road, SPEED, WEIGHTS)
+    ref = optimum_sensitivity(LinearSpectral(paper), paper, road, SPEED, WEIGHTS)
+    assert sim.gamma == pytest.approx(ref.gamma, rel=1e-3)
+    for name in ("m1", "m2", "k1", "k2", "c2", "speed_kmh"):
+        assert sim.elasticity[name] == pytest.approx(ref.elasticity[name], rel=0.02, abs=2e-3)
+    assert sim.d_gamma_d["friction"] == 0.0
+    assert abs(sim.elasticity["sd0"]) < 1e-6  # the linear optimum ignores the roughness
