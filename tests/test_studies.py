@@ -20,6 +20,7 @@ EXPECTED = {
     "fig4_qz.py": {"fig4.png", "fig4.pdf"},
     "fig5_qz_no_friction.py": {"fig5.png", "fig5.pdf"},
     "table_optima.py": {"report.md", "results.json", "results.csv"},
+    "asymmetric_damper.py": {"asymmetric.json", "asymmetric.png", "asymmetric.pdf"},
 }
 
 
@@ -101,7 +102,7 @@ def test_driver_holds_no_library_logic() -> None:
         ]
         text = path.read_text()
         assert (
-            "from quartercar.paper import driver_main" in text
+            any(f"from quartercar.{m} import driver_main" in text for m in ("paper", "asymmetric"))
             or "from quartercar.cli import main" in text
         )
         assert "def " not in text and len(code) < 12, path.name
