@@ -50,7 +50,14 @@ import casadi as ca
 import numpy as np
 
 from .criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
-from .errors import ParameterError, QuartercarError, SolverError
+from .errors import (
+    ParameterError,
+    QuartercarError,
+    SolverError,
+    clear_callback_errors,
+    guarded,
+    raise_callback_error,
+)
 from .models.nonlinear import NONLINEAR_PARAMS
 from .optimize import QZ_TOLERANCE, IpoptSettings
 from .parameters import Params, Road, Study
@@ -345,6 +352,7 @@ class _AsymmetricSigma(ca.Callback):
             self._memo[key] = (sig, np.column_stack([dg, ds]))
         return self._memo[key]
 
+    @guarded
     def eval(self, args: list) -> list:
         return [ca.DM(self.values(args[0])[0])]
 
@@ -374,6 +382,7 @@ class _AsymmetricJacobian(ca.Callback):
     def get_sparsity_out(self, i: int) -> ca.Sparsity:
         return ca.Sparsity.dense(3, 2)
 
+    @guarded
     def eval(self, args: list) -> list:
         return [ca.DM(self._parent.values(args[0])[1])]
 
@@ -400,10 +409,12 @@ def _solve(
         ubg = math.inf
     opts = settings.options("limited-memory")
     solver = ca.nlpsol("quartercar_asym", "ipopt", {"x": x, "f": f, "g": travel - 1.0}, opts)
+    clear_callback_errors()
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, ubg=ubg)
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     if not stats.get("success", False):
+        raise_callback_error()  # an interrupt or a simulation error, as itself
         raise SolverError(f"Ipopt did not converge: {status}")
     return np.asarray(sol["x"]).ravel(), status
 

@@ -50,3 +50,42 @@ class SolverError(QuartercarError):
 
 class NoCompilerWarning(UserWarning):
     """No working C compiler: a Function runs in CasADi's (slower) virtual machine."""
+
+
+# Errors raised inside Python callbacks that a C++ solver (Ipopt through
+# CasADi) called: the solver only reports "NonIpopt_Exception_Thrown", so the
+# callback records the real error here and the caller re-raises it.
+_CALLBACK_ERRORS: list[BaseException] = []
+
+
+def guarded(method):
+    """Decorate a CasADi ``Callback.eval``: record any exception it raises."""
+
+    def wrapper(self, *args, **kwargs):
+        try:
+            return method(self, *args, **kwargs)
+        except BaseException as exc:
+            _CALLBACK_ERRORS.append(exc)
+            raise
+
+    wrapper.__name__ = method.__name__
+    wrapper.__doc__ = method.__doc__
+    return wrapper
+
+
+def clear_callback_errors() -> None:
+    """Forget recorded callback errors (call before a solve)."""
+    _CALLBACK_ERRORS.clear()
+
+
+def raise_callback_error() -> None:
+    """Re-raise the first error recorded in a callback since the last clear.
+
+    An interrupt (KeyboardInterrupt, e.g. from SIGTERM) or a
+    :class:`QuartercarError` (e.g. a diverging simulation naming ``dt``) then
+    reaches the user as itself, not as an opaque solver failure.
+    """
+    if _CALLBACK_ERRORS:
+        exc = _CALLBACK_ERRORS[0]
+        _CALLBACK_ERRORS.clear()
+        raise exc

@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 
 from .criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
-from .errors import ParameterError, SolverError
+from .errors import ParameterError, SolverError, clear_callback_errors, raise_callback_error
 from .models.linear import critical_damping, natural_frequencies
 from .parameters import Params, Road, Study
 from .spectral import SPECTRAL_PARAMS, SpectralSettings, sigma_function, spectral_params
@@ -423,6 +423,7 @@ def solve_nlp(
             [travel_limit, mode],
         ]
     )
+    clear_callback_errors()
     sol = solver(
         x0=x0,
         lbx=bounds[0],
@@ -433,6 +434,7 @@ def solve_nlp(
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     if not stats.get("success", False):
+        raise_callback_error()  # an interrupt or a simulation error, as itself
         raise SolverError(f"Ipopt did not converge: {status}")
     return float(sol["x"]), status
 

@@ -113,7 +113,7 @@ import numpy as np
 
 from .comfort import wk_state_space
 from .compile import compiled
-from .errors import ParameterError, SimulationDivergedError
+from .errors import ParameterError, SimulationDivergedError, guarded
 from .models.linear import LINEAR_PARAMS, critical_damping, linear_model
 from .models.nonlinear import NONLINEAR_PARAMS, NonlinearQuarterCar, nonlinear_model
 from .parameters import Params, Road
@@ -968,6 +968,7 @@ class _SigmaCallback(ca.Callback):
             self._memo[key] = (sig, grad)
         return self._memo[key]
 
+    @guarded
     def eval(self, args: list) -> list:
         return [ca.DM(self.values(float(args[0]))[0])]
 
@@ -999,6 +1000,7 @@ class _SigmaJacobian(ca.Callback):
     def get_sparsity_out(self, i: int) -> ca.Sparsity:
         return ca.Sparsity.dense(3, 1)
 
+    @guarded
     def eval(self, args: list) -> list:
         return [ca.DM(self._parent.values(float(args[0]))[1])]
 
