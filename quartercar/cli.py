@@ -346,6 +346,44 @@ def build_parser() -> argparse.ArgumentParser:
     _study_output(ci)
     _common(ci)
 
+    asy = sub.add_parser(
+        "asymmetric", help="optimum gamma and rebound/compression ratio (non-linear)"
+    )
+    _cases(asy, model=False)
+    _gamma_grid(asy)
+    asy.add_argument(
+        "--weights",
+        nargs=2,
+        type=_weight,
+        metavar=("WK", "WB"),
+        default=None,
+        help="comfort and safety weights (default 0.5 0.5)",
+    )
+    asy.add_argument(
+        "--ratio-bounds",
+        nargs=2,
+        type=_positive_float("--ratio-bounds"),
+        metavar=("LO", "HI"),
+        default=(0.25, 4.0),
+        help="range of r = kappa_r/kappa_c (default 0.25 4)",
+    )
+    asy.add_argument(
+        "--n-ratio",
+        type=_positive_int("--n-ratio"),
+        default=9,
+        metavar="N",
+        help="grid points in r for the cross-check (default 9)",
+    )
+    asy.add_argument(
+        "--normalisation",
+        choices=["symmetric", "domain"],
+        default="symmetric",
+        help="Qz normalisation from the r = 1 sweep (default) or the 2-D grid",
+    )
+    _simulation_flags(asy, jobs=False)
+    _study_output(asy)
+    _common(asy)
+
     pp = sub.add_parser("paper", help="reproduce the paper's study: figures 2-5, tables, report")
     pp.add_argument(
         "--out", metavar="DIR", default="results", help="output folder (default ./results)"
@@ -421,7 +459,7 @@ def _model(args: argparse.Namespace, params: Params, executor: Any = None) -> An
             options["weighting"] = comfort
         return make_model("linear", params, **options)
     if comfort != "none":
-        raise ParameterError("--comfort iso2631 is available with --model linear only")
+        options["weighting"] = comfort
     if getattr(args, "dt", None) is not None:
         options["dt"] = args.dt
     return make_model(
@@ -906,6 +944,68 @@ def cmd_confidence(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_asymmetric(args: argparse.Namespace) -> int:
+    """``quartercar asymmetric``: two-variable NLP over gamma and r (non-linear)."""
+    from .asymmetric import optimize_asymmetric, plot_asymmetric
+    from .plotting import new_figure
+
+    params = _load(args)
+    study = _study(args, params)
+    road_name, speed = _single_case(study, "asymmetric")
+    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    lo, hi = args.ratio_bounds
+    if not lo < hi:
+        raise ParameterError(f"--ratio-bounds expects LO < HI, got {lo:g} {hi:g}")
+    opt, grid = optimize_asymmetric(
+        params,
+        params.road.with_class(road_name),
+        speed,
+        weights,
+        (lo, hi),
+        args.n_ratio,
+        study=study,
+        travel_limit=study.travel_limit,
+        normalisation_mode=args.normalisation,
+        friction=args.friction,
+        dt=args.dt,
+    )
+    fig, ax = new_figure(figsize=(6.5, 4.5))
+    plot_asymmetric(grid, opt, ax)
+    data = {
+        **opt.record(),
+        "assumed": assumed_in_use(params),
+        "units": {
+            "gamma": "-",
+            "ratio": "-",
+            "c1": "N s/m",
+            "Qz": "%",
+            "speed_kmh": "km/h",
+            "friction": "N",
+        },
+    }
+    data["files"] = _write_study(args, "asymmetric", fig, data)
+    rows = [
+        [
+            "asymmetric (NLP)",
+            round(opt.gamma, 4),
+            round(opt.ratio, 4),
+            opt.c1_compression,
+            opt.c1_rebound,
+            opt.Qz,
+        ],
+        ["asymmetric (grid)", opt.gamma_grid, opt.ratio_grid, "", "", opt.Qz_grid],
+        ["symmetric (NLP)", round(opt.gamma_symmetric, 4), 1.0, "", "", opt.Qz_symmetric],
+    ]
+    text = (
+        f"non-linear model, road {road_name}, {speed:g} km/h, weights "
+        f"{weights[0]:g}/{weights[1]:g}, F_T = {opt.friction:g} N "
+        f"({'feasible' if opt.feasible else 'INFEASIBLE'}; {opt.solver_status})\n"
+        + _table(["damper", "gamma", "r = kr/kc", "c1 comp N s/m", "c1 reb N s/m", "Qz %"], rows)
+    )
+    _emit(args, data, text)
+    return 0
+
+
 _COMMANDS = {
     "sweep": cmd_sweep,
     "optimize": cmd_optimize,
@@ -914,6 +1014,7 @@ _COMMANDS = {
     "friction": cmd_friction,
     "pareto": cmd_pareto,
     "confidence": cmd_confidence,
+    "asymmetric": cmd_asymmetric,
     "paper": cmd_paper,
 }
 

@@ -94,7 +94,6 @@ def test_cli_optimize_nonlinear(capsys) -> None:
         (["simulate", "--friction", "-1"], "--friction expects a non-negative number"),
         (["simulate", "--seed", "x"], "--seed expects a non-negative integer"),
         (["sweep", "--model", "nonlinear", "--jobs", "0"], "--jobs expects a positive integer"),
-        (["optimize", "--model", "nonlinear", "--comfort", "iso2631"], "--model linear only"),
         (["simulate", "--profile", "/nonexistent.csv"], "nonexistent.csv"),
     ],
 )
