@@ -41,6 +41,10 @@ ISO_CLASSES: dict[str, float] = {
     "H": 16384e-6,
 }
 
+#: Largest number of points of a gamma grid (a guard against typos such as a
+#: step of 2e-9 instead of 2e-2).
+MAX_GAMMA_POINTS = 10_001
+
 #: The paper-case values that are assumed (DESIGN.md section 5), with a reason.
 ASSUMED: dict[str, str] = {
     "vehicle.k1": "40 000 N/m, chosen so the linear optimum matches the paper's 0.31/0.32",
@@ -369,6 +373,13 @@ class Study:
         if self.gamma_step > self.gamma_max - self.gamma_min:
             raise ParameterError(
                 f"study.gamma_step must not exceed gamma_max - gamma_min, got {self.gamma_step!r}"
+            )
+        n_grid = (self.gamma_max - self.gamma_min) / self.gamma_step + 1
+        if n_grid > MAX_GAMMA_POINTS:
+            raise ParameterError(
+                f"study.gamma_step gives {n_grid:.3g} grid points; at most "
+                f"{MAX_GAMMA_POINTS} are allowed (expected a step of at least "
+                f"{(self.gamma_max - self.gamma_min) / (MAX_GAMMA_POINTS - 1):.3g})"
             )
         weights = _as_tuple(self, "weights", self.weights)
         if not weights:

@@ -67,6 +67,8 @@ __all__ = [
     "random_profile",
 ]
 
+#: Largest number of grid points of one random profile (memory guard).
+MAX_PROFILE_POINTS = 50_000_000
 #: Minimum number of grid points per shortest wavelength of a random profile.
 POINTS_PER_WAVELENGTH = 10
 
@@ -220,6 +222,12 @@ def harmonics(road: Road, speed: float, contact_length: float) -> tuple[np.ndarr
         )
     d_om = 2 * math.pi / road.length
     k_max = math.ceil(hi / d_om + 0.5)
+    if POINTS_PER_WAVELENGTH * k_max > MAX_PROFILE_POINTS:
+        raise ParameterError(
+            f"a realisation of road.length = {road.length:g} m would need "
+            f"{POINTS_PER_WAVELENGTH * k_max:.3g} grid points (at most "
+            f"{MAX_PROFILE_POINTS:.0e}); expected a shorter road or a longer road.wavelength_min"
+        )
     k = np.arange(k_max + 1)
     om = k * d_om
     width = np.clip(np.minimum(om + 0.5 * d_om, hi) - np.maximum(om - 0.5 * d_om, lo), 0, None)

@@ -137,6 +137,8 @@ __all__ = [
 
 #: Default integrator step [s] (see the convergence test).
 DEFAULT_DT = 2e-3
+#: Largest number of RK4 steps of one run (the road samples take 32 bytes a step).
+MAX_STEPS = 100_000_000
 #: Default settling time [s] before the statistics start.
 DEFAULT_SETTLE = 10.0
 #: Steps inlined into one SX block.
@@ -533,6 +535,12 @@ def _setup(
             f"{speed_kmh} km/h with dt = {dt} s: no steps left for the statistics"
         )
     steps = n_settle + n_counted
+    if steps > MAX_STEPS:
+        raise ParameterError(
+            f"the run would take {steps:.3g} RK4 steps (at most {MAX_STEPS:.0e}): road "
+            f"length {run_length:g} m at {speed_kmh:g} km/h with dt = {dt:g} s and "
+            f"{settle:g} s settling; expected a shorter road, a higher speed or a larger dt"
+        )
     t_start = time.perf_counter()
     samples, n_chunks = _samples(profile, speed, dt, steps, t0)
     sampling_s = time.perf_counter() - t_start

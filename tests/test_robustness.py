@@ -162,3 +162,17 @@ def test_random_cli_values_never_crash(flag: str, value: str) -> None:
     except SystemExit as exc:
         code = exc.code
     assert code in (0, 2)
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["sweep", "--gamma-step", "1e-300"], "grid points; at most"),
+        (["simulate", "--speed", "1e-9"], "RK4 steps (at most"),
+        (["simulate", "--length", "1e12"], "grid points (at most"),
+    ],
+)
+def test_runaway_sizes_are_refused(capsys, argv, fragment) -> None:
+    """Typos that would take forever or exhaust memory get a clear error at once."""
+    assert cli.main(argv) == 2
+    assert fragment in capsys.readouterr().err
