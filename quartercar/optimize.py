@@ -34,7 +34,13 @@ from .criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
 from .errors import ParameterError, SolverError, clear_callback_errors, raise_callback_error
 from .models.linear import critical_damping, natural_frequencies
 from .parameters import Params, Road, Study
-from .spectral import SPECTRAL_PARAMS, SpectralSettings, sigma_function, spectral_params
+from .spectral import (
+    SPECTRAL_PARAMS,
+    SpectralSettings,
+    sigma_function,
+    sigma_jet_function,
+    spectral_params,
+)
 
 __all__ = [
     "IpoptSettings",
@@ -100,6 +106,7 @@ class IpoptSettings:
             "ipopt.bound_relax_factor": 0.0,
             "ipopt.sb": "yes",
             "print_time": False,
+            "calc_lam_p": False,
         }
 
 
@@ -165,6 +172,10 @@ class LinearSpectral:
     def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:
         """The spectral sigma Function and its parameters; exact Hessian."""
         return self._fn, self._p(road, speed_kmh), "exact"
+
+    def jet_function(self) -> ca.Function:
+        """``(gamma, p) -> (sigma, sigma', sigma'')`` for the NLP's exact derivatives."""
+        return sigma_jet_function(self.settings, self.weighting)
 
     def sensitivity_function(
         self, road: Road, speed_kmh: float
@@ -363,7 +374,7 @@ def sweep(
 
 
 @lru_cache(maxsize=16)
-def _nlp_solver(fn: ca.Function, opts_key: tuple) -> ca.Function:
+def _nlp_solver(fn: ca.Function, opts_key: tuple, jet: ca.Function | None = None) -> ca.Function:
     """Ipopt solver over gamma for a sigma Function (built once per Function).
 
     The parameter vector is ``[p, normalisation (4), w_k, w_b, r_zg, mode]``;
@@ -371,6 +382,11 @@ def _nlp_solver(fn: ca.Function, opts_key: tuple) -> ca.Function:
     ``mode = 0`` minimises ``6 sigma_uz / r_zg`` (called with the constraint
     bound lifted) to find the gamma closest to feasibility. One solver serves
     both, so its derivatives are generated once.
+
+    With ``jet`` (``(gamma, p) -> (sigma, sigma', sigma'')``), the objective's
+    and constraint's exact first and second derivatives follow by the chain
+    rule through the three sigma's, and are handed to Ipopt as its gradient,
+    Jacobian and Hessian Functions; otherwise CasADi differentiates ``fn``.
     """
     opts = dict(opts_key)
     n_p = fn.size1_in(1)
@@ -381,11 +397,35 @@ def _nlp_solver(fn: ca.Function, opts_key: tuple) -> ca.Function:
     norm = [par[n_p + i] for i in range(4)]
     weights = [par[n_p + 4], par[n_p + 5]]
     r_zg, mode = par[n_p + 6], par[n_p + 7]
-    sig = fn(gamma, p)
-    travel = TRAVEL_FACTOR * sig[2] / r_zg
-    f = mode * (-qz(sig[0], sig[1], norm, weights) / 100.0) + (1 - mode) * travel
-    nlp = {"x": gamma, "p": par, "f": f, "g": travel - 1.0}
-    return ca.nlpsol("quartercar_nlp", "ipopt", nlp, opts)
+
+    def objective(sig: Any) -> tuple[Any, Any]:
+        travel = TRAVEL_FACTOR * sig[2] / r_zg
+        f = mode * (-qz(sig[0], sig[1], norm, weights) / 100.0) + (1 - mode) * travel
+        return f, travel - 1.0
+
+    if jet is None:
+        f, g = objective(fn(gamma, p))
+        return ca.nlpsol("quartercar_nlp", "ipopt", {"x": gamma, "p": par, "f": f, "g": g}, opts)
+    # chain rule through the three sigma's, built on small symbols first
+    s0, s1, s2 = sym.sym("s", 3), sym.sym("ds", 3), sym.sym("d2s", 3)
+    chain = []
+    for expr in objective(s0):
+        grad = ca.gradient(expr, s0)
+        hess = ca.hessian(expr, s0)[0]
+        chain += [expr, ca.dot(grad, s1), ca.dot(grad, s2) + ca.bilin(hess, s1, s1)]
+    rule = ca.Function("nlp_chain_rule", [s0, s1, s2, par], chain)
+    f, df, d2f, g, dg, d2g = rule(*jet(gamma, p), par)
+    lam_f, lam_g = sym.sym("lam_f"), sym.sym("lam_g")
+    opts["grad_f"] = ca.Function("nlp_grad_f", [gamma, par], [f, df], ["x", "p"], ["f", "grad"])
+    opts["jac_g"] = ca.Function("nlp_jac_g", [gamma, par], [g, dg], ["x", "p"], ["g", "jac"])
+    opts["hess_lag"] = ca.Function(
+        "nlp_hess_l",
+        [gamma, par, lam_f, lam_g],
+        [lam_f * d2f + lam_g * d2g],
+        ["x", "p", "lam_f", "lam_g"],
+        ["hess"],
+    )
+    return ca.nlpsol("quartercar_nlp", "ipopt", {"x": gamma, "p": par, "f": f, "g": g}, opts)
 
 
 def solve_nlp(
@@ -399,12 +439,14 @@ def solve_nlp(
     hessian: str = "exact",
     settings: IpoptSettings = IpoptSettings(),
     objective: str = "qz",
+    jet: ca.Function | None = None,
 ) -> tuple[float, str]:
     """Solve the NLP for one case; return ``(gamma*, Ipopt return status)``.
 
     ``objective="qz"`` maximises Qz under the travel constraint;
     ``objective="travel"`` minimises ``6 sigma_uz / r_zg`` (for infeasible
-    cases).
+    cases). ``jet``, when the model has one, gives Ipopt the exact
+    derivatives by the chain rule (see :func:`_nlp_solver`).
 
     Raises
     ------
@@ -413,7 +455,7 @@ def solve_nlp(
     """
     if objective not in ("qz", "travel"):
         raise ParameterError(f"objective must be 'qz' or 'travel', got {objective!r}")
-    solver = _nlp_solver(fn, tuple(sorted(settings.options(hessian).items())))
+    solver = _nlp_solver(fn, tuple(sorted(settings.options(hessian).items())), jet)
     mode = 1.0 if objective == "qz" else 0.0
     par = np.concatenate(
         [
@@ -487,6 +529,8 @@ def optimize(
         for j, v in enumerate(result.speeds_kmh):
             s = result.sigma[i, j]
             fn, p, hess = model.function(road, v)
+            make_jet = getattr(model, "jet_function", None)
+            jet = make_jet() if make_jet is not None else None
             feasible_grid = TRAVEL_FACTOR * s[:, 2] <= r_zg
             for w in weights:
                 q_grid = qz(s[:, 0], s[:, 1], norms[j], w)
@@ -498,7 +542,17 @@ def optimize(
                     objective = "travel"
                 try:
                     gamma, status = solve_nlp(
-                        fn, p, norms[j], w, r_zg, bounds, float(g[k]), hess, settings, objective
+                        fn,
+                        p,
+                        norms[j],
+                        w,
+                        r_zg,
+                        bounds,
+                        float(g[k]),
+                        hess,
+                        settings,
+                        objective,
+                        jet,
                     )
                 except SolverError as exc:
                     raise SolverError(

@@ -45,6 +45,7 @@ __all__ = [
     "SpectralSettings",
     "spectral_params",
     "sigma_function",
+    "sigma_jet_function",
     "spectral_sigmas",
 ]
 
@@ -147,6 +148,25 @@ def sigma_function(
     outputs in m/s^2, N and m. With ``weighting="iso2631"``, sigma_a is the
     std of the W_k-weighted acceleration. Built once per settings.
     """
+    return _spectral_functions(settings, weighting, jet=False)
+
+
+@lru_cache(maxsize=8)
+def sigma_jet_function(
+    settings: SpectralSettings = SpectralSettings(), weighting: str = "none"
+) -> ca.Function:
+    """``(gamma, p) -> (sigma, d sigma/d gamma, d^2 sigma/d gamma^2)``, each 3x1.
+
+    The derivatives come from AD of the *scalar* quadrature node (a small
+    graph), summed over the nodes, so building this costs a fraction of
+    differentiating :func:`sigma_function` as a whole; the 1-D NLP uses it
+    for its exact gradient and Hessian.
+    """
+    return _spectral_functions(settings, weighting, jet=True)
+
+
+def _spectral_functions(settings: SpectralSettings, weighting: str, jet: bool) -> ca.Function:
+    """The sigma Function, or (``jet``) the Function of sigma and its derivatives."""
     if weighting not in WEIGHTINGS:
         raise ParameterError(f"weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
     model = linear_model()
@@ -170,16 +190,33 @@ def sigma_function(
     if weighting == "iso2631":
         h2 = ca.vertcat(h2[0] * wk_gain2(w), h2[1], h2[2])
     integrand = (hi - lo) * w * psd * h2
-    node = ca.Function("spectral_node", [s, gamma, p], [integrand])
-
     nodes, weights = settings.nodes()
+    s_row, w_col = ca.DM(nodes).T, ca.DM(weights)
     g_mx = ca.MX.sym("gamma")
     p_mx = ca.MX.sym("p", n_p)
-    values = node.map(len(nodes), "serial")(ca.DM(nodes).T, g_mx, p_mx)
-    variances = ca.mtimes(values, ca.DM(weights))
-    fn = ca.Function("sigma", [g_mx, p_mx], [ca.sqrt(variances)], ["gamma", "p"], ["sigma"])
-    # expanded to scalar operations: the SX virtual machine evaluates this
-    # (and the derivatives Ipopt asks for) several times faster than MX
+    if not jet:
+        node = ca.Function("spectral_node", [s, gamma, p], [integrand])
+        var = ca.mtimes(node.map(len(nodes), "serial")(s_row, g_mx, p_mx), w_col)
+        fn = ca.Function("sigma", [g_mx, p_mx], [ca.sqrt(var)], ["gamma", "p"], ["sigma"])
+        # expanded to scalar operations: the SX virtual machine evaluates this
+        # (and the derivatives Ipopt asks for) several times faster than MX
+        return fn.expand()
+    d1 = ca.jacobian(integrand, gamma)
+    d2 = ca.jacobian(d1, gamma)
+    node_jet = ca.Function("spectral_node_jet", [s, gamma, p], [integrand, d1, d2])
+    v0, v1, v2 = (
+        ca.mtimes(out, w_col) for out in node_jet.map(len(nodes), "serial")(s_row, g_mx, p_mx)
+    )
+    sig = ca.sqrt(v0)
+    dsig = v1 / (2 * sig)
+    d2sig = v2 / (2 * sig) - v1**2 / (4 * sig**3)
+    fn = ca.Function(
+        "sigma_jet",
+        [g_mx, p_mx],
+        [sig, dsig, d2sig],
+        ["gamma", "p"],
+        ["sigma", "dsigma", "d2sigma"],
+    )
     return fn.expand()
 
 

@@ -177,3 +177,16 @@ def test_optimize_rejects_bad_weights(paper) -> None:
     )
     with pytest.raises(ParameterError, match="weights"):
         optimize(model, res, weights=[(1.5, 0.5)])
+
+
+def test_jet_and_plain_ad_nlps_agree(paper) -> None:
+    """Ipopt with the chain-rule derivatives and with CasADi's own AD: same optima."""
+
+    class PlainAD(LinearSpectral):
+        jet_function = None  # no jet: optimize lets CasADi differentiate
+
+    res = sweep(LinearSpectral(paper), paper, roads=[Road.iso("C")], speeds_kmh=[30.0, 120.0])
+    with_jet = optimize(LinearSpectral(paper), res)
+    plain = optimize(PlainAD(paper), res)
+    for a, b in zip(with_jet, plain, strict=True):
+        assert a.gamma == pytest.approx(b.gamma, abs=1e-8)

@@ -200,3 +200,17 @@ def test_bad_settings(kwargs, match) -> None:
 
     with pytest.raises(ParameterError, match=match):
         SpectralSettings(**kwargs)
+
+
+def test_jet_matches_ad_of_the_sigma_function(paper) -> None:
+    """The node-wise jet equals CasADi's AD of the summed sigma Function."""
+    from quartercar.spectral import sigma_jet_function
+
+    fn, jet = sigma_function(), sigma_jet_function()
+    g = ca.SX.sym("g")
+    p = spectral_params(paper.vehicle, Road.iso("D"), 90 / 3.6)
+    s = fn(g, p)
+    ad = ca.Function("ad2", [g], [s, ca.jacobian(s, g), ca.jacobian(ca.jacobian(s, g), g)])
+    for x in (0.12, 0.31, 0.55):
+        for a, b in zip(jet(x, p), ad(x), strict=True):
+            np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-9)
