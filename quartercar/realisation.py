@@ -49,10 +49,10 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
-from scipy.fft import irfft, next_fast_len
-from scipy.interpolate import CubicSpline, PPoly
+from numpy.fft import irfft
 
 from .errors import InputFileError, ParameterError
 from .parameters import Road
@@ -60,6 +60,7 @@ from .roads import spatial_band, spatial_psd, tyre_filter
 
 __all__ = [
     "POINTS_PER_WAVELENGTH",
+    "PeriodicCubic",
     "RoadProfile",
     "amplitude_derivative",
     "harmonics",
@@ -79,8 +80,9 @@ class RoadProfile:
 
     Attributes
     ----------
-    spline : scipy.interpolate.PPoly
-        The cubic spline of the heights (periodic for random profiles).
+    spline : PeriodicCubic or scipy.interpolate.CubicSpline
+        The cubic spline of the heights: periodic on uniform knots for random
+        profiles, a not-a-knot ``CubicSpline`` for measured ones.
     start, length : float
         The profile covers ``[start, start + length]`` [m].
     periodic : bool
@@ -90,7 +92,7 @@ class RoadProfile:
         A label for messages.
     """
 
-    spline: PPoly
+    spline: Any
     start: float
     length: float
     periodic: bool
@@ -139,17 +141,9 @@ class RoadProfile:
         t = t0 + 0.5 * dt * np.arange(2 * n_steps + 1)
         x = self._wrap(self.start + speed * t)
         out = np.empty((t.size, 2))
-        if self.periodic:
-            # uniform knots: index arithmetic instead of a search
-            knots = self.spline.x
-            h = (knots[-1] - knots[0]) / (knots.size - 1)
-            r = (x - knots[0]) / h
-            i = np.minimum(r.astype(np.intp), knots.size - 2)
-            d = (r - i) * h
-            c = self.spline.c
-            c0, c1, c2, c3 = c[0, i], c[1, i], c[2, i], c[3, i]
-            out[:, 0] = ((c0 * d + c1) * d + c2) * d + c3
-            out[:, 1] = speed * ((3 * c0 * d + 2 * c1) * d + c2)
+        if isinstance(self.spline, PeriodicCubic):
+            out[:, 0], slope = self.spline.value_and_slope(x)
+            out[:, 1] = speed * slope
         else:
             out[:, 0] = self.spline(x)
             out[:, 1] = speed * self.spline(x, 1)
@@ -205,6 +199,8 @@ class RoadProfile:
         xa = np.array(xs)
         ha = np.array(hs)
         ha -= ha.mean()
+        from scipy.interpolate import CubicSpline  # only measured profiles need scipy
+
         return cls(CubicSpline(xa, ha), float(xa[0]), float(xa[-1] - xa[0]), False, str(path))
 
 
@@ -254,7 +250,7 @@ def _random_profile(road: Road, speed: float, contact_length: float) -> RoadProf
     return RoadProfile(spline, 0.0, road.length, True, f"road {road.name}, seed {road.seed}")
 
 
-def _harmonic_spline(road: Road, amp: np.ndarray) -> PPoly:
+def _harmonic_spline(road: Road, amp: np.ndarray) -> PeriodicCubic:
     """Periodic spline of ``sum_k amp_k cos(Omega_k x + phi_k)`` with the road's phases.
 
     Linear in ``amp``; the grid depends only on the number of harmonics.
@@ -263,7 +259,7 @@ def _harmonic_spline(road: Road, amp: np.ndarray) -> PPoly:
     rng = np.random.default_rng(road.seed)
     phases = rng.uniform(0.0, 2 * math.pi, k_max)
     # grid: >= POINTS_PER_WAVELENGTH points per shortest wavelength in the band
-    n = next_fast_len(max(POINTS_PER_WAVELENGTH * k_max, 2 * k_max + 2), real=True)
+    n = _fast_len(max(POINTS_PER_WAVELENGTH * k_max, 2 * k_max + 2))
     n += n % 2
     coef = np.zeros(n // 2 + 1, dtype=complex)
     coef[1 : k_max + 1] = 0.5 * n * amp[1:] * np.exp(1j * phases)
@@ -328,7 +324,7 @@ def profile_derivative(road: Road, speed: float, contact_length: float, wrt: str
     return RoadProfile(spline, 0.0, road.length, True, f"d/d{wrt} of road {road.name}")
 
 
-def _periodic_spline(coef: np.ndarray, n: int, length: float) -> PPoly:
+def _periodic_spline(coef: np.ndarray, n: int, length: float) -> PeriodicCubic:
     """Periodic cubic spline through the inverse FFT of ``coef`` on ``n`` knots.
 
     The knot values are ``y = irfft(coef, n)``. A periodic cubic spline's
@@ -349,4 +345,63 @@ def _periodic_spline(coef: np.ndarray, n: int, length: float) -> PPoly:
     c[1] = 0.5 * m
     c[2] = (y1 - y) / h - h * (2 * m + m1) / 6
     c[3] = y
-    return PPoly(c, np.linspace(0.0, length, n + 1), extrapolate="periodic")
+    return PeriodicCubic(np.linspace(0.0, length, n + 1), c)
+
+
+def _fast_len(n: int) -> int:
+    """The smallest ``2^a 3^b 5^c >= n`` (a length the FFT handles fast)."""
+    best = 1 << max(0, (n - 1).bit_length())
+    p5 = 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            m = p35
+            while m < n:
+                m *= 2
+            best = min(best, m)
+            p35 *= 3
+        p5 *= 5
+    return best
+
+
+class PeriodicCubic:
+    """A periodic cubic spline on uniform knots (piecewise polynomial).
+
+    On ``[x_j, x_j + h)``: ``c[0] d^3 + c[1] d^2 + c[2] d + c[3]``,
+    ``d = x - x_j``, the layout of ``scipy.interpolate.PPoly``; evaluation
+    wraps periodically and finds the interval by index arithmetic (uniform
+    knots), not a search.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        ``n + 1`` uniform knots [m], first to last = one period.
+    c : numpy.ndarray
+        Shape ``(4, n)``: coefficients per interval.
+    """
+
+    def __init__(self, x: np.ndarray, c: np.ndarray) -> None:
+        self.x = np.asarray(x, dtype=float)
+        self.c = np.asarray(c, dtype=float)
+        self._h = (self.x[-1] - self.x[0]) / (self.x.size - 1)
+
+    def _locate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        period = self.x[-1] - self.x[0]
+        r = np.mod(np.asarray(x, dtype=float) - self.x[0], period) / self._h
+        i = np.minimum(r.astype(np.intp), self.c.shape[1] - 1)
+        return i, (r - i) * self._h
+
+    def value_and_slope(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Height and slope at ``x`` in one pass."""
+        i, d = self._locate(x)
+        c0, c1, c2, c3 = self.c[0, i], self.c[1, i], self.c[2, i], self.c[3, i]
+        return ((c0 * d + c1) * d + c2) * d + c3, (3 * c0 * d + 2 * c1) * d + c2
+
+    def __call__(self, x: np.ndarray, nu: int = 0) -> np.ndarray:
+        """Value (``nu = 0``) or first derivative (``nu = 1``) at ``x``."""
+        value, slope = self.value_and_slope(x)
+        if nu == 0:
+            return value
+        if nu == 1:
+            return slope
+        raise ParameterError(f"nu must be 0 or 1, got {nu!r}")

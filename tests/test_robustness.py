@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from scipy.interpolate import PPoly
 
 import quartercar.cli as cli
 from quartercar.errors import QuartercarError
@@ -77,7 +76,7 @@ def test_sigterm_during_paper_leaves_no_partial_results(tmp_path: Path) -> None:
 
 def _flipped(profile: RoadProfile) -> RoadProfile:
     sp = profile.spline
-    return replace(profile, spline=PPoly(-sp.c, sp.x, extrapolate="periodic"), name="flipped")
+    return replace(profile, spline=type(sp)(sp.x, -sp.c), name="flipped")
 
 
 def test_statistics_do_not_depend_on_the_sign_of_zeta(paper) -> None:
