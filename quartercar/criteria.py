@@ -78,6 +78,11 @@ def normalisation(sigma_a: np.ndarray, sigma_F: np.ndarray) -> list[Normalisatio
         )
     if not (np.all(np.isfinite(sa)) and np.all(np.isfinite(sf))):
         raise ParameterError("normalisation needs finite sigma values")
+    if not (np.all(sa.max(axis=1) > 0) and np.all(sf.max(axis=1) > 0)):
+        raise ParameterError(
+            "normalisation needs sigma_a and sigma_F above zero somewhere on the gamma grid "
+            "(is the road excitation empty?)"
+        )
     a_max = sa.max(axis=1)
     f_max = sf.max(axis=1)
     shift_a = float((100.0 * sa / a_max[:, None]).min())

@@ -38,7 +38,7 @@ from .comfort import wk_gain2
 from .errors import ParameterError
 from .models.linear import LINEAR_PARAMS, critical_damping, linear_model
 from .parameters import Road, Vehicle
-from .roads import temporal_psd
+from .roads import temporal_band, temporal_psd
 
 __all__ = [
     "SPECTRAL_PARAMS",
@@ -119,6 +119,13 @@ def spectral_params(vehicle: Vehicle, road: Road, speed: float) -> np.ndarray:
         raise ParameterError(f"speed must be a positive finite number [m/s], got {speed!r}")
     omega_min = 2 * math.pi / road.wavelength_max if math.isfinite(road.wavelength_max) else 0.0
     omega_max = 2 * math.pi / road.wavelength_min if road.wavelength_min > 0 else math.inf
+    lo, hi = temporal_band(road, speed)
+    if not hi > 1.001 * lo:
+        raise ParameterError(
+            f"the analysis band is empty at {speed * 3.6:g} km/h: wavelengths "
+            f"{road.wavelength_min:g}-{road.wavelength_max:g} m give {lo:.3g}-{hi:.3g} rad/s "
+            f"within 0-{road.band_hz:g} Hz; expected a higher speed or wider limits"
+        )
     return np.array(
         [getattr(vehicle, n) for n in LINEAR_PARAMS]
         + [
@@ -182,6 +189,7 @@ def _spectral_functions(settings: SpectralSettings, weighting: str, jet: bool) -
     c1 = gamma * critical_damping(m1, m2, k1, k2)
     lo = ca.log(ca.fmax(speed * om_min, settings.omega_floor))
     hi = ca.log(ca.fmin(ca.fmin(speed * om_max, band), settings.omega_ceiling))
+    hi = ca.fmax(hi, lo)  # a band below the floor is empty, not negative
     log_w = lo + s * (hi - lo)
     w = ca.exp(log_w)
     psd = temporal_psd(w, speed, sd0, waviness, contact_length)
