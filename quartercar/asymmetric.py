@@ -55,13 +55,12 @@ from .errors import (
     QuartercarError,
     SolverError,
     clear_callback_errors,
-    guarded,
     raise_callback_error,
 )
 from .models.nonlinear import NONLINEAR_PARAMS
 from .optimize import QZ_TOLERANCE, IpoptSettings
 from .parameters import Params, Road, Study
-from .simulate import JetDirection, SigmaJet, simulate_sweep
+from .simulate import JetDirection, MemoisedSigma, SigmaJet, simulate_sweep
 
 __all__ = [
     "AsymmetricGrid",
@@ -312,79 +311,25 @@ def asymmetric_grid(
     )
 
 
-class _AsymmetricSigma(ca.Callback):
+class _AsymmetricSigma(MemoisedSigma):
     """``(gamma, s = ln r) -> sigma's`` with the 3x2 Jacobian by forward AD (memoised)."""
 
+    n_x = 2
+
     def __init__(self, jet: SigmaJet) -> None:
-        ca.Callback.__init__(self)
         self._jet = jet
-        self._memo: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}
-        self._jac: ca.Callback | None = None
-        self.construct("sigma_asym", {"enable_fd": False})
+        MemoisedSigma.__init__(self, "sigma_asym")
 
-    def get_n_in(self) -> int:
-        return 1
-
-    def get_n_out(self) -> int:
-        return 1
-
-    def get_sparsity_in(self, i: int) -> ca.Sparsity:
-        return ca.Sparsity.dense(2, 1)
-
-    def get_sparsity_out(self, i: int) -> ca.Sparsity:
-        return ca.Sparsity.dense(3, 1)
-
-    def values(self, x: Any) -> tuple[np.ndarray, np.ndarray]:
-        """``(sigma's, d sigma's / d(gamma, s))`` at ``x = (gamma, s)``."""
-        xv = np.asarray(x, dtype=float).ravel()
-        key = (float(xv[0]), float(xv[1]))
-        if key not in self._memo:
-            gamma, s = key
-            r = math.exp(s)
-            p = self._jet.p.copy()
-            p[_IC], p[_IR] = damper_factors(r)
-            dp = np.zeros_like(p)
-            dk = 2.0 * r / (1.0 + r) ** 2  # d kappa_r / ds = -d kappa_c / ds
-            dp[_IC], dp[_IR] = -dk, dk
-            sig, dg, ds, _ = self._jet.evaluate(gamma, JetDirection(dp), p=p)
-            if len(self._memo) > 256:
-                self._memo.clear()
-            self._memo[key] = (sig, np.column_stack([dg, ds]))
-        return self._memo[key]
-
-    @guarded
-    def eval(self, args: list) -> list:
-        return [ca.DM(self.values(args[0])[0])]
-
-    def has_jacobian(self) -> bool:
-        return True
-
-    def get_jacobian(self, name: str, inames: list, onames: list, opts: dict) -> ca.Callback:
-        self._jac = _AsymmetricJacobian(self, name, opts)
-        return self._jac
-
-
-class _AsymmetricJacobian(ca.Callback):
-    def __init__(self, parent: _AsymmetricSigma, name: str, opts: dict) -> None:
-        ca.Callback.__init__(self)
-        self._parent = parent
-        self.construct(name, {**opts, "enable_fd": False})
-
-    def get_n_in(self) -> int:
-        return 2
-
-    def get_n_out(self) -> int:
-        return 1
-
-    def get_sparsity_in(self, i: int) -> ca.Sparsity:
-        return ca.Sparsity.dense(2, 1) if i == 0 else ca.Sparsity.dense(3, 1)
-
-    def get_sparsity_out(self, i: int) -> ca.Sparsity:
-        return ca.Sparsity.dense(3, 2)
-
-    @guarded
-    def eval(self, args: list) -> list:
-        return [ca.DM(self._parent.values(args[0])[1])]
+    def compute(self, x: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+        gamma, s = x
+        r = math.exp(s)
+        p = self._jet.p.copy()
+        p[_IC], p[_IR] = damper_factors(r)
+        dp = np.zeros_like(p)
+        dk = 2.0 * r / (1.0 + r) ** 2  # d kappa_r / ds = -d kappa_c / ds
+        dp[_IC], dp[_IR] = -dk, dk
+        sig, dg, ds, _ = self._jet.evaluate(gamma, JetDirection(dp), p=p)
+        return sig, np.column_stack([dg, ds])
 
 
 def _solve(

@@ -143,6 +143,17 @@ def _positive_int(flag: str):
     return parse
 
 
+def _one_weight_pair(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--weights",
+        nargs=2,
+        type=_weight,
+        metavar=("WK", "WB"),
+        default=None,
+        help="comfort and safety weights (default 0.5 0.5)",
+    )
+
+
 def _study_output(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--out",
@@ -257,14 +268,7 @@ def build_parser() -> argparse.ArgumentParser:
     sn = sub.add_parser("sensitivity", help="derivatives of the optimum gamma* (AD + IFT)")
     _cases(sn)
     _gamma_grid(sn)
-    sn.add_argument(
-        "--weights",
-        nargs=2,
-        type=_weight,
-        metavar=("WK", "WB"),
-        default=None,
-        help="comfort and safety weights (default 0.5 0.5)",
-    )
+    _one_weight_pair(sn)
     sn.add_argument("--travel-limit", type=_positive_float("--travel-limit"), metavar="M")
     sn.add_argument("--plot", metavar="FILE", help="write a tornado plot of the elasticities")
     _simulation_flags(sn, jobs=False)
@@ -274,14 +278,7 @@ def build_parser() -> argparse.ArgumentParser:
     fr = sub.add_parser("friction", help="optimum gamma against dry friction F_T")
     _cases(fr, model=False)
     _gamma_grid(fr)
-    fr.add_argument(
-        "--weights",
-        nargs=2,
-        type=_weight,
-        metavar=("WK", "WB"),
-        default=None,
-        help="comfort and safety weights (default 0.5 0.5)",
-    )
+    _one_weight_pair(fr)
     fr.add_argument(
         "--friction-max",
         type=_nonnegative_float("--friction-max"),
@@ -319,14 +316,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _cases(ci, model=False)
     _gamma_grid(ci)
-    ci.add_argument(
-        "--weights",
-        nargs=2,
-        type=_weight,
-        metavar=("WK", "WB"),
-        default=None,
-        help="comfort and safety weights (default 0.5 0.5)",
-    )
+    _one_weight_pair(ci)
     ci.add_argument(
         "--realisations",
         type=_positive_int("--realisations"),
@@ -351,14 +341,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _cases(asy, model=False)
     _gamma_grid(asy)
-    asy.add_argument(
-        "--weights",
-        nargs=2,
-        type=_weight,
-        metavar=("WK", "WB"),
-        default=None,
-        help="comfort and safety weights (default 0.5 0.5)",
-    )
+    _one_weight_pair(asy)
     asy.add_argument(
         "--ratio-bounds",
         nargs=2,

@@ -125,6 +125,7 @@ __all__ = [
     "DEFAULT_DT",
     "DEFAULT_SETTLE",
     "MODELS",
+    "MemoisedSigma",
     "STEPS_PER_BLOCK",
     "WEIGHTINGS",
     "JetDirection",
@@ -936,20 +937,38 @@ def simulate_sweep(
     return out
 
 
-class _SigmaCallback(ca.Callback):
-    """``gamma -> [sigma_a, sigma_F, sigma_uz]`` through the compiled simulation.
+class MemoisedSigma(ca.Callback):
+    """``x (n_x) -> [sigma_a, sigma_F, sigma_uz]`` with its 3 x n_x Jacobian.
 
-    One tangent run (:func:`_run_forward`) gives the sigma's and their
-    derivative at a gamma; both are memoised, so Ipopt's calls for the
-    objective, the constraint and their gradients at one point cost one run.
+    A subclass's :meth:`compute` gives the sigma's and their Jacobian at a
+    point from one (tangent) simulation; both are memoised, so Ipopt's calls
+    for the objective, the constraint and their gradients at one point cost
+    one run. Errors raised inside (interrupts, divergence) are recorded for
+    the caller (:func:`quartercar.errors.guarded`).
     """
 
-    def __init__(self, setup: _Setup) -> None:
+    n_x = 1
+    _MEMO = 256
+
+    def __init__(self, name: str) -> None:
         ca.Callback.__init__(self)
-        self._setup = setup
-        self._memo: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+        self._memo: dict[tuple[float, ...], tuple[np.ndarray, np.ndarray]] = {}
         self._jac: ca.Callback | None = None
-        self.construct("sigma_sim", {"enable_fd": False})
+        self.construct(name, {"enable_fd": False})
+
+    def compute(self, x: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """``(sigma's (3,), Jacobian (3, n_x))`` at ``x``."""
+        raise NotImplementedError
+
+    def values(self, x: Any) -> tuple[np.ndarray, np.ndarray]:
+        """``(sigma's, Jacobian)`` at ``x`` (memoised)."""
+        key = tuple(float(v) for v in np.atleast_1d(np.asarray(x, dtype=float)).ravel())
+        if key not in self._memo:
+            if len(self._memo) >= self._MEMO:
+                self._memo.clear()
+            sig, jac = self.compute(key)
+            self._memo[key] = (sig, np.reshape(jac, (3, self.n_x)))
+        return self._memo[key]
 
     def get_n_in(self) -> int:
         return 1
@@ -958,40 +977,27 @@ class _SigmaCallback(ca.Callback):
         return 1
 
     def get_sparsity_in(self, i: int) -> ca.Sparsity:
-        return ca.Sparsity.dense(1, 1)
+        return ca.Sparsity.dense(self.n_x, 1)
 
     def get_sparsity_out(self, i: int) -> ca.Sparsity:
         return ca.Sparsity.dense(3, 1)
 
-    def values(self, gamma: float) -> tuple[np.ndarray, np.ndarray]:
-        """``(sigma's, d sigma's / d gamma)`` at ``gamma``."""
-        key = float(gamma)
-        if key not in self._memo:
-            setup = self._setup
-            acc, dacc = _run_forward(setup, key * setup.c1kr)
-            sig = _finish(setup, acc)[0]
-            grad = _sigma_derivative(setup, acc, dacc) * setup.c1kr
-            if len(self._memo) > 64:
-                self._memo.clear()
-            self._memo[key] = (sig, grad)
-        return self._memo[key]
-
     @guarded
     def eval(self, args: list) -> list:
-        return [ca.DM(self.values(float(args[0]))[0])]
+        return [ca.DM(self.values(args[0])[0])]
 
     def has_jacobian(self) -> bool:
         return True
 
     def get_jacobian(self, name: str, inames: list, onames: list, opts: dict) -> ca.Callback:
-        self._jac = _SigmaJacobian(self, name, opts)
+        self._jac = _MemoisedJacobian(self, name, opts)
         return self._jac
 
 
-class _SigmaJacobian(ca.Callback):
-    """The 3x1 Jacobian of :class:`_SigmaCallback` (inputs: gamma, nominal output)."""
+class _MemoisedJacobian(ca.Callback):
+    """The Jacobian of a :class:`MemoisedSigma` (inputs: x, nominal output)."""
 
-    def __init__(self, parent: _SigmaCallback, name: str, opts: dict) -> None:
+    def __init__(self, parent: MemoisedSigma, name: str, opts: dict) -> None:
         ca.Callback.__init__(self)
         self._parent = parent
         self.construct(name, {**opts, "enable_fd": False})
@@ -1003,14 +1009,28 @@ class _SigmaJacobian(ca.Callback):
         return 1
 
     def get_sparsity_in(self, i: int) -> ca.Sparsity:
-        return ca.Sparsity.dense(1, 1) if i == 0 else ca.Sparsity.dense(3, 1)
+        return ca.Sparsity.dense(self._parent.n_x, 1) if i == 0 else ca.Sparsity.dense(3, 1)
 
     def get_sparsity_out(self, i: int) -> ca.Sparsity:
-        return ca.Sparsity.dense(3, 1)
+        return ca.Sparsity.dense(3, self._parent.n_x)
 
     @guarded
     def eval(self, args: list) -> list:
-        return [ca.DM(self._parent.values(float(args[0]))[1])]
+        return [ca.DM(self._parent.values(args[0])[1])]
+
+
+class _SigmaCallback(MemoisedSigma):
+    """``gamma -> sigma's`` through the compiled simulation (one tangent run each)."""
+
+    def __init__(self, setup: _Setup) -> None:
+        self._setup = setup
+        MemoisedSigma.__init__(self, "sigma_sim")
+
+    def compute(self, x: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+        setup = self._setup
+        acc, dacc = _run_forward(setup, x[0] * setup.c1kr)
+        sig = _finish(setup, acc)[0]
+        return sig, _sigma_derivative(setup, acc, dacc) * setup.c1kr
 
 
 def sigma_function(

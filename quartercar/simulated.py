@@ -57,6 +57,7 @@ from .models.nonlinear import NONLINEAR_PARAMS
 from .parallel import run_all
 from .parameters import Params, Road
 from .realisation import profile_derivative
+from .sensitivity import SENSITIVITY_PARAMS
 from .simulate import JetDirection, SigmaJet, sigma_function, simulate_sweep
 
 __all__ = ["THETA_NAMES", "SimulatedModel", "SimulatedSensitivity"]
@@ -186,17 +187,7 @@ class SimulatedModel:
 
 
 #: The parameters of :class:`SimulatedSensitivity`, in order (speed in km/h).
-THETA_NAMES: tuple[str, ...] = (
-    "m1",
-    "m2",
-    "k1",
-    "k2",
-    "c2",
-    "contact_length",
-    "friction",
-    "sd0",
-    "speed_kmh",
-)
+THETA_NAMES: tuple[str, ...] = SENSITIVITY_PARAMS
 
 
 class SimulatedSensitivity:
