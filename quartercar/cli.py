@@ -493,6 +493,8 @@ def _header(params: Params, result: Any) -> str:
     ]
     if result.friction is not None:
         road = params.road
+        b1, b2, _ = params.nonlinear.tyre_coeffs(params.vehicle)
+        lines.append(f"tyre b1 = {b1:.0f} N/m, b2 = {b2:.0f} N/m^2")
         lines.append(
             f"dry friction F_T = {result.friction:g} N; road realisations of {road.length:g} m, "
             f"seed {road.seed}"

@@ -886,6 +886,8 @@ def results_json(ps: PaperStudy) -> dict[str, Any]:
         "omega01": ps.omega01,
         "f01": ps.f01,
         "c1kr": ps.c1kr,
+        "tyre_b1": _tyre(ps)[0],
+        "tyre_b2": _tyre(ps)[1],
         "assumed": assumed,
         "assumed_values": {k: ASSUMED[k] for k in assumed},
         "study": {
@@ -974,7 +976,8 @@ def report_markdown(ps: PaperStudy) -> str:
         f"{ps.study.gamma_step:g} ({len(ps.gammas)} values).",
         "",
         f"Derived: omega01 = {ps.omega01:.4f} rad/s, f01 = {ps.f01:.4f} Hz, "
-        f"c1kr = {ps.c1kr:.1f} N s/m.",
+        f"c1kr = {ps.c1kr:.1f} N s/m; tyre b1 = {_tyre(ps)[0]:.0f} N/m, "
+        f"b2 = {_tyre(ps)[1]:.0f} N/m^2 (from Fs2(delta0) = (m1+m2) g, Fs2'(delta0) = k2).",
         "",
         "Models: "
         + "; ".join(v.label for v in ps.variants)
@@ -1216,13 +1219,19 @@ def summary_json(ps: PaperStudy, files: Sequence[Path]) -> dict[str, Any]:
     }
 
 
+def _tyre(ps: PaperStudy) -> tuple[float, float, float]:
+    """``(b1, b2, b3)`` of the non-linear tyre (DESIGN.md section 5)."""
+    return ps.params.nonlinear.tyre_coeffs(ps.params.vehicle)
+
+
 def summary_text(ps: PaperStudy, files: Sequence[Path]) -> str:
     """The text ``quartercar paper`` prints."""
     lines = ["Lozia & Zdanowicz (2016) study"]
     if ps.quick:
         lines.append(ps.quick_note)
     lines.append(
-        f"omega01 = {ps.omega01:.4f} rad/s, f01 = {ps.f01:.4f} Hz, c1kr = {ps.c1kr:.1f} N s/m"
+        f"omega01 = {ps.omega01:.4f} rad/s, f01 = {ps.f01:.4f} Hz, c1kr = {ps.c1kr:.1f} N s/m; "
+        f"tyre b1 = {_tyre(ps)[0]:.0f} N/m, b2 = {_tyre(ps)[1]:.0f} N/m^2"
     )
     assumed = assumed_in_use(ps.params)
     if assumed:
