@@ -17,8 +17,9 @@ Quadrature: composite Gauss-Legendre in ``log omega`` over the band, with
 are smooth functions of the parameters, so the integral is differentiable
 with respect to every parameter, speed included. With the defaults the
 relative error of each sigma is below 1e-6 for relative damping
-``gamma >= 0.05`` on the paper case (``tests/test_spectral.py`` checks this
-by refinement, and against the Lyapunov closed form).
+``gamma >= 0.1`` on the paper case (``tests/test_spectral.py`` checks this
+by refinement, and against the Lyapunov closed form); lighter damping has
+sharper resonance peaks and needs more panels (``SpectralSettings``).
 
 The statistics are CasADi Functions of ``gamma`` (or ``c1``) and the
 parameter vector ``p`` (:data:`SPECTRAL_PARAMS`), so that Ipopt gets exact
