@@ -139,12 +139,12 @@ class RoadProfile:
             [m/s].
         """
         t = t0 + 0.5 * dt * np.arange(2 * n_steps + 1)
-        x = self._wrap(self.start + speed * t)
         out = np.empty((t.size, 2))
-        if isinstance(self.spline, PeriodicCubic):
-            out[:, 0], slope = self.spline.value_and_slope(x)
+        if isinstance(self.spline, PeriodicCubic):  # wraps by itself
+            out[:, 0], slope = self.spline.value_and_slope(self.start + speed * t)
             out[:, 1] = speed * slope
         else:
+            x = self._wrap(self.start + speed * t)
             out[:, 0] = self.spline(x)
             out[:, 1] = speed * self.spline(x, 1)
         return out
@@ -337,8 +337,9 @@ def _periodic_spline(coef: np.ndarray, n: int, length: float) -> PeriodicCubic:
     """
     h = length / n
     theta = 2 * math.pi * np.arange(coef.size) / n
-    y = irfft(coef, n)
-    m = irfft(coef * (6.0 / h**2) * (2 * np.cos(theta) - 2) / (4 + 2 * np.cos(theta)), n)
+    cos = np.cos(theta)
+    both = np.stack([coef, coef * ((6.0 / h**2) * (2 * cos - 2) / (4 + 2 * cos))])
+    y, m = irfft(both, n, axis=1)  # one batched inverse FFT for y and M
     y1, m1 = np.roll(y, -1), np.roll(m, -1)
     c = np.empty((4, n))
     c[0] = (m1 - m) / (6 * h)
