@@ -616,47 +616,58 @@ def _c1(setup: _Setup, gamma: Any) -> float:
     return g * setup.c1kr
 
 
-def _run(setup: _Setup, c1: float) -> np.ndarray:
-    """Final accumulator: the compiled chunk called chunk after chunk (no copies)."""
-    chunk = _chunk(setup.model, False, setup.weighting)[0]
+def _drive(
+    chunk: ca.Function,
+    n_chunks: int,
+    carried: list[np.ndarray],
+    fixed: dict[int, np.ndarray],
+    streamed: dict[int, tuple[np.ndarray, int]],
+) -> list[np.ndarray]:
+    """Call a compiled chunk ``n_chunks`` times through its buffer (no copies).
+
+    Parameters
+    ----------
+    chunk : casadi.Function
+        Inputs ``0 .. k-1`` are the carried arrays, whose next values are
+        outputs ``0 .. k-1``.
+    carried : list of numpy.ndarray
+        Initial values of the carried arrays (not modified).
+    fixed : dict
+        Input index -> array passed unchanged to every call.
+    streamed : dict
+        Input index -> ``(rows, stride)``: call ``i`` reads
+        ``rows[i * stride : i * stride + CHUNK_STEPS]`` (stride 0: the same rows).
+    """
     buf, trigger = chunk.buffer()
-    acc = setup.acc0.copy()
-    out = np.empty_like(acc)
-    c1_arr = np.array([c1])
-    buf.set_arg(2, memoryview(c1_arr))
-    buf.set_arg(3, memoryview(setup.p))
-    buf.set_arg(4, memoryview(setup.q))
-    U = setup.U
-    for i in range(setup.n_chunks):
-        buf.set_arg(0, memoryview(acc))
-        buf.set_arg(1, memoryview(U[i * CHUNK_STEPS : (i + 1) * CHUNK_STEPS]))
-        buf.set_res(0, memoryview(out))
+    for idx, arr in fixed.items():
+        buf.set_arg(idx, memoryview(arr))
+    cur = [a.copy() for a in carried]
+    nxt = [np.empty_like(a) for a in carried]
+    for i in range(n_chunks):
+        for k in range(len(cur)):
+            buf.set_arg(k, memoryview(cur[k]))
+            buf.set_res(k, memoryview(nxt[k]))
+        for idx, (rows, stride) in streamed.items():
+            j = i * stride
+            buf.set_arg(idx, memoryview(rows[j : j + CHUNK_STEPS]))
         trigger()
-        acc, out = out, acc
-    return acc
+        cur, nxt = nxt, cur
+    return cur
+
+
+def _run(setup: _Setup, c1: float) -> np.ndarray:
+    """Final accumulator: the compiled chunk called chunk after chunk."""
+    chunk = _chunk(setup.model, False, setup.weighting)[0]
+    fixed = {2: np.array([c1]), 3: setup.p, 4: setup.q}
+    return _drive(chunk, setup.n_chunks, [setup.acc0], fixed, {1: (setup.U, CHUNK_STEPS)})[0]
 
 
 def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
     """Final accumulator and its derivative with respect to ``c1`` (forward mode)."""
     chunk = _tangent_chunk(setup.model, setup.weighting)
-    buf, trigger = chunk.buffer()
-    n_acc = setup.acc0.size
-    acc, out = setup.acc0.copy(), np.empty(n_acc)
-    dacc, dout = np.zeros(n_acc), np.empty(n_acc)
-    c1_arr = np.array([c1])
-    buf.set_arg(3, memoryview(c1_arr))
-    buf.set_arg(4, memoryview(setup.p))
-    buf.set_arg(5, memoryview(setup.q))
-    U = setup.U
-    for i in range(setup.n_chunks):
-        buf.set_arg(0, memoryview(acc))
-        buf.set_arg(1, memoryview(dacc))
-        buf.set_arg(2, memoryview(U[i * CHUNK_STEPS : (i + 1) * CHUNK_STEPS]))
-        buf.set_res(0, memoryview(out))
-        buf.set_res(1, memoryview(dout))
-        trigger()
-        acc, out = out, acc
-        dacc, dout = dout, dacc
+    carried = [setup.acc0, np.zeros(setup.acc0.size)]
+    fixed = {3: np.array([c1]), 4: setup.p, 5: setup.q}
+    acc, dacc = _drive(chunk, setup.n_chunks, carried, fixed, {2: (setup.U, CHUNK_STEPS)})
     return acc, dacc
 
 
@@ -693,46 +704,34 @@ def _run_jet(
     second derivative in gamma).
     """
     chunk = _jet_chunk(setup.model, setup.weighting)
-    buf, trigger = chunk.buffer()
     n_acc = setup.acc0.size
-    cur = [setup.acc0.copy(), np.zeros(n_acc), np.zeros(n_acc), np.zeros(n_acc)]
-    nxt = [np.empty(n_acc) for _ in range(4)]
+    carried = [setup.acc0, np.zeros(n_acc), np.zeros(n_acc), np.zeros(n_acc)]
     if direction is None:
         dc1 = np.array([c1kr, c1kr, 0.0])
         dp = np.zeros_like(p)
         dq = np.zeros(_N_Q)
-        dU = None
+        du = (np.zeros((CHUNK_STEPS, 4)), 0)
     else:
         dc1 = np.array([c1kr, gamma * direction.dc1kr, direction.dc1kr])
         dp = np.ascontiguousarray(direction.dp, dtype=float)
         dq = np.ascontiguousarray(direction.dq, dtype=float)
-        dU = direction.dU
+        if direction.dU is None:
+            du = (np.zeros((CHUNK_STEPS, 4)), 0)
+        else:
+            du = (direction.dU, CHUNK_STEPS)
         if direction.dU0 is not None:
-            cur[2][_U] = direction.dU0
-    U = setup.U
-    if dU is None:
-        dU = np.zeros((CHUNK_STEPS, 4))
-        step_du = 0
-    else:
-        step_du = CHUNK_STEPS
-    c1_arr = np.array([gamma * c1kr])
-    p = np.ascontiguousarray(p, dtype=float)
-    buf.set_arg(6, memoryview(c1_arr))
-    buf.set_arg(7, memoryview(dc1))
-    buf.set_arg(8, memoryview(p))
-    buf.set_arg(9, memoryview(dp))
-    buf.set_arg(10, memoryview(setup.q))
-    buf.set_arg(11, memoryview(dq))
-    for i in range(setup.n_chunks):
-        for k in range(4):
-            buf.set_arg(k, memoryview(cur[k]))
-            buf.set_res(k, memoryview(nxt[k]))
-        buf.set_arg(4, memoryview(U[i * CHUNK_STEPS : (i + 1) * CHUNK_STEPS]))
-        j = i * step_du
-        buf.set_arg(5, memoryview(dU[j : j + CHUNK_STEPS]))
-        trigger()
-        cur, nxt = nxt, cur
-    return tuple(cur)
+            carried[2] = carried[2].copy()
+            carried[2][_U] = direction.dU0
+    fixed = {
+        6: np.array([gamma * c1kr]),
+        7: dc1,
+        8: np.ascontiguousarray(p, dtype=float),
+        9: dp,
+        10: setup.q,
+        11: dq,
+    }
+    streamed = {4: (setup.U, CHUNK_STEPS), 5: du}
+    return tuple(_drive(chunk, setup.n_chunks, carried, fixed, streamed))
 
 
 def _jet_sigmas(
