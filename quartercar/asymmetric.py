@@ -54,11 +54,9 @@ from .errors import (
     ParameterError,
     QuartercarError,
     SolverError,
-    clear_callback_errors,
-    raise_callback_error,
 )
 from .models.nonlinear import NONLINEAR_PARAMS
-from .optimize import QZ_TOLERANCE, IpoptSettings
+from .optimize import QZ_TOLERANCE, IpoptSettings, resolve_travel_limit, run_ipopt
 from .parameters import Params, Road, Study
 from .simulate import JetDirection, MemoisedSigma, SigmaJet, simulate_sweep
 
@@ -236,10 +234,7 @@ def _resolve(params: Params, study: Study | None, travel_limit: float | None) ->
     if not isinstance(params, Params):
         raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
     study = study or params.study
-    r_zg = float(travel_limit if travel_limit is not None else study.travel_limit)
-    if not (math.isfinite(r_zg) and r_zg > 0):
-        raise ParameterError(f"travel_limit must be positive [m], got {travel_limit!r}")
-    return study, r_zg
+    return study, resolve_travel_limit(study, travel_limit)
 
 
 def asymmetric_grid(
@@ -354,13 +349,7 @@ def _solve(
         ubg = math.inf
     opts = settings.options("limited-memory")
     solver = ca.nlpsol("quartercar_asym", "ipopt", {"x": x, "f": f, "g": travel - 1.0}, opts)
-    clear_callback_errors()
-    sol = solver(x0=x0, lbx=lbx, ubx=ubx, ubg=ubg)
-    stats = solver.stats()
-    status = str(stats.get("return_status", "unknown"))
-    if not stats.get("success", False):
-        raise_callback_error()  # an interrupt or a simulation error, as itself
-        raise SolverError(f"Ipopt did not converge: {status}")
+    sol, status = run_ipopt(solver, x0=x0, lbx=lbx, ubx=ubx, ubg=ubg)
     return np.asarray(sol["x"]).ravel(), status
 
 

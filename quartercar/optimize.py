@@ -51,6 +51,8 @@ __all__ = [
     "sweep",
     "optimize",
     "solve_nlp",
+    "run_ipopt",
+    "resolve_travel_limit",
     "make_model",
 ]
 
@@ -465,20 +467,48 @@ def solve_nlp(
             [travel_limit, mode],
         ]
     )
-    clear_callback_errors()
-    sol = solver(
+    sol, status = run_ipopt(
+        solver,
         x0=x0,
         lbx=bounds[0],
         ubx=bounds[1],
         p=par,
         ubg=0.0 if objective == "qz" else math.inf,
     )
+    return float(sol["x"]), status
+
+
+def run_ipopt(solver: ca.Function, **inputs: Any) -> tuple[dict[str, Any], str]:
+    """Call an Ipopt ``nlpsol``; return ``(solution, return status)``.
+
+    Raises
+    ------
+    KeyboardInterrupt, QuartercarError
+        What a Python callback inside the solve raised (an interrupt, a
+        diverging simulation), as itself.
+    SolverError
+        If Ipopt does not report success; the message gives its status.
+    """
+    clear_callback_errors()
+    sol = solver(**inputs)
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     if not stats.get("success", False):
-        raise_callback_error()  # an interrupt or a simulation error, as itself
+        raise_callback_error()
         raise SolverError(f"Ipopt did not converge: {status}")
-    return float(sol["x"]), status
+    return sol, status
+
+
+def resolve_travel_limit(study: Study, travel_limit: float | None) -> float:
+    """``r_zg`` [m]: ``travel_limit`` if given, else the study's; checked positive."""
+    r_zg = travel_limit if travel_limit is not None else study.travel_limit
+    if (
+        isinstance(r_zg, bool)
+        or not isinstance(r_zg, (int, float))
+        or not (math.isfinite(r_zg) and r_zg > 0)
+    ):
+        raise ParameterError(f"travel_limit must be positive [m], got {travel_limit!r}")
+    return float(r_zg)
 
 
 def optimize(
@@ -517,9 +547,7 @@ def optimize(
     params = params or model.params  # type: ignore[attr-defined]
     weights = tuple(tuple(w) for w in (weights or params.study.weights))
     Study(weights=weights)  # validates the weight sets
-    r_zg = float(travel_limit if travel_limit is not None else params.study.travel_limit)
-    if not (math.isfinite(r_zg) and r_zg > 0):
-        raise ParameterError(f"travel_limit must be positive [m], got {travel_limit!r}")
+    r_zg = resolve_travel_limit(params.study, travel_limit)
     g = result.gammas
     step = float(np.max(np.diff(g))) if len(g) > 1 else 0.0
     bounds = (float(g[0]), float(g[-1]))

@@ -29,7 +29,7 @@ import numpy as np
 
 from .criteria import TRAVEL_FACTOR, qz
 from .errors import ParameterError
-from .optimize import Optimum, SigmaModel, optimize, sweep
+from .optimize import Optimum, SigmaModel, optimize, resolve_travel_limit, sweep
 from .parameters import Params, Road, Study
 
 __all__ = ["SENSITIVITY_PARAMS", "Sensitivity", "optimum_sensitivity", "plot_tornado"]
@@ -136,7 +136,7 @@ def optimum_sensitivity(
     if not hasattr(model, "sensitivity_function"):
         raise ParameterError(f"the {model.name} model does not provide sensitivities")
     study = study or params.study
-    r_zg = float(travel_limit if travel_limit is not None else study.travel_limit)
+    r_zg = resolve_travel_limit(study, travel_limit)
     result = sweep(model, params, roads=[road], speeds_kmh=[speed_kmh], study=study)
     (opt,) = optimize(model, result, [weights], r_zg, params)
     fn, theta0, names = model.sensitivity_function(road, speed_kmh)
