@@ -38,9 +38,7 @@ checked against it: within one grid cell and Qz not below the best grid Qz.
 
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -52,7 +50,6 @@ import numpy as np
 from .criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
 from .errors import (
     ParameterError,
-    QuartercarError,
     SolverError,
 )
 from .models.nonlinear import NONLINEAR_PARAMS
@@ -628,33 +625,10 @@ def run_study(
 
 
 def driver_main(argv: Sequence[str] | None, description: str | None = None) -> int:
-    """Entry point of ``studies/asymmetric_damper.py``: ``--out DIR [--quick] [--params F]``.
+    """Entry point of ``studies/asymmetric_damper.py`` (see :func:`paper.study_driver`)."""
+    from .paper import study_driver
 
-    Returns the exit status (0, 2 for bad input, 130 when interrupted).
-    """
-    parser = argparse.ArgumentParser(description=description)
-    parser.add_argument("--out", default="results", metavar="DIR", help="output folder")
-    parser.add_argument("--quick", action="store_true", help="reduced study (tests, notebooks)")
-    parser.add_argument("--params", metavar="FILE", help="TOML parameter file")
-    args = parser.parse_args(argv)
-    try:
-        if args.params:
-            from .config import load_params
+    def job(out: str, params: Params, quick: bool) -> tuple[str | None, Sequence[Path]]:
+        return (QUICK_NOTE if quick else None), run_study(out, params, quick=quick)
 
-            params = load_params(args.params)
-        else:
-            from .parameters import paper_case
-
-            params = paper_case()
-        files = run_study(args.out, params, quick=args.quick)
-    except QuartercarError as exc:
-        sys.stderr.write(f"{parser.prog}: error: {exc}\n")
-        return 2
-    except KeyboardInterrupt:
-        sys.stderr.write(f"{parser.prog}: interrupted\n")
-        return 130
-    if args.quick:
-        print(QUICK_NOTE)
-    for f in files:
-        print(f)
-    return 0
+    return study_driver(argv, description, job)

@@ -1249,19 +1249,22 @@ def summary_text(ps: PaperStudy, files: Sequence[Path]) -> str:
     return "\n".join(lines)
 
 
-def driver_main(
-    argv: Sequence[str] | None, outputs: Sequence[str], description: str | None = None
+def study_driver(
+    argv: Sequence[str] | None,
+    description: str | None,
+    job: Callable[[str, Params, bool], tuple[str | None, Sequence[Path]]],
 ) -> int:
-    """Entry point of the ``studies/`` drivers: ``--out DIR [--quick] [--params F]``.
+    """Entry point of a ``studies/`` driver: ``--out DIR [--quick] [--params F]``.
 
-    Returns the exit status (0, 2 for bad input, 130 when interrupted).
+    ``job(out_dir, params, quick)`` runs the study and returns ``(note, files)``
+    (the note, e.g. the quick-mode warning, is printed first). Returns the
+    exit status (0, 2 for bad input, 130 when interrupted).
     """
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--out", default="results", metavar="DIR", help="output folder")
     parser.add_argument("--quick", action="store_true", help="reduced study (tests, notebooks)")
     parser.add_argument("--params", metavar="FILE", help="TOML parameter file")
     args = parser.parse_args(argv)
-    progress = Progress()
     try:
         if args.params:
             from .config import load_params
@@ -1269,15 +1272,27 @@ def driver_main(
             params = load_params(args.params)
         else:
             params = paper_case()
-        ps, files = run(args.out, params, quick=args.quick, outputs=outputs, progress=progress)
+        note, files = job(args.out, params, args.quick)
     except QuartercarError as exc:
         sys.stderr.write(f"{parser.prog}: error: {exc}\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write(f"{parser.prog}: interrupted\n")
         return 130
-    if ps.quick:
-        print(ps.quick_note)
+    if note:
+        print(note)
     for f in files:
         print(f)
     return 0
+
+
+def driver_main(
+    argv: Sequence[str] | None, outputs: Sequence[str], description: str | None = None
+) -> int:
+    """Entry point of the paper's ``studies/`` drivers (see :func:`study_driver`)."""
+
+    def job(out: str, params: Params, quick: bool) -> tuple[str | None, Sequence[Path]]:
+        ps, files = run(out, params, quick=quick, outputs=outputs, progress=Progress())
+        return (ps.quick_note if ps.quick else None), files
+
+    return study_driver(argv, description, job)
