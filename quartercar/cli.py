@@ -427,27 +427,51 @@ def _study(args: argparse.Namespace, params: Params) -> Study:
         raise ParameterError(msg) from None
 
 
-def _model(args: argparse.Namespace, params: Params, executor: Any = None) -> Any:
-    from .optimize import make_model
-
+def _model_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The ``make_model`` options of ``args.model`` from the flags (checked)."""
     options: dict[str, Any] = {}
     comfort = getattr(args, "comfort", "none")
+    if comfort != "none":
+        options["weighting"] = comfort
     if args.model == "linear":
         for flag in ("friction", "dt", "length", "seed"):
             if getattr(args, flag, None) is not None:
                 raise ParameterError(
                     f"--{flag} applies to the time-domain model only (use --model nonlinear)"
                 )
-        if comfort != "none":
-            options["weighting"] = comfort
-        return make_model("linear", params, **options)
-    if comfort != "none":
-        options["weighting"] = comfort
+        return options
     if getattr(args, "dt", None) is not None:
         options["dt"] = args.dt
-    return make_model(
-        "nonlinear", params, friction=getattr(args, "friction", None), executor=executor, **options
-    )
+    options["friction"] = getattr(args, "friction", None)
+    return options
+
+
+def _model(args: argparse.Namespace, params: Params, executor: Any = None) -> Any:
+    from .optimize import make_model
+
+    options = _model_options(args)
+    if args.model != "linear":
+        options["executor"] = executor
+    return make_model(args.model, params, **options)
+
+
+def _nonlinear_factory(args: argparse.Namespace, sweeps_friction: bool = False) -> Any:
+    """``factory(params, **kw)`` of the non-linear model with the flags' options.
+
+    For the studies that build one model per case (friction sweep, spread).
+    """
+    import functools
+
+    from .optimize import make_model
+
+    args.model = "nonlinear"
+    options = _model_options(args)
+    if sweeps_friction:
+        if options.pop("friction") is not None:
+            raise ParameterError(
+                "--friction is swept by this command: use --friction-max and --friction-step"
+            )
+    return functools.partial(make_model, "nonlinear", **options)
 
 
 @contextlib.contextmanager
@@ -789,23 +813,20 @@ def _write_study(args: argparse.Namespace, stem: str, fig: Any, data: dict[str, 
 
 def cmd_friction(args: argparse.Namespace) -> int:
     """``quartercar friction``: gamma* against F_T (non-linear model)."""
-    import functools
 
     import numpy as np
 
     from .design import friction_sweep, plot_friction_sweep
-    from .optimize import make_model
     from .plotting import new_figure
 
     params = _load(args)
     study = _study(args, params)
     weights = tuple(args.weights) if args.weights else (0.5, 0.5)
     frictions = np.arange(0.0, args.friction_max + 1e-9, args.friction_step)
-    args.model = "nonlinear"
-    options = {"dt": args.dt} if args.dt is not None else {}
+    factory = _nonlinear_factory(args, sweeps_friction=True)
     with _executor(args) as executor:
         fs = friction_sweep(
-            functools.partial(make_model, "nonlinear", **options),
+            factory,
             params,
             frictions,
             weights,
@@ -878,24 +899,19 @@ def cmd_pareto(args: argparse.Namespace) -> int:
 
 def cmd_confidence(args: argparse.Namespace) -> int:
     """``quartercar confidence``: gamma* over independent realisations (non-linear)."""
-    import functools
 
     from .design import optimum_spread, plot_spread
-    from .optimize import make_model
     from .plotting import new_figure
 
     params = _load(args)
     study = _study(args, params)
     road_name, speed = _single_case(study, "confidence")
     weights = tuple(args.weights) if args.weights else (0.5, 0.5)
-    args.model = "nonlinear"
-    options: dict[str, Any] = {"friction": args.friction}
-    if args.dt is not None:
-        options["dt"] = args.dt
+    factory = _nonlinear_factory(args)
     road = params.road.with_class(road_name)
     with _executor(args) as executor:
         spread = optimum_spread(
-            functools.partial(make_model, "nonlinear", **options),
+            factory,
             params,
             road,
             speed,

@@ -130,6 +130,7 @@ def test_asymmetric_json(capsys) -> None:
         (["sensitivity", "--speed", "30", "--speed", "60", "--road", "C"], "exactly one --road"),
         (["friction", "--friction-step", "0"], "--friction-step expects a positive number"),
         (["friction", "--friction-max", "-5"], "--friction-max expects a non-negative"),
+        (["friction", "--friction", "100"], "--friction is swept by this command"),
         (
             ["confidence", "--road", "B", "--speed", "30", "--realisations", "1"],
             "n_realisations must be an integer >= 2",
