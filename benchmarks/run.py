@@ -11,6 +11,9 @@ nothing. Rows:
   second run compile-free) against a plain C pipeline doing the same
   (``benchmarks/baseline.c``, built here with ``cc -O3``);
 * ``quartercar paper`` wall time (compiled code cached);
+* compile times of the plain, tangent and jet chunks in an empty cache, and
+  the cost of a tangent and a jet run against a plain one;
+* the time-step convergence behind the default dt (2 ms -> 1 ms);
 * the same simulation through ``scipy.integrate.solve_ivp`` (RK45, a Python
   right-hand side, rtol 1e-6, max_step = dt) on a short road, and the
   speed-up per simulated second.
@@ -208,6 +211,86 @@ def solve_ivp_baseline() -> None:
         "solve_ivp (RK45, Python rhs) per simulated s",
         f"{ivp * 1e3:.1f} ms",
         f"(quartercar {ours * 1e6:.1f} us: {ivp / ours:.0f}x faster)",
+    )
+
+
+_COMPILE_SCRIPT = """
+import time
+from quartercar import paper_case, Road
+from quartercar.simulate import SigmaJet, simulate
+params, road = paper_case(), Road.iso("B", length=100.0)
+for label, call in (
+    ("plain", lambda: simulate(params, road, 30.0, 0.3)),
+    ("tangent", lambda: simulate(params, road, 30.0, 0.3, gradient=True)),
+    ("jet", lambda: SigmaJet(params, road, 30.0).evaluate(0.3)),
+):
+    t0 = time.perf_counter()
+    call()
+    print(label, time.perf_counter() - t0)
+"""
+
+
+def compile_times() -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "QUARTERCAR_CACHE_DIR": tmp}
+        out = subprocess.run(
+            [sys.executable, "-c", _COMPILE_SCRIPT],
+            env=env,
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout.split()
+    secs = dict(zip(out[::2], (float(x) for x in out[1::2]), strict=True))
+    row(
+        "compile, empty cache (plain / tangent / jet)",
+        f"{secs['plain']:.1f} s",
+        f"/ {secs['tangent']:.1f} s / {secs['jet']:.1f} s (once)",
+    )
+
+
+def derivative_costs() -> None:
+    from quartercar.parameters import Road, paper_case
+    from quartercar.simulate import SigmaJet, simulate
+
+    params, road = paper_case(), Road.iso("B", seed=31)
+    jet = SigmaJet(params, road, 30.0)
+    simulate(params, road, 30.0, 0.3, gradient=True)
+    jet.evaluate(0.3)
+    timings = []
+    for call in (
+        lambda: simulate(params, road, 30.0, 0.3),
+        lambda: simulate(params, road, 30.0, 0.3, gradient=True),
+        lambda: jet.evaluate(0.3),
+    ):
+        t0 = time.perf_counter()
+        for _ in range(5):
+            call()
+        timings.append((time.perf_counter() - t0) / 5)
+    plain, tangent, second = timings
+    row(
+        "tangent / jet run vs plain run",
+        f"{tangent / plain:.1f} x",
+        f"/ {second / plain:.1f} x ({plain * 1e3:.0f} ms plain, road B, 30 km/h, 2 km)",
+    )
+
+
+def dt_convergence() -> None:
+    import numpy as np
+
+    from quartercar.parameters import Road, paper_case
+    from quartercar.simulate import simulate
+
+    params = paper_case()
+    worst = 0.0
+    for cls, speed, gamma in (("B", 30.0, 0.1), ("C", 90.0, 0.3), ("D", 120.0, 0.1)):
+        road = Road.iso(cls)
+        a = simulate(params, road, speed, gamma, dt=2e-3).sigmas
+        b = simulate(params, road, speed, gamma, dt=1e-3).sigmas
+        worst = max(worst, float(np.max(np.abs(b / a - 1))))
+    row(
+        "dt 2 ms -> 1 ms, largest change of a sigma",
+        f"{worst:.1e}",
+        "(non-linear, F_T = 150 N: B 30, C 90, D 120 km/h; the test's limit is 5e-3)",
     )
 
 

@@ -21,8 +21,8 @@ half-written file (at worst both compile, and one identical file wins).
 Fallback
 --------
 If no compiler is found, or compiling fails, a :class:`NoCompilerWarning` is
-issued and the Function runs in CasADi's virtual machine (correct, about
-10-50x slower).
+issued and the Function runs in CasADi's virtual machine (correct, but
+much slower).
 """
 
 from __future__ import annotations

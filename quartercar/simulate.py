@@ -17,8 +17,8 @@ with steps that are not counted), evaluated once with the numpy arrays handed
 to CasADi without copies (``Function.buffer``). No Python runs per step.
 
 Why mapaccum and not ``casadi.integrator``: the compiled ``mapaccum``
-chunk runs the paper-case non-linear model at about 3.6 M steps/s on one core
-(measured below). ``casadi.integrator`` offers CVODES/IDAS (variable step,
+chunk runs the paper-case non-linear model at a few million steps per second
+on one core (``benchmarks/run.py``). ``casadi.integrator`` offers CVODES/IDAS (variable step,
 far more right-hand-side evaluations on this broadband, non-smooth
 excitation) or the fixed-step ``"rk"`` plugin, which takes the input as a
 piecewise-constant control on its grid, so it cannot use the mid-step road
@@ -26,16 +26,11 @@ samples (losing RK4's order on ``zeta'``), and evaluates in the virtual
 machine unless code-generated. ``mapaccum`` keeps the whole simulation one
 differentiable CasADi expression with a compiled inner loop.
 
-Measured (this 2-core machine, one core, paper case, non-linear, F_T =
-150 N, road B, 2 km at 30 km/h, dt = 2 ms, 125 000 steps with the 10 s
-settling): 0.035 s per simulation = 3.6 M steps/s with the road samples
-shared (sweeps: a 26-gamma sweep incl. generating a new road takes 1.0 s,
-3.2 M steps/s); the first simulation on a new road, road generation (inverse
-FFT + periodic spline, ~30 ms) and sampling (~13 ms) included, 0.08-0.10 s
-= 1.3-1.6 M steps/s. With ``gradient=True``: about 0.06 s (the tangent
-chunk). Compile (once per model structure, cached): nominal chunk 2.4 s,
-tangent chunk about 6 s (only built for ``gradient=True`` and
-:func:`sigma_function`). ``benchmarks/run.py`` prints the current figures.
+Speed: ``python benchmarks/run.py`` prints steps per second (one run on a
+new road, road generation and sampling included, and with the road samples
+shared as in every sweep), the 26-gamma sweep with 1 and 2 jobs, the cost of
+the tangent and jet runs against a plain one, and the compile times (once
+per model structure, cached).
 
 Statistics
 ----------
@@ -69,7 +64,8 @@ optimum and the asymmetric damper) come from a third compiled chunk, the
 *jet chunk*: forward over forward in SX, it carries the accumulator, its
 tangents along gamma and along one parameter direction (which may move the
 model parameters, ``c1kr``, the step ``dt`` and the road samples) and their
-mixed second derivative, about 4-5 times the cost of a plain run. It inlines
+mixed second derivative (``benchmarks/run.py`` prints its cost against a
+plain run). It inlines
 :data:`JET_STEPS_PER_BLOCK` = 2 steps per SX block to keep its C small.
 
 Comfort weighting
@@ -88,11 +84,9 @@ Step size
 The default :data:`DEFAULT_DT` = 2 ms is justified by the convergence study
 behind ``tests/test_simulate.py::test_halving_dt_changes_sigmas_little``
 (paper case, non-linear, F_T = 150 N): halving 2 ms -> 1 ms changes the
-sigmas by at most 1.5e-4 (relative; road C 90 km/h gamma 0.3), 1.2e-4 (road
-D 120 km/h gamma 0.1, 4.5 % lift-off), 8e-5 (road B 30 km/h gamma 0.1);
-even 4 ms -> 2 ms changes them by at most 1.1e-3. 2 ms keeps a factor of 30
-below the 0.5 % criterion, samples the 80 Hz band at 2.5 points per period
-at the step starts, and keeps RK4 well inside its stability region (the
+sigmas by far less than the 0.5 % criterion (``benchmarks/run.py`` prints
+the largest change on roads B, C and D), samples the 80 Hz band at 2.5
+points per period at the step starts, and keeps RK4 well inside its stability region (the
 friction mode, ``|lambda| ~ 270 1/s``, gives ``|lambda| dt ~ 0.55``). A step outside
 RK4's stability region for the model's fastest
 linearised mode at equilibrium, or a state that turns non-finite, raises
