@@ -569,11 +569,14 @@ def run_study(
 
     Writes ``asymmetric.json`` (every optimum, SI units) and
     ``asymmetric.png`` / ``asymmetric.pdf`` (Qz over ``(gamma, r)`` for
-    road C at 60 km/h and the first weight set), atomically.
+    road C at 60 km/h and the first weight set), all or none of them
+    (:func:`quartercar.io.write_files`).
     """
-    from .io import atomic_save, atomic_write_json
+    import json
 
-    out = Path(out)
+    from .io import to_jsonable, write_files
+    from .plotting import figure_bytes
+
     weights = [tuple(w) for w in (weights or params.study.weights)]
     if quick:
         cases = [("C", 60.0)]
@@ -604,24 +607,18 @@ def run_study(
             rows.append(opt.record())
             if shown is None and road_class == "C" and speed == 60.0:
                 shown = (g, opt)
-    files = [out / "asymmetric.json"]
-    atomic_write_json(
-        files[0],
-        {
-            "note": QUICK_NOTE if quick else "full study",
-            "parameterisation": "kappa_c = 2/(1+r), kappa_r = 2r/(1+r)",
-            "results": rows,
-        },
-    )
+    data = {
+        "note": QUICK_NOTE if quick else "full study",
+        "parameterisation": "kappa_c = 2/(1+r), kappa_r = 2r/(1+r)",
+        "results": rows,
+    }
+    files = {"asymmetric.json": (json.dumps(to_jsonable(data), indent=2) + "\n").encode()}
     if shown is not None:
-        ax = plot_asymmetric(*shown)
-        fig = ax.figure
+        fig = plot_asymmetric(*shown).figure
         fig.tight_layout()
         for ext in ("png", "pdf"):
-            path = out / f"asymmetric.{ext}"
-            atomic_save(path, lambda fh, ext=ext: fig.savefig(fh, format=ext, dpi=150))
-            files.append(path)
-    return files
+            files[f"asymmetric.{ext}"] = figure_bytes(fig, ext)
+    return write_files(out, files)
 
 
 def driver_main(argv: Sequence[str] | None, description: str | None = None) -> int:

@@ -8,7 +8,6 @@ or failed run never leaves a half-written file behind.
 from __future__ import annotations
 
 import contextlib
-import json
 import math
 import os
 import signal
@@ -23,8 +22,6 @@ import numpy as np
 __all__ = [
     "atomic_open",
     "atomic_save",
-    "atomic_write_json",
-    "atomic_write_text",
     "to_jsonable",
     "write_files",
 ]
@@ -59,12 +56,6 @@ def _umask() -> int:
     return mask
 
 
-def atomic_write_text(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically."""
-    with atomic_open(path) as fh:
-        fh.write(text)
-
-
 def to_jsonable(obj: Any) -> Any:
     """Convert numpy scalars/arrays and tuples for ``json.dumps``.
 
@@ -85,11 +76,6 @@ def to_jsonable(obj: Any) -> Any:
         f = float(obj)
         return f if math.isfinite(f) else None
     return obj
-
-
-def atomic_write_json(path: str | Path, data: Any) -> None:
-    """Write ``data`` as indented JSON to ``path`` atomically."""
-    atomic_write_text(path, json.dumps(to_jsonable(data), indent=2) + "\n")
 
 
 def atomic_save(path: str | Path, save: Callable[[IO[Any]], None], binary: bool = True) -> None:

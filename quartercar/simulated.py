@@ -51,7 +51,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from .errors import NumericsError, ParameterError
+from .errors import ParameterError
 from .models.linear import critical_damping
 from .models.nonlinear import NONLINEAR_PARAMS
 from .parallel import run_all
@@ -158,12 +158,6 @@ class SimulatedModel:
             # the Python callback must outlive every Function that calls it
             self._functions[key] = (fn, wrapped)
         return self._functions[key][1], np.zeros(0), "limited-memory"
-
-    def check(self, sigmas: np.ndarray) -> np.ndarray:
-        """Raise if any statistic is not finite."""
-        if not np.all(np.isfinite(sigmas)):
-            raise NumericsError("the simulation gave non-finite statistics; try a smaller dt")
-        return sigmas
 
     def sensitivity_function(
         self, road: Road, speed_kmh: float
