@@ -41,8 +41,9 @@ def row(name: str, value: str, note: str = "") -> None:
 
 
 def linear_study() -> None:
-    from quartercar.optimize import LinearSpectral, optimize, sweep
+    from quartercar.optimize import optimize, sweep
     from quartercar.parameters import paper_case
+    from quartercar.response import LinearSpectral
 
     t0 = time.perf_counter()
     params = paper_case()
@@ -57,7 +58,7 @@ def linear_study() -> None:
 
 def nonlinear_steps() -> None:
     from quartercar.parameters import Road, paper_case
-    from quartercar.simulate import simulate
+    from quartercar.response import simulate
 
     params = paper_case()
     simulate(params, Road.iso("B", seed=99), 30.0, 0.3)  # load the compiled code
@@ -85,8 +86,9 @@ def nonlinear_steps() -> None:
 
 
 def nonlinear_sweep() -> None:
-    from quartercar.optimize import make_model, sweep
+    from quartercar.optimize import sweep
     from quartercar.parameters import Road, paper_case
+    from quartercar.response import make_model
 
     params = paper_case()
     roads = [Road.iso("B", seed=777)]
@@ -166,10 +168,11 @@ def solve_ivp_baseline() -> None:
     import numpy as np
     from scipy.integrate import solve_ivp
 
-    from quartercar.models.linear import critical_damping
+    from quartercar.models import critical_damping
     from quartercar.parameters import Road, paper_case
-    from quartercar.realisation import random_profile
-    from quartercar.simulate import DEFAULT_DT, simulate
+    from quartercar.response import simulate
+    from quartercar.response.timedomain import DEFAULT_DT
+    from quartercar.road import random_profile
 
     params = paper_case()
     veh, nl = params.vehicle, params.nonlinear
@@ -217,7 +220,8 @@ def solve_ivp_baseline() -> None:
 _COMPILE_SCRIPT = """
 import time
 from quartercar import paper_case, Road
-from quartercar.simulate import SigmaJet, simulate
+from quartercar.response.timedomain.jet import SigmaJet
+from quartercar.response import simulate
 params, road = paper_case(), Road.iso("B", length=100.0)
 for label, call in (
     ("plain", lambda: simulate(params, road, 30.0, 0.3)),
@@ -250,7 +254,8 @@ def compile_times() -> None:
 
 def derivative_costs() -> None:
     from quartercar.parameters import Road, paper_case
-    from quartercar.simulate import SigmaJet, simulate
+    from quartercar.response import simulate
+    from quartercar.response.timedomain.jet import SigmaJet
 
     params, road = paper_case(), Road.iso("B", seed=31)
     jet = SigmaJet(params, road, 30.0)
@@ -278,7 +283,7 @@ def dt_convergence() -> None:
     import numpy as np
 
     from quartercar.parameters import Road, paper_case
-    from quartercar.simulate import simulate
+    from quartercar.response import simulate
 
     params = paper_case()
     worst = 0.0

@@ -3,9 +3,35 @@
 After Z. Lozia and P. Zdanowicz (2016), *Optimization of damping in the
 passive automotive suspension system with using two quarter-car models*,
 IOP Conf. Ser.: Mater. Sci. Eng. 148.
+
+The pipeline, one subpackage per stage (imports point down only)::
+
+    cli         the command-line tool
+     paper      the paper's study, findings and report
+      design    studies beyond the paper (Pareto, friction, spread, asymmetric damper)
+       optimize grid sweep, Ipopt NLP, sensitivity of the optimum
+        response  sigma_a, sigma_F, sigma_uz: spectral or compiled time domain
+         models   linear and non-linear quarter cars (CasADi), ISO 2631-1 W_k
+          road    ISO 8608 spectra, tyre filter, road profiles
+           parameters  dataclasses, the paper case, TOML files, fits
+
+with the leaves ``errors`` (one exception hierarchy), ``units`` (one unit
+table and the result base class), ``criteria`` (Qz and the travel
+constraint), ``io`` (atomic writes, the signal policy), ``parallel`` and
+``plotting``.
+
+Typical use::
+
+    import quartercar as qc
+
+    model = qc.make_model("linear", qc.paper_case())
+    result = qc.sweep(model)
+    optima = qc.optimize(model, result)
 """
 
-from .errors import (
+__version__ = "0.1.0"
+
+from quartercar.errors import (
     InputFileError,
     NumericsError,
     ParameterError,
@@ -13,13 +39,23 @@ from .errors import (
     SimulationDivergedError,
     SolverError,
 )
-from .parameters import ISO_CLASSES, NonlinearParams, Params, Road, Study, Vehicle, paper_case
-
-__version__ = "0.1.0"
+from quartercar.optimize import IpoptSettings, optimize, optimum_sensitivity, sweep
+from quartercar.parameters import (
+    ISO_CLASSES,
+    NonlinearParams,
+    Params,
+    Road,
+    Study,
+    Vehicle,
+    load_params,
+    paper_case,
+)
+from quartercar.response import make_model, simulate
 
 __all__ = [
     "ISO_CLASSES",
     "InputFileError",
+    "IpoptSettings",
     "NonlinearParams",
     "NumericsError",
     "ParameterError",
@@ -31,5 +67,11 @@ __all__ = [
     "Study",
     "Vehicle",
     "__version__",
+    "load_params",
+    "make_model",
+    "optimize",
+    "optimum_sensitivity",
     "paper_case",
+    "simulate",
+    "sweep",
 ]

@@ -1,4 +1,4 @@
-r"""The paper's normalised criteria (section 6.2, eq. 8-13).
+"""The paper's normalised criteria (section 6.2, eq. 8-13).
 
 For one road and model, over the gamma domain and the speeds of a study:
 
@@ -17,14 +17,16 @@ the grid sweep and the NLP use the same expression.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .errors import ParameterError
+from quartercar.errors import ParameterError
 
-__all__ = ["Normalisation", "normalisation", "qz", "travel_feasible", "TRAVEL_FACTOR"]
+if TYPE_CHECKING:  # pragma: no cover
+    from quartercar.optimize.sweep import SweepResult
 
 #: Factor on sigma_uz in the travel constraint ``6 sigma_uz <= r_zg``.
 TRAVEL_FACTOR = 6.0
@@ -117,3 +119,44 @@ def qz(sigma_a: Any, sigma_F: Any, norm: Any, weights: Any) -> Any:
 def travel_feasible(sigma_uz: Any, travel_limit: float) -> Any:
     """Whether ``6 sigma_uz <= r_zg`` (eq. 13), elementwise."""
     return TRAVEL_FACTOR * np.asarray(sigma_uz) <= travel_limit
+
+
+def qz_grid(result: SweepResult, weights: Sequence[Sequence[float]]) -> np.ndarray:
+    """Qz [%] on the sweep's grid, shape ``(n_roads, n_speeds, n_weights, n_gamma)``."""
+    out = np.empty((len(result.roads), len(result.speeds_kmh), len(weights), len(result.gammas)))
+    for i in range(len(result.roads)):
+        norms = result.normalisations(i)
+        s = result.sigma[i]
+        for j in range(len(result.speeds_kmh)):
+            for k, w in enumerate(weights):
+                out[i, j, k] = qz(s[j, :, 0], s[j, :, 1], norms[j], w)
+    return out
+
+
+def feasibility_pattern(result: SweepResult, travel_limit: float) -> dict[tuple[str, float], str]:
+    """Where ``6 sigma_uz <= r_zg`` holds on the grid, per (road, speed).
+
+    Values: ``"all"``, ``"none"``, ``"gamma >= g"`` (feasible from g on),
+    ``"gamma <= g"`` or ``"mixed"``.
+    """
+    g = result.gammas
+    out = {}
+    for i, road in enumerate(result.roads):
+        for j, v in enumerate(result.speeds_kmh):
+            ok = TRAVEL_FACTOR * result.sigma[i, j, :, 2] <= travel_limit
+            out[(road.name, float(v))] = _pattern(ok, g)
+    return out
+
+
+def _pattern(ok: np.ndarray, g: np.ndarray) -> str:
+    if ok.all():
+        return "all"
+    if not ok.any():
+        return "none"
+    first = int(np.argmax(ok))
+    if ok[first:].all():
+        return f"gamma >= {g[first]:.2f}"
+    last = len(ok) - 1 - int(np.argmax(ok[::-1]))
+    if ok[: last + 1].all():
+        return f"gamma <= {g[last]:.2f}"
+    return "mixed"

@@ -11,20 +11,15 @@ import contextlib
 import math
 import os
 import signal
+import sys
 import tempfile
 import threading
+import time
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
-
-__all__ = [
-    "atomic_open",
-    "atomic_save",
-    "to_jsonable",
-    "write_files",
-]
 
 
 @contextlib.contextmanager
@@ -123,3 +118,73 @@ def write_files(out_dir: str | Path, files: Mapping[str, bytes]) -> list[Path]:
                 fh.write(data)
             written.append(out / name)
     return written
+
+
+@contextlib.contextmanager
+def sigterm_as_interrupt() -> Iterator[None]:
+    """Within the block, SIGTERM raises KeyboardInterrupt (as Ctrl-C does)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old if old is not None else signal.SIG_DFL)
+
+
+class Terminated(KeyboardInterrupt):
+    """Raised in the main thread when the process receives SIGTERM."""
+
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise Terminated()
+
+
+class Progress:
+    """A one-line progress bar on a stream (stderr), shown only on a terminal.
+
+    Call it as ``progress(done, total, label)``; :meth:`close` ends the line.
+
+    Parameters
+    ----------
+    enabled : bool, optional
+        Default: whether ``stream`` is a terminal.
+    stream : file, optional
+        Default ``sys.stderr``.
+    """
+
+    def __init__(self, enabled: bool | None = None, stream: Any = None, width: int = 24) -> None:
+        self.stream = stream if stream is not None else sys.stderr
+        if enabled is None:
+            isatty = getattr(self.stream, "isatty", None)
+            enabled = bool(isatty and isatty())
+        self.enabled = enabled
+        self.width = width
+        self._t0 = time.perf_counter()
+        self._last = 0
+
+    def __call__(self, done: int, total: int, label: str) -> None:
+        if not self.enabled:
+            return
+        frac = done / total if total else 1.0
+        n = round(self.width * frac)
+        line = (
+            f"\r[{'#' * n}{'.' * (self.width - n)}] {done}/{total} "
+            f"{time.perf_counter() - self._t0:5.1f} s  {label}"
+        )
+        pad = max(0, self._last - len(line))
+        self.stream.write(line + " " * pad)
+        self.stream.flush()
+        self._last = len(line)
+
+    def close(self) -> None:
+        """End the progress line (if one was shown)."""
+        if self.enabled and self._last:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._last = 0

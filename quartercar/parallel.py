@@ -15,7 +15,7 @@ from collections.abc import Callable, Iterable
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 from typing import Any, TypeVar
 
-from .errors import ParameterError
+from quartercar.errors import ParameterError
 
 __all__ = ["run_all", "default_executor", "default_jobs"]
 

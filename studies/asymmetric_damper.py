@@ -8,7 +8,7 @@ Usage: python studies/asymmetric_damper.py --out DIR [--quick] [--params FILE.to
 
 import sys
 
-from quartercar.asymmetric import driver_main
+from quartercar.cli.drivers import asymmetric_driver_main as driver_main
 
 if __name__ == "__main__":
     sys.exit(driver_main(sys.argv[1:], description=__doc__))

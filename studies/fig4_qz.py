@@ -5,7 +5,7 @@ Usage: python studies/fig4_qz.py --out DIR [--quick] [--params FILE.toml]
 
 import sys
 
-from quartercar.paper import driver_main
+from quartercar.cli.drivers import paper_driver_main as driver_main
 
 if __name__ == "__main__":
     sys.exit(driver_main(sys.argv[1:], ["fig4"], description=__doc__))

@@ -6,7 +6,7 @@ Usage: python studies/table_optima.py --out DIR [--quick] [--params FILE.toml]
 
 import sys
 
-from quartercar.paper import driver_main
+from quartercar.cli.drivers import paper_driver_main as driver_main
 
 if __name__ == "__main__":
     sys.exit(

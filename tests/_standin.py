@@ -13,7 +13,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from quartercar.optimize import LinearSpectral, make_model
+from quartercar.response import LinearSpectral, make_model
 
 _real_make_model = make_model
 

@@ -8,18 +8,14 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from quartercar.asymmetric import (
-    _AsymmetricSigma,
-    asymmetric_grid,
-    damper_factors,
-    optimize_asymmetric,
-    plot_asymmetric,
-)
+from quartercar.design import optimize_asymmetric
+from quartercar.design.asymmetric import _AsymmetricSigma, asymmetric_grid, damper_factors
 from quartercar.errors import ParameterError
 from quartercar.optimize import optimize, sweep
 from quartercar.parameters import Road
-from quartercar.simulate import SigmaJet, simulate
-from quartercar.simulated import SimulatedModel
+from quartercar.plotting.design import plot_asymmetric
+from quartercar.response import SimulatedModel, simulate
+from quartercar.response.timedomain.jet import SigmaJet
 
 WEIGHTS = (0.5, 0.5)
 

@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from quartercar.comfort import WK_PARAMETERS, wk_gain
+from quartercar.models import wk_gain
+from quartercar.models.iso2631 import WK_PARAMETERS
 from quartercar.parameters import Road
-from quartercar.spectral import spectral_sigmas
+from quartercar.response.spectral import spectral_sigmas
 
 
 @pytest.mark.parametrize(("f", "expected"), [(0.5, 0.418), (1.0, 0.482), (6.3, 1.054)])

@@ -7,12 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from quartercar.comfort import wk_gain, wk_gain2, wk_state_space
 from quartercar.errors import ParameterError
+from quartercar.models import wk_gain, wk_state_space
+from quartercar.models.iso2631 import wk_gain2
 from quartercar.parameters import Road
-from quartercar.simulate import simulate, simulate_sweep
-from quartercar.simulated import SimulatedModel
-from quartercar.spectral import spectral_sigmas
+from quartercar.response import SimulatedModel, simulate
+from quartercar.response.spectral import spectral_sigmas
+from quartercar.response.timedomain import simulate_sweep
 
 
 def _response2(omega: np.ndarray) -> np.ndarray:

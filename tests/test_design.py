@@ -8,17 +8,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from quartercar.design import (
-    friction_sweep,
-    optimum_spread,
-    pareto_front,
-    plot_friction_sweep,
-    plot_pareto,
-    plot_spread,
-)
+from quartercar.design import friction_sweep, optimum_spread, pareto_front
 from quartercar.errors import ParameterError
-from quartercar.optimize import LinearSpectral
 from quartercar.parameters import Road
+from quartercar.plotting.design import plot_friction_sweep, plot_pareto, plot_spread
+from quartercar.response import LinearSpectral
 
 
 def test_pareto_front_is_a_trade_off(paper) -> None:

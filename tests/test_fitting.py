@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 
 from quartercar.errors import ParameterError
-from quartercar.fitting import fit_spring, fit_tyre
-from quartercar.parameters import NonlinearParams
+from quartercar.parameters import NonlinearParams, fit_spring, fit_tyre
 
 
 def test_spring_fit_recovers_exact_polynomial(paper) -> None:

@@ -7,12 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from quartercar.models.linear import linear_model
-from quartercar.models.nonlinear import (
-    NONLINEAR_PARAMS,
-    NonlinearQuarterCar,
-    nonlinear_model,
-)
+from quartercar.models import NONLINEAR_PARAMS, NonlinearQuarterCar, linear_model, nonlinear_model
 from quartercar.parameters import NonlinearParams, paper_case
 
 VEHICLE = paper_case().vehicle

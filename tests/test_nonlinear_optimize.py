@@ -7,8 +7,9 @@ import json
 import pytest
 
 from quartercar.cli import main
-from quartercar.optimize import make_model, optimize, sweep
+from quartercar.optimize import optimize, sweep
 from quartercar.parameters import Road
+from quartercar.response import make_model
 
 
 @pytest.mark.parametrize("friction", [150.0, 0.0])

@@ -10,9 +10,11 @@ import pytest
 
 from quartercar.criteria import normalisation, qz
 from quartercar.errors import ParameterError, SolverError
-from quartercar.optimize import IpoptSettings, LinearSpectral, optimize, sweep
+from quartercar.optimize import IpoptSettings, optimize, sweep
 from quartercar.parameters import Road, Study
-from quartercar.spectral import sigma_function, spectral_params, spectral_sigmas
+from quartercar.response import LinearSpectral
+from quartercar.response.spectral import spectral_params, spectral_sigmas
+from quartercar.response.spectral import spectral_sigma_function as sigma_function
 
 
 @pytest.fixture(scope="module")

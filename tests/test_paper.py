@@ -17,8 +17,12 @@ import numpy as np
 import pytest
 from _standin import StandInNonlinear, fake_make_model
 
-import quartercar.paper as paper
+import quartercar.io as qio
+from quartercar import criteria
 from quartercar.cli import main
+from quartercar.errors import ParameterError
+from quartercar.paper import findings, report, study
+from quartercar.parameters import paper_case
 
 OPTIMUM_KEYS = {
     "model",
@@ -56,7 +60,7 @@ def standin(monkeypatch):
         calls.append((name, friction, options))
         return fake_make_model(name, params, friction=friction, **options)
 
-    monkeypatch.setattr(paper, "make_model", make)
+    monkeypatch.setattr(study, "make_model", make)
     return calls
 
 
@@ -71,7 +75,7 @@ def quick_run(tmp_path_factory):
         calls.append((name, friction, options))
         return fake_make_model(name, params, friction=friction, **options)
 
-    mp.setattr(paper, "make_model", make)
+    mp.setattr(study, "make_model", make)
     try:
         import io
         from contextlib import redirect_stdout
@@ -110,7 +114,7 @@ def test_paper_runs_the_three_variants_through_make_model(quick_run) -> None:
         ("nonlinear", 0.0),
     ]
     # quick mode shortens the non-linear road through the model options
-    assert calls[1][2]["length"] == paper.QUICK_ROAD_LENGTH
+    assert calls[1][2]["length"] == study.QUICK_ROAD_LENGTH
 
 
 def test_paper_json_stdout(quick_run) -> None:
@@ -147,7 +151,7 @@ def test_results_json_schema(quick_run) -> None:
         assert o["weights"] in ([0.5, 0.5], [0.4, 0.6])
     combos = {(o["model"], o["friction"]) for o in optima}
     assert combos == {("linear", False), ("nonlinear", True), ("nonlinear", False)}
-    assert [m["variant"] for m in data["models"]] == list(paper.VARIANT_KEYS)
+    assert [m["variant"] for m in data["models"]] == list(study.VARIANT_KEYS)
     assert {c["verdict"] for c in data["comparison"]} <= {"agrees", "differs", "not checked"}
 
 
@@ -158,7 +162,7 @@ def test_results_csv_long_form(quick_run) -> None:
     data = json.loads((folder / "results.json").read_text())
     assert len(rows) == len(data["sigma"])
     assert {r["quick"] for r in rows} == {"True"}
-    assert {r["variant"] for r in rows} == set(paper.VARIANT_KEYS)
+    assert {r["variant"] for r in rows} == set(study.VARIANT_KEYS)
     assert float(rows[0]["sigma_uz"]) == pytest.approx(data["sigma"][0]["sigma_uz"], rel=1e-15)
 
 
@@ -189,36 +193,36 @@ def test_figures_are_real_pictures(quick_run) -> None:
 
 
 def test_study_api_without_files(standin) -> None:
-    ps = paper.run_study(quick=True, variant_keys=("linear",), with_optima=False)
+    ps = study.run_study(quick=True, variant_keys=("linear",), with_optima=False)
     assert set(ps.sweeps) == {"linear"} and ps.optima == {"linear": []}
     assert ps.sweeps["linear"].sigma.shape == (3, 4, 11, 3)
     assert [c[0] for c in standin] == ["linear"]
-    q = paper.qz_grid(ps.sweeps["linear"], ps.study.weights)
+    q = criteria.qz_grid(ps.sweeps["linear"], ps.study.weights)
     assert q.shape == (3, 4, 2, 11) and np.nanmax(q) <= 100.0 + 1e-9
 
 
 def test_full_study_settings() -> None:
-    study, options = paper.study_settings(paper.paper_case(), quick=False)
-    assert len(study.gammas) == 26 and options == {}
+    settings, options = study.study_settings(paper_case(), quick=False)
+    assert len(settings.gammas) == 26 and options == {}
 
 
 def test_feasibility_pattern_words() -> None:
     g = np.array([0.1, 0.2, 0.3])
-    assert paper._pattern(np.array([True, True, True]), g) == "all"
-    assert paper._pattern(np.array([False, False, False]), g) == "none"
-    assert paper._pattern(np.array([False, True, True]), g) == "gamma >= 0.20"
-    assert paper._pattern(np.array([True, False, False]), g) == "gamma <= 0.10"
-    assert paper._pattern(np.array([True, False, True]), g) == "mixed"
+    assert criteria._pattern(np.array([True, True, True]), g) == "all"
+    assert criteria._pattern(np.array([False, False, False]), g) == "none"
+    assert criteria._pattern(np.array([False, True, True]), g) == "gamma >= 0.20"
+    assert criteria._pattern(np.array([True, False, False]), g) == "gamma <= 0.10"
+    assert criteria._pattern(np.array([True, False, True]), g) == "mixed"
 
 
 def test_comparison_is_computed_not_hard_coded(standin, monkeypatch) -> None:
     """Make the stand-in's 'friction' push the optimum up: the verdict flips."""
-    ps = paper.run_study(quick=True, variant_keys=("linear", "nonlinear"))
-    (f,) = [x for x in paper.comparison(ps) if x.topic == "Friction lowers the optimum"]
+    ps = study.run_study(quick=True, variant_keys=("linear", "nonlinear"))
+    (f,) = [x for x in findings.comparison(ps) if x.topic == "Friction lowers the optimum"]
     assert f.agrees is True
     monkeypatch.setattr(StandInNonlinear, "__init__", _raising_shift(StandInNonlinear.__init__))
-    ps = paper.run_study(quick=True, variant_keys=("linear", "nonlinear"))
-    (f,) = [x for x in paper.comparison(ps) if x.topic == "Friction lowers the optimum"]
+    ps = study.run_study(quick=True, variant_keys=("linear", "nonlinear"))
+    (f,) = [x for x in findings.comparison(ps) if x.topic == "Friction lowers the optimum"]
     assert f.agrees is False
 
 
@@ -264,7 +268,7 @@ def test_interrupt_inside_the_study_leaves_no_file(tmp_path, standin, monkeypatc
 
 
 def test_interrupt_while_rendering_leaves_no_file(tmp_path, standin, monkeypatch, capsys) -> None:
-    from quartercar import plotting
+    from quartercar.plotting import figures as plotting
 
     def boom(ps):
         raise KeyboardInterrupt
@@ -292,8 +296,7 @@ def test_sigterm_stops_cleanly(tmp_path, standin, monkeypatch, capsys) -> None:
 
 
 def test_signal_during_writing_is_held_until_all_files_exist(tmp_path, standin, monkeypatch):
-    ps = paper.run_study(quick=True, variant_keys=("linear",), with_optima=False)
-    import quartercar.io as qio
+    ps = study.run_study(quick=True, variant_keys=("linear",), with_optima=False)
 
     real = qio.atomic_open
     state = {"n": 0}
@@ -306,7 +309,7 @@ def test_signal_during_writing_is_held_until_all_files_exist(tmp_path, standin, 
 
     monkeypatch.setattr(qio, "atomic_open", sigint_on_first)
     with pytest.raises(KeyboardInterrupt):
-        paper.write_outputs(ps, tmp_path, ("fig2", "fig3"))
+        report.write_outputs(ps, tmp_path, ("fig2", "fig3"))
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "fig2.pdf",
         "fig2.png",
@@ -324,14 +327,14 @@ def test_progress_only_on_a_terminal(capsys) -> None:
 
     quiet, tty = io.StringIO(), Tty()
     for stream in (quiet, tty):
-        bar = paper.Progress(stream=stream)
+        bar = qio.Progress(stream=stream)
         bar(1, 4, "linear, road B: sweep")
         bar.close()
     assert quiet.getvalue() == ""
     assert "1/4" in tty.getvalue() and tty.getvalue().endswith("\n")
-    assert paper.Progress(enabled=False, stream=tty).enabled is False
+    assert qio.Progress(enabled=False, stream=tty).enabled is False
 
 
 def test_bad_output_name() -> None:
-    with pytest.raises(paper.ParameterError, match="outputs must be among"):
-        paper._needs(["fig9"])
+    with pytest.raises(ParameterError, match="outputs must be among"):
+        report._needs(["fig9"])

@@ -7,9 +7,10 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
-from quartercar.optimize import make_model, sweep
+from quartercar.optimize import sweep
 from quartercar.parallel import default_executor, run_all
 from quartercar.parameters import Road, Study
+from quartercar.response import make_model
 
 STUDY = Study(gamma_min=0.1, gamma_max=0.5, gamma_step=0.1)
 ROADS = [Road.iso("B", length=200.0, seed=4), Road.iso("D", length=200.0, seed=4)]

@@ -8,9 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from quartercar.config import load_params
 from quartercar.errors import InputFileError, ParameterError
-from quartercar.parameters import ISO_CLASSES, NonlinearParams, Road, Study, Vehicle
+from quartercar.parameters import ISO_CLASSES, NonlinearParams, Road, Study, Vehicle, load_params
 
 
 def test_paper_case_tyre_coefficients(paper) -> None:

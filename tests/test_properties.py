@@ -8,10 +8,9 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from quartercar.config import params_from_dict
 from quartercar.errors import QuartercarError
-from quartercar.parameters import Road, Study, Vehicle
-from quartercar.spectral import spectral_sigmas
+from quartercar.parameters import Road, Study, Vehicle, params_from_dict
+from quartercar.response.spectral import spectral_sigmas
 
 FAST = settings(
     max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]

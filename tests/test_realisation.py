@@ -10,8 +10,14 @@ import pytest
 
 from quartercar.errors import InputFileError, ParameterError
 from quartercar.parameters import Road
-from quartercar.realisation import RoadProfile, random_profile
-from quartercar.roads import height_variance, spatial_band, spatial_psd, tyre_filter
+from quartercar.road import (
+    RoadProfile,
+    height_variance,
+    random_profile,
+    spatial_band,
+    spatial_psd,
+    tyre_filter,
+)
 
 SPEED = 30 / 3.6
 CONTACT = 0.20
@@ -123,7 +129,7 @@ def test_fft_periodic_spline_equals_scipy_periodic_cubic_spline() -> None:
     import numpy as np
     from scipy.interpolate import CubicSpline
 
-    from quartercar.realisation import random_profile
+    from quartercar.road import random_profile
 
     prof = random_profile(Road.iso("C", length=50.0, seed=3), 20.0, 0.2)
     knots = prof.spline.x

@@ -10,7 +10,7 @@ import pytest
 from scipy.integrate import quad
 
 from quartercar.parameters import Road
-from quartercar.roads import (
+from quartercar.road import (
     height_variance,
     spatial_band,
     spatial_psd,

@@ -15,11 +15,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import quartercar.cli as cli
+import quartercar.cli.app as cli
 from quartercar.errors import QuartercarError
 from quartercar.parameters import Road, Vehicle
-from quartercar.realisation import RoadProfile, random_profile
-from quartercar.simulate import simulate
+from quartercar.response import simulate
+from quartercar.road import RoadProfile, random_profile
 
 SHORT = settings(
     max_examples=10, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]

@@ -6,10 +6,11 @@ from dataclasses import replace
 
 import pytest
 
-from quartercar.optimize import LinearSpectral, optimize, sweep
+from quartercar.optimize import optimize, optimum_sensitivity, sweep
 from quartercar.parameters import Params, Road
-from quartercar.sensitivity import SENSITIVITY_PARAMS, optimum_sensitivity, plot_tornado
-from quartercar.spectral import spectral_sigmas
+from quartercar.plotting.design import plot_tornado
+from quartercar.response import SENSITIVITY_PARAMS, LinearSpectral
+from quartercar.response.spectral import spectral_sigmas
 
 WEIGHTS = (0.5, 0.5)
 

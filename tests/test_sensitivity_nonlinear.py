@@ -7,11 +7,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from quartercar.optimize import optimize, sweep
+from quartercar.optimize import optimize, optimum_sensitivity, sweep
 from quartercar.parameters import Params, Road
-from quartercar.sensitivity import SENSITIVITY_PARAMS, optimum_sensitivity
-from quartercar.simulate import DEFAULT_DT, DEFAULT_SETTLE, JetDirection, SigmaJet, simulate
-from quartercar.simulated import THETA_NAMES, SimulatedModel
+from quartercar.response import SENSITIVITY_PARAMS, SimulatedModel, simulate
+from quartercar.response.timedomain import DEFAULT_DT, DEFAULT_SETTLE
+from quartercar.response.timedomain.jet import JetDirection, SigmaJet
+from quartercar.response.timedomain.model import THETA_NAMES
 
 WEIGHTS = (0.5, 0.5)
 ROAD = Road.iso("C", length=400.0)
@@ -86,7 +87,7 @@ def test_second_derivative_in_gamma(paper) -> None:
 
 def test_simulated_linear_model_reproduces_spectral_sensitivities(paper) -> None:
     """Two independent routes: AD through the simulation vs AD through the spectral integrals."""
-    from quartercar.optimize import LinearSpectral
+    from quartercar.response import LinearSpectral
 
     road = Road.iso("C")  # 2 km
     sim = optimum_sensitivity(SimulatedModel(paper, "linear"), paper, road, SPEED, WEIGHTS)

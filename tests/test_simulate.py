@@ -11,12 +11,14 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from quartercar import compile as qc
 from quartercar.errors import NoCompilerWarning, ParameterError, SimulationDivergedError
 from quartercar.parameters import NonlinearParams, Road, paper_case
-from quartercar.realisation import RoadProfile
-from quartercar.simulate import DEFAULT_DT, sigma_function, simulate, simulate_sweep
-from quartercar.spectral import spectral_sigmas
+from quartercar.response import simulate
+from quartercar.response.spectral import spectral_sigmas
+from quartercar.response.timedomain import DEFAULT_DT, simulate_sweep
+from quartercar.response.timedomain import compile as qc
+from quartercar.response.timedomain.callback import simulated_sigma_function as sigma_function
+from quartercar.road import RoadProfile
 
 PC = paper_case()
 GAMMAS = [0.1, 0.3, 0.6]
@@ -177,7 +179,7 @@ def test_cache_compiles_once(tmp_path, monkeypatch):
 
 def test_cache_is_safe_for_concurrent_processes(tmp_path):
     code = (
-        "import casadi as ca; from quartercar import compile as qc\n"
+        "import casadi as ca; from quartercar.response.timedomain import compile as qc\n"
         "x = ca.SX.sym('x', 2)\n"
         "f = qc.compiled(ca.Function('qc_test_conc', [x], [ca.cos(x)]), True)\n"
         "print(float(f([0.0, 1.0])[0]))\n"

@@ -10,9 +10,11 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
-from quartercar.models.linear import LinearQuarterCar, critical_damping, natural_frequencies
+from quartercar.models import LinearQuarterCar, critical_damping, natural_frequencies
 from quartercar.parameters import Road
-from quartercar.spectral import SpectralSettings, sigma_function, spectral_params, spectral_sigmas
+from quartercar.response import SpectralSettings
+from quartercar.response.spectral import spectral_params, spectral_sigmas
+from quartercar.response.spectral import spectral_sigma_function as sigma_function
 
 GAMMAS = [0.1, 0.2, 0.31, 0.45, 0.6]
 
@@ -204,7 +206,7 @@ def test_bad_settings(kwargs, match) -> None:
 
 def test_jet_matches_ad_of_the_sigma_function(paper) -> None:
     """The node-wise jet equals CasADi's AD of the summed sigma Function."""
-    from quartercar.spectral import sigma_jet_function
+    from quartercar.response.spectral import sigma_jet_function
 
     fn, jet = sigma_function(), sigma_jet_function()
     g = ca.SX.sym("g")

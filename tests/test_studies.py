@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from _standin import fake_make_model
 
-import quartercar.paper as paper
+from quartercar.paper import study as paper
 
 STUDIES = Path(__file__).resolve().parent.parent / "studies"
 EXPECTED = {
@@ -102,7 +102,7 @@ def test_driver_holds_no_library_logic() -> None:
         ]
         text = path.read_text()
         assert (
-            any(f"from quartercar.{m} import driver_main" in text for m in ("paper", "asymmetric"))
+            "from quartercar.cli.drivers import " in text
             or "from quartercar.cli import main" in text
         )
         assert "def " not in text and len(code) < 12, path.name

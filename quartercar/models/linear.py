@@ -25,7 +25,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ..parameters import Vehicle
+from quartercar.parameters.core import Vehicle
 
 __all__ = [
     "LINEAR_PARAMS",

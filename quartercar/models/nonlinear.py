@@ -54,7 +54,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ..parameters import NonlinearParams, Vehicle
+from quartercar.parameters.core import NonlinearParams, Vehicle
 
 __all__ = [
     "NONLINEAR_PARAMS",

@@ -54,22 +54,14 @@ from typing import Any
 import numpy as np
 from numpy.fft import irfft
 
-from .errors import InputFileError, ParameterError
-from .parameters import Road
-from .roads import spatial_band, spatial_psd, tyre_filter
-
-__all__ = [
-    "POINTS_PER_WAVELENGTH",
-    "PeriodicCubic",
-    "RoadProfile",
-    "amplitude_derivative",
-    "harmonics",
-    "profile_derivative",
-    "random_profile",
-]
+from quartercar.errors import InputFileError, ParameterError
+from quartercar.parameters.core import Road
+from quartercar.road.spectrum import spatial_band, spatial_psd, tyre_filter
 
 #: Largest number of grid points of one random profile (memory guard).
 MAX_PROFILE_POINTS = 50_000_000
+
+
 #: Minimum number of grid points per shortest wavelength of a random profile.
 POINTS_PER_WAVELENGTH = 10
 

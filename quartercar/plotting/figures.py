@@ -1,4 +1,4 @@
-r"""Figures 2-5 of the paper, from a :class:`~quartercar.paper.PaperStudy`.
+"""Figures 2-5 of the paper, from a :class:`~quartercar.paper.PaperStudy`.
 
 * Fig. 2: sigma_uz vs gamma, roads side by side, the four speeds, linear
   solid and non-linear (with friction) dashed, with the limit r_zg/6.
@@ -19,154 +19,20 @@ The axis helpers :func:`plot_sigma` and :func:`plot_qz` take a
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import __version__
-from .criteria import TRAVEL_FACTOR
+from quartercar import __version__
+from quartercar.criteria import TRAVEL_FACTOR
+from quartercar.plotting.base import _ROAD_WORDS, _colour, _new_figure, _road_title, _tex
+from quartercar.plotting.sweep import plot_qz, plot_sigma
 
 if TYPE_CHECKING:  # pragma: no cover
-    from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from .optimize import Optimum, SweepResult
-    from .paper import PaperStudy
-
-__all__ = [
-    "FIGURES",
-    "SPEED_COLOURS",
-    "fig2_travel",
-    "fig3_sigmas",
-    "fig4_qz",
-    "fig5_qz_no_friction",
-    "figure_bytes",
-    "new_figure",
-    "plot_qz",
-    "plot_sigma",
-]
-
-#: One colour per speed (colour-blind safe, Okabe-Ito), cycled if more speeds.
-SPEED_COLOURS = ("#0072B2", "#009E73", "#E69F00", "#D55E00", "#CC79A7", "#56B4E9")
-
-_ROAD_WORDS = {"A": "very good", "B": "good", "C": "average", "D": "poor", "E": "very poor"}
-_GAMMA_LABEL = r"relative damping $\gamma = c_1/c_{1kr}$ [-]"
-_SIGMA = {
-    0: (r"$\sigma_a$ [m/s$^2$]", 1.0),
-    1: (r"$\sigma_F$ [N]", 1.0),
-    2: (r"$\sigma_{uz}$ [mm]", 1000.0),
-}
-
-
-_SUBPLOT_KEYS = ("nrows", "ncols", "sharex", "sharey", "squeeze")
-
-
-def new_figure(**kwargs: Any) -> tuple[Any, Any]:
-    """A figure and its axes, without pyplot's global state (safe headless).
-
-    ``nrows``, ``ncols``, ``sharex``, ``sharey`` and ``squeeze`` go to
-    ``Figure.subplots``; everything else to ``Figure``.
-    """
-    from matplotlib.figure import Figure
-
-    sub = {k: kwargs.pop(k) for k in _SUBPLOT_KEYS if k in kwargs}
-    fig = Figure(**kwargs)
-    return fig, fig.subplots(**sub)
-
-
-def _colour(j: int) -> str:
-    return SPEED_COLOURS[j % len(SPEED_COLOURS)]
-
-
-def _road_title(letter: str, road: str) -> str:
-    word = _ROAD_WORDS.get(road)
-    return f"({letter}) road {road}" + (f" ({word})" if word else "")
-
-
-def _new_figure(width: float, height: float, quick: bool = False) -> Figure:
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width, height))
-    # keep a strip at the bottom free for the footer (two lines in a quick run)
-    strip = (0.42 if quick else 0.24) / height
-    fig.set_layout_engine("constrained", rect=(0.0, strip, 1.0, 1.0 - strip))
-    return fig
-
-
-def _tex(label: str) -> str:
-    return label.replace("F_T", "$F_T$")
-
-
-def plot_sigma(
-    ax: Axes,
-    result: SweepResult,
-    road_index: int,
-    column: int,
-    *,
-    linestyle: str = "-",
-    mark_minimum: bool = False,
-    filled: bool = True,
-) -> None:
-    """Plot one sigma (0: sigma_a, 1: sigma_F, 2: sigma_uz in mm) vs gamma, per speed."""
-    label, scale = _SIGMA[column]
-    g = result.gammas
-    for j, _v in enumerate(result.speeds_kmh):
-        y = result.sigma[road_index, j, :, column] * scale
-        ax.plot(g, y, linestyle=linestyle, color=_colour(j), linewidth=1.6)
-        if mark_minimum:
-            k = int(np.argmin(y))
-            if 0 < k < len(g) - 1:
-                ax.plot(
-                    g[k],
-                    y[k],
-                    "o",
-                    color=_colour(j),
-                    markerfacecolor=_colour(j) if filled else "white",
-                    markersize=5,
-                    zorder=3,
-                )
-    ax.set_xlabel(_GAMMA_LABEL)
-    ax.set_ylabel(label)
-    ax.set_xlim(g[0], g[-1])
-    ax.grid(True, alpha=0.3)
-
-
-def plot_qz(
-    ax: Axes,
-    result: SweepResult,
-    road_index: int,
-    weights: Sequence[Sequence[float]],
-    travel_limit: float,
-    optima: Sequence[Optimum] = (),
-) -> None:
-    """Plot Qz [%] vs gamma per speed and weight set (set 1 solid, set 2 dashed, ...).
-
-    Stretches with ``6 sigma_uz > r_zg`` are faded; the feasible optima in
-    ``optima`` (for this road) are marked with dots.
-    """
-    from .paper import qz_grid
-
-    styles = ("-", "--", ":", "-.")
-    q = qz_grid(result, weights)[road_index]
-    g = result.gammas
-    road = result.roads[road_index].name
-    for j, _v in enumerate(result.speeds_kmh):
-        ok = TRAVEL_FACTOR * result.sigma[road_index, j, :, 2] <= travel_limit
-        for k, _w in enumerate(weights):
-            ls = styles[k % len(styles)]
-            ax.plot(g, q[j, k], linestyle=ls, color=_colour(j), linewidth=1.4, alpha=0.3)
-            ax.plot(g, np.where(ok, q[j, k], np.nan), linestyle=ls, color=_colour(j), lw=1.6)
-    for o in optima:
-        if o.road != road or not o.feasible:
-            continue
-        j = list(result.speeds_kmh).index(o.speed_kmh)
-        ax.plot(o.gamma, o.Qz, "o", color=_colour(j), markersize=4.5, zorder=3)
-    ax.set_xlabel(_GAMMA_LABEL)
-    ax.set_ylabel(r"$Q_z$ [%]")
-    ax.set_xlim(g[0], g[-1])
-    ax.grid(True, alpha=0.3)
+    from quartercar.paper.study import PaperStudy
 
 
 def _speed_handles(speeds: Sequence[float]) -> list[Any]:
@@ -351,19 +217,3 @@ FIGURES = {
     "fig4": fig4_qz,
     "fig5": fig5_qz_no_friction,
 }
-
-
-def figure_bytes(fig: Figure, fmt: str) -> bytes:
-    """The figure rendered as ``fmt`` ("png" at 200 dpi, or "pdf")."""
-    buf = io.BytesIO()
-    if fmt == "png":
-        fig.savefig(buf, format="png", dpi=200, metadata={"Software": f"quartercar {__version__}"})
-    elif fmt == "pdf":
-        fig.savefig(
-            buf,
-            format="pdf",
-            metadata={"Creator": f"quartercar {__version__}", "CreationDate": None},
-        )
-    else:
-        raise ValueError(f"figure format must be 'png' or 'pdf', got {fmt!r}")
-    return buf.getvalue()

@@ -16,9 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from .errors import ParameterError
-
-__all__ = ["PolynomialFit", "TyreFit", "fit_spring", "fit_tyre"]
+from quartercar.errors import ParameterError
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-r"""Asymmetric damper: optimum relative damping and rebound/compression ratio.
+"""Asymmetric damper: optimum relative damping and rebound/compression ratio.
 
 The paper's announced next stage, for the non-linear model: the damper's
 slope is ``c1 kappa_c`` in compression and ``c1 kappa_r`` in rebound
@@ -39,35 +39,24 @@ checked against it: within one grid cell and Qz not below the best grid Qz.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
-from pathlib import Path
 from typing import Any
 
 import casadi as ca
 import numpy as np
 
-from .criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
-from .errors import (
-    ParameterError,
-    SolverError,
-)
-from .models.nonlinear import NONLINEAR_PARAMS
-from .optimize import QZ_TOLERANCE, IpoptSettings, resolve_travel_limit, run_ipopt
-from .parameters import Params, Road, Study
-from .simulate import JetDirection, MemoisedSigma, SigmaJet, simulate_sweep
-
-__all__ = [
-    "AsymmetricGrid",
-    "AsymmetricOptimum",
-    "damper_factors",
-    "asymmetric_grid",
-    "optimize_asymmetric",
-    "plot_asymmetric",
-    "driver_main",
-]
+from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
+from quartercar.errors import ParameterError, SolverError
+from quartercar.models.nonlinear import NONLINEAR_PARAMS
+from quartercar.optimize.nlp import QZ_TOLERANCE, IpoptSettings, resolve_travel_limit, run_ipopt
+from quartercar.parameters.core import Params, Road, Study
+from quartercar.response.timedomain.callback import MemoisedSigma
+from quartercar.response.timedomain.jet import JetDirection, SigmaJet
+from quartercar.response.timedomain.run import simulate_sweep
 
 _IC = NONLINEAR_PARAMS.index("compression_factor")
+
+
 _IR = NONLINEAR_PARAMS.index("rebound_factor")
 
 
@@ -511,121 +500,3 @@ def optimize_asymmetric(
         normalisation=grid.normalisation,
     )
     return opt, grid
-
-
-def plot_asymmetric(
-    grid: AsymmetricGrid, optimum: AsymmetricOptimum | None = None, ax: Any = None
-) -> Any:
-    """Qz over ``(gamma, r)`` (log r axis), the infeasible region hatched, the optima marked."""
-    if ax is None:
-        from .plotting import new_figure
-
-        _, ax = new_figure(figsize=(6.4, 4.6))
-    gg, rr = np.meshgrid(grid.gammas, grid.ratios, indexing="ij")
-    cs = ax.contourf(gg, rr, grid.qz, levels=20, cmap="viridis")
-    ax.figure.colorbar(cs, ax=ax, label="$Q_z$ [%]")
-    if not grid.feasible.all():
-        ax.contourf(
-            gg, rr, (~grid.feasible).astype(float), levels=[0.5, 1.5], colors="none", hatches=["//"]
-        )
-        ax.contour(gg, rr, grid.feasible.astype(float), levels=[0.5], colors="w", linewidths=1.0)
-    i, j = grid.best()
-    ax.plot(
-        grid.gammas[i], grid.ratios[j], "s", mfc="none", mec="w", ms=10, label="2-D grid optimum"
-    )
-    if optimum is not None:
-        ax.plot(optimum.gamma, optimum.ratio, "r*", ms=12, label="NLP optimum")
-        if math.isfinite(optimum.gamma_symmetric):
-            ax.plot(optimum.gamma_symmetric, 1.0, "wo", ms=6, label="symmetric optimum")
-    ax.axhline(1.0, color="w", lw=0.6, ls=":")
-    ax.set_yscale("log")
-    ax.set_yticks(grid.ratios, [f"{r:.3g}" for r in grid.ratios])
-    ax.minorticks_off()
-    ax.set_xlabel(r"relative damping $\gamma$ (mean slope) [-]")
-    ax.set_ylabel(r"rebound/compression ratio $r = \kappa_r/\kappa_c$ [-]")
-    ax.set_title(
-        f"non-linear, $F_T$ = {grid.friction:g} N, road {grid.road}, {grid.speed_kmh:g} km/h, "
-        f"w = {grid.weights[0]:g}/{grid.weights[1]:g}"
-    )
-    ax.legend(loc="upper right", fontsize=8)
-    return ax
-
-
-# ---------------------------------------------------------------- study driver
-
-#: The cases of the full study: roads and speeds [km/h].
-STUDY_ROADS = ("B", "C", "D")
-STUDY_SPEEDS = (30.0, 60.0, 90.0, 120.0)
-QUICK_NOTE = "QUICK MODE: road C, 60 km/h, 300 m road, coarse grids"
-
-
-def run_study(
-    out: str | Path,
-    params: Params,
-    quick: bool = False,
-    weights: Sequence[tuple[float, float]] | None = None,
-) -> list[Path]:
-    """The asymmetric-damper study: optima for every road and speed, figure of one case.
-
-    Writes ``asymmetric.json`` (every optimum, SI units) and
-    ``asymmetric.png`` / ``asymmetric.pdf`` (Qz over ``(gamma, r)`` for
-    road C at 60 km/h and the first weight set), all or none of them
-    (:func:`quartercar.io.write_files`).
-    """
-    import json
-
-    from .io import to_jsonable, write_files
-    from .plotting import figure_bytes
-
-    weights = [tuple(w) for w in (weights or params.study.weights)]
-    if quick:
-        cases = [("C", 60.0)]
-        study = replace(params.study, gamma_step=0.1)
-        n_ratio, length = 5, 300.0
-        weights = weights[:1]
-    else:
-        cases = [(r, v) for r in STUDY_ROADS for v in STUDY_SPEEDS]
-        study, n_ratio, length = params.study, 9, None
-    rows = []
-    shown = None
-    for road_class, speed in cases:
-        road = params.road.with_class(road_class)
-        base = asymmetric_grid(
-            params, road, speed, weights[0], n_ratio=n_ratio, study=study, length=length
-        )
-        for w in weights:
-            opt, g = optimize_asymmetric(
-                params,
-                road,
-                speed,
-                w,
-                n_ratio=n_ratio,
-                study=study,
-                length=length,
-                grid=base.reweighted(w),
-            )
-            rows.append(opt.record())
-            if shown is None and road_class == "C" and speed == 60.0:
-                shown = (g, opt)
-    data = {
-        "note": QUICK_NOTE if quick else "full study",
-        "parameterisation": "kappa_c = 2/(1+r), kappa_r = 2r/(1+r)",
-        "results": rows,
-    }
-    files = {"asymmetric.json": (json.dumps(to_jsonable(data), indent=2) + "\n").encode()}
-    if shown is not None:
-        fig = plot_asymmetric(*shown).figure
-        fig.tight_layout()
-        for ext in ("png", "pdf"):
-            files[f"asymmetric.{ext}"] = figure_bytes(fig, ext)
-    return write_files(out, files)
-
-
-def driver_main(argv: Sequence[str] | None, description: str | None = None) -> int:
-    """Entry point of ``studies/asymmetric_damper.py`` (see :func:`paper.study_driver`)."""
-    from .paper import study_driver
-
-    def job(out: str, params: Params, quick: bool) -> tuple[str | None, Sequence[Path]]:
-        return (QUICK_NOTE if quick else None), run_study(out, params, quick=quick)
-
-    return study_driver(argv, description, job)

@@ -29,26 +29,18 @@ derivatives.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
 import casadi as ca
 import numpy as np
 
-from .comfort import wk_gain2
-from .errors import ParameterError
-from .models.linear import LINEAR_PARAMS, critical_damping, linear_model
-from .parameters import Road, Vehicle
-from .roads import temporal_band, temporal_psd
-
-__all__ = [
-    "SPECTRAL_PARAMS",
-    "SpectralSettings",
-    "spectral_params",
-    "sigma_function",
-    "sigma_jet_function",
-    "spectral_sigmas",
-]
+from quartercar.errors import ParameterError
+from quartercar.models.iso2631 import WEIGHTINGS, wk_gain2
+from quartercar.models.linear import LINEAR_PARAMS, critical_damping, linear_model
+from quartercar.parameters.core import Params, Road, Vehicle
+from quartercar.road.spectrum import temporal_band, temporal_psd
 
 #: Names, in order, of the parameter vector of the spectral Functions. Speed
 #: is in m/s, ``Omega_min``/``Omega_max`` in rad/m, ``band_omega`` in rad/s.
@@ -142,12 +134,8 @@ def spectral_params(vehicle: Vehicle, road: Road, speed: float) -> np.ndarray:
     )
 
 
-#: Comfort weightings of sigma_a: none, or ISO 2631-1 W_k (:mod:`quartercar.comfort`).
-WEIGHTINGS = ("none", "iso2631")
-
-
 @lru_cache(maxsize=8)
-def sigma_function(
+def spectral_sigma_function(
     settings: SpectralSettings = SpectralSettings(), weighting: str = "none"
 ) -> ca.Function:
     """The Function ``sigma(gamma, p) -> [sigma_a, sigma_F, sigma_uz]``.
@@ -167,7 +155,7 @@ def sigma_jet_function(
 
     The derivatives come from AD of the *scalar* quadrature node (a small
     graph), summed over the nodes, so building this costs a fraction of
-    differentiating :func:`sigma_function` as a whole; the 1-D NLP uses it
+    differentiating :func:`spectral_sigma_function` as a whole; the 1-D NLP uses it
     for its exact gradient and Hessian.
     """
     return _spectral_functions(settings, weighting, jet=True)
@@ -259,6 +247,72 @@ def spectral_sigmas(
     if g.ndim != 1 or not np.all(np.isfinite(g)) or np.any(g <= 0):
         raise ParameterError(f"gamma must be positive finite values, got {gammas!r}")
     p = spectral_params(vehicle, road, speed)
-    fn = sigma_function(settings, weighting)
+    fn = spectral_sigma_function(settings, weighting)
     out = np.asarray(fn.map(len(g))(g[None, :], p[:, None]))
     return out.T
+
+
+class LinearSpectral:
+    """The linear model, statistics by spectral quadrature.
+
+    Parameters
+    ----------
+    params : Params
+        Vehicle (and road band settings).
+    settings : SpectralSettings
+        Quadrature settings.
+    weighting : str
+        ``"none"``, or ``"iso2631"`` for the W_k-weighted sigma_a.
+    """
+
+    name = "linear"
+
+    def __init__(
+        self,
+        params: Params,
+        settings: SpectralSettings = SpectralSettings(),
+        weighting: str = "none",
+    ) -> None:
+        self.params = params
+        self.settings = settings
+        self.weighting = weighting
+        self._fn = spectral_sigma_function(settings, weighting)
+
+    def _p(self, road: Road, speed_kmh: float) -> np.ndarray:
+        return spectral_params(self.params.vehicle, road, speed_kmh / 3.6)
+
+    def grid(
+        self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
+    ) -> np.ndarray:
+        """Sigma's, shape ``(n_roads, n_speeds, n_gamma, 3)``, in one batched call."""
+        g = np.asarray(gammas, dtype=float)
+        cases = [self._p(r, v) for r in roads for v in speeds_kmh]
+        n = len(cases) * len(g)
+        p_all = np.repeat(np.stack(cases, axis=1), len(g), axis=1)
+        g_all = np.tile(g, len(cases))[None, :]
+        out = np.asarray(self._fn.map(n)(g_all, p_all)).T
+        return out.reshape(len(roads), len(speeds_kmh), len(g), 3)
+
+    def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:
+        """The spectral sigma Function and its parameters; exact Hessian."""
+        return self._fn, self._p(road, speed_kmh), "exact"
+
+    def jet_function(self) -> ca.Function:
+        """``(gamma, p) -> (sigma, sigma', sigma'')`` for the NLP's exact derivatives."""
+        return sigma_jet_function(self.settings, self.weighting)
+
+    def sensitivity_function(
+        self, road: Road, speed_kmh: float
+    ) -> tuple[ca.Function, np.ndarray, dict[str, tuple[int | None, float]]]:
+        """The sigma Function, its parameters, and where each named one sits.
+
+        ``speed_kmh`` maps to the speed in m/s (scale 1/3.6); friction does
+        not enter the linear model.
+        """
+        idx = {name: i for i, name in enumerate(SPECTRAL_PARAMS)}
+        names: dict[str, tuple[int | None, float]] = {
+            n: (idx[n], 1.0) for n in ("m1", "m2", "k1", "k2", "c2", "contact_length", "sd0")
+        }
+        names["speed_kmh"] = (idx["speed"], 1 / 3.6)
+        names["friction"] = (None, 1.0)
+        return self._fn, self._p(road, speed_kmh), names

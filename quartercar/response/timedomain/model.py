@@ -51,16 +51,16 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from .errors import ParameterError
-from .models.linear import critical_damping
-from .models.nonlinear import NONLINEAR_PARAMS
-from .parallel import run_all
-from .parameters import Params, Road
-from .realisation import profile_derivative
-from .sensitivity import SENSITIVITY_PARAMS
-from .simulate import JetDirection, SigmaJet, sigma_function, simulate_sweep
-
-__all__ = ["THETA_NAMES", "SimulatedModel", "SimulatedSensitivity"]
+from quartercar.errors import ParameterError
+from quartercar.models.linear import critical_damping
+from quartercar.models.nonlinear import NONLINEAR_PARAMS
+from quartercar.parallel import run_all
+from quartercar.parameters.core import Params, Road
+from quartercar.response.base import SENSITIVITY_PARAMS
+from quartercar.response.timedomain.callback import simulated_sigma_function
+from quartercar.response.timedomain.jet import JetDirection, SigmaJet
+from quartercar.response.timedomain.run import simulate_sweep
+from quartercar.road.profiles import profile_derivative
 
 
 def _sweep_case(task: tuple) -> np.ndarray:
@@ -149,7 +149,7 @@ class SimulatedModel:
         """``(gamma, p) -> sigma's`` with the road bound (``p`` is empty)."""
         key = (road, float(speed_kmh))
         if key not in self._functions:
-            fn = sigma_function(self.params, road, speed_kmh, **self.options)
+            fn = simulated_sigma_function(self.params, road, speed_kmh, **self.options)
             gamma = ca.MX.sym("gamma")
             p = ca.MX.sym("p", 0)
             wrapped = ca.Function(

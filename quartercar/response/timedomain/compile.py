@@ -37,18 +37,19 @@ from pathlib import Path
 
 import casadi as ca
 
-from .errors import NoCompilerWarning
-
-__all__ = ["CACHE_ENV", "CFLAGS", "cache_dir", "compiled", "find_compiler"]
+from quartercar.errors import NoCompilerWarning
 
 #: Environment variable that overrides the cache directory.
 CACHE_ENV = "QUARTERCAR_CACHE_DIR"
 
+
 #: Flags passed to the C compiler (with ``-O3``, or ``-O1`` for reverse mode).
 CFLAGS: tuple[str, ...] = ("-fPIC",)
 
+
 #: Bump when the way artefacts are generated changes.
 _FORMAT = "1"
+
 
 _LOADED: dict[str, ca.Function] = {}
 

@@ -13,19 +13,7 @@ import math
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
-from .errors import ParameterError
-
-__all__ = [
-    "ASSUMED",
-    "ISO_CLASSES",
-    "Vehicle",
-    "NonlinearParams",
-    "Road",
-    "Study",
-    "Params",
-    "assumed_in_use",
-    "paper_case",
-]
+from quartercar.errors import ParameterError
 
 #: ISO 8608 road classes: ``S_d(Omega0)`` in m^3/rad at ``Omega0 = 1 rad/m``
 #: (the geometric mean of each class). *Assumed*: the paper's values were lost
@@ -41,24 +29,10 @@ ISO_CLASSES: dict[str, float] = {
     "H": 16384e-6,
 }
 
+
 #: Largest number of points of a gamma grid (a guard against typos such as a
 #: step of 2e-9 instead of 2e-2).
 MAX_GAMMA_POINTS = 10_001
-
-#: The paper-case values that are assumed (DESIGN.md section 5), with a reason.
-ASSUMED: dict[str, str] = {
-    "vehicle.k1": "40 000 N/m, chosen so the linear optimum matches the paper's 0.31/0.32",
-    "vehicle.k2": "200 000 N/m, chosen with k1 to match the paper's linear optimum",
-    "vehicle.contact_length": "2 l_op = 0.20 m",
-    "road.sd0": "ISO 8608 class geometric means at Omega0 = 1 rad/m (B 4e-6, C 16e-6, D 64e-6)",
-    "nonlinear.spring_coeffs": "a2..a5 = 0, 1.0e6 N/m^3, 0, 4.0e8 N/m^5",
-    "nonlinear.tyre_b3": "1.0e6 N/m^3",
-    "nonlinear.tyre_static_deflection": "delta0 = 0.035 m",
-    "nonlinear.friction": "F_T = 150 N, chosen so the friction shift matches the paper",
-    "nonlinear.friction_smoothing": "v_eps = 0.01 m/s",
-    "nonlinear.damper": "symmetric and linear (kappa_c = kappa_r = rho = 1)",
-    "criteria.WP": "WP = 100 % - sigma_u + min sigma_u (signs of eq. 10-11 lost)",
-}
 
 
 def _check_positive(obj: object, *names: str, allow_inf: bool = False) -> None:
@@ -436,46 +410,6 @@ class Params:
         self.nonlinear.tyre_coeffs(self.vehicle)
 
 
-def paper_case() -> Params:
-    """The paper case: Isuzu D-Max front suspension (DESIGN.md section 5).
-
-    m1 = 578 kg, m2 = 69.5 kg, c2 = 150 N s/m, r_zg = 0.12 m and g = 9.81 m/s^2
-    are the paper's. The rest is **assumed** (see :data:`ASSUMED`): k1 =
-    40 000 N/m, k2 = 200 000 N/m, 2 l_op = 0.20 m, the ISO class values, a2..a5
-    = (0, 1e6, 0, 4e8), b3 = 1e6 N/m^3, delta0 = 0.035 m, F_T = 150 N,
-    v_eps = 0.01 m/s and a symmetric linear damper.
-    """
-    return Params(
-        vehicle=Vehicle(m1=578.0, m2=69.5, k1=40_000.0, k2=200_000.0, c2=150.0),
-        nonlinear=NonlinearParams(),
-        road=Road.iso("C"),
-        study=Study(),
-    )
-
-
 def field_names(cls: type) -> list[str]:
     """Public field names of a parameter dataclass."""
     return [f.name for f in fields(cls) if not f.name.startswith("_")]
-
-
-def assumed_in_use(params: Params) -> list[str]:
-    """The assumed paper-case values (DESIGN.md section 5) that ``params`` uses."""
-    base = paper_case()
-    used = []
-    for key in ASSUMED:
-        table, _, name = key.partition(".")
-        if table == "criteria":
-            used.append(key)
-            continue
-        if table == "road":
-            if params.road.name in ISO_CLASSES or params.study.roads:
-                used.append(key)
-            continue
-        if table == "nonlinear" and name == "damper":
-            nl = params.nonlinear
-            if nl.compression_factor == nl.rebound_factor == nl.damper_post_knee_ratio == 1.0:
-                used.append(key)
-            continue
-        if getattr(getattr(params, table), name) == getattr(getattr(base, table), name):
-            used.append(key)
-    return used

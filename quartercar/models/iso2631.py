@@ -1,4 +1,4 @@
-r"""ISO 2631-1 frequency weighting ``W_k`` of vertical whole-body acceleration.
+"""ISO 2631-1 frequency weighting ``W_k`` of vertical whole-body acceleration.
 
 ``W_k(s) = H_h(s) H_l(s) H_t(s) H_s(s)`` (ISO 2631-1:1997 Annex A, ISO 8041),
 ``s = i omega``:
@@ -27,8 +27,6 @@ import math
 from typing import Any
 
 import numpy as np
-
-__all__ = ["WK_PARAMETERS", "wk_gain2", "wk_gain", "wk_state_space"]
 
 #: The standard's parameters: corner frequencies [Hz] and quality factors.
 WK_PARAMETERS: dict[str, float] = {
@@ -116,3 +114,7 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
         c = np.hstack([di * c, ci])
         d = di * d
     return a, b, c, float(d)
+
+
+#: Comfort weightings of sigma_a: none, or ISO 2631-1 W_k (:mod:`quartercar.comfort`).
+WEIGHTINGS = ("none", "iso2631")

@@ -1,4 +1,4 @@
-r"""Sensitivity of the optimum damping to the parameters.
+"""Sensitivity of the optimum damping to the parameters.
 
 The optimum ``gamma*`` the procedure of :mod:`quartercar.optimize` returns is
 an implicit function of the parameters ``theta``. Its total derivative comes
@@ -27,28 +27,18 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from .criteria import TRAVEL_FACTOR, qz
-from .errors import ParameterError
-from .optimize import Optimum, SigmaModel, optimize, resolve_travel_limit, sweep
-from .parameters import Params, Road, Study
-
-__all__ = ["SENSITIVITY_PARAMS", "Sensitivity", "optimum_sensitivity", "plot_tornado"]
-
-#: The parameters whose effect on gamma* is reported (speed in km/h).
-SENSITIVITY_PARAMS: tuple[str, ...] = (
-    "m1",
-    "m2",
-    "k1",
-    "k2",
-    "c2",
-    "contact_length",
-    "friction",
-    "sd0",
-    "speed_kmh",
-)
+from quartercar.criteria import TRAVEL_FACTOR, qz
+from quartercar.errors import ParameterError
+from quartercar.optimize.nlp import resolve_travel_limit
+from quartercar.optimize.optimum import Optimum, optimize
+from quartercar.optimize.sweep import sweep
+from quartercar.parameters.core import Params, Road, Study
+from quartercar.response.base import SENSITIVITY_PARAMS, ResponseModel
 
 #: Tolerances deciding which condition holds at the optimum.
 _BOUND_TOL = 1e-7
+
+
 _ACTIVE_TOL = 1e-7
 
 
@@ -99,7 +89,7 @@ class Sensitivity:
 
 
 def optimum_sensitivity(
-    model: SigmaModel,
+    model: ResponseModel,
     params: Params,
     road: Road,
     speed_kmh: float,
@@ -111,7 +101,7 @@ def optimum_sensitivity(
 
     Parameters
     ----------
-    model : SigmaModel
+    model : ResponseModel
         A model with ``sensitivity_function(road, speed_kmh)`` returning
         ``(fn, theta0, names)``: a CasADi Function ``(gamma, theta) ->
         sigma's``, the parameter values and a mapping from the names of
@@ -202,25 +192,3 @@ def optimum_sensitivity(
         optimum=opt,
         theta=theta_values,
     )
-
-
-def plot_tornado(sens: Sensitivity, ax: Any = None) -> Any:
-    """Horizontal bar chart of the elasticities of gamma*, largest on top."""
-    if ax is None:
-        from .plotting import new_figure
-
-        _, ax = new_figure(figsize=(6, 4))
-    items = sorted(sens.elasticity.items(), key=lambda kv: abs(kv[1]))
-    labels = [k for k, _ in items]
-    values = [v for _, v in items]
-    colors = ["tab:red" if v < 0 else "tab:blue" for v in values]
-    ax.barh(labels, values, color=colors)
-    ax.axvline(0.0, color="k", lw=0.8)
-    ax.set_xlabel(r"elasticity $(\theta/\gamma^*)\,\partial\gamma^*/\partial\theta$ [-]")
-    opt = sens.optimum
-    ax.set_title(
-        f"{opt.model}, road {opt.road}, {opt.speed_kmh:g} km/h, "
-        f"w = {opt.weights[0]:g}/{opt.weights[1]:g}: $\\gamma^*$ = {sens.gamma:.3f}"
-    )
-    ax.grid(axis="x", alpha=0.3)
-    return ax

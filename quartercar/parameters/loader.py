@@ -18,20 +18,13 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .errors import InputFileError, ParameterError
-from .parameters import (
-    NonlinearParams,
-    Params,
-    Road,
-    Study,
-    Vehicle,
-    field_names,
-    paper_case,
-)
-
-__all__ = ["load_params", "params_from_dict"]
+from quartercar.errors import InputFileError, ParameterError
+from quartercar.parameters.assumed import paper_case
+from quartercar.parameters.core import NonlinearParams, Params, Road, Study, Vehicle, field_names
 
 _REQUIRED_VEHICLE = ("m1", "m2", "k1", "k2", "c2")
+
+
 _ROAD_KEYS = (
     "class",
     "sd0",
@@ -42,12 +35,16 @@ _ROAD_KEYS = (
     "length",
     "seed",
 )
+
+
 _TABLES: dict[str, list[str]] = {
     "vehicle": field_names(Vehicle),
     "nonlinear": field_names(NonlinearParams),
     "road": list(_ROAD_KEYS),
     "study": field_names(Study),
 }
+
+
 _FLOAT_KEYS = {"inf", "nan"}
 
 

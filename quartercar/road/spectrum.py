@@ -27,18 +27,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from .errors import ParameterError
-from .parameters import Road
-
-__all__ = [
-    "OMEGA0",
-    "spatial_psd",
-    "tyre_filter",
-    "temporal_psd",
-    "spatial_band",
-    "temporal_band",
-    "height_variance",
-]
+from quartercar.errors import ParameterError
+from quartercar.parameters.core import Road
 
 #: Reference spatial angular frequency Omega0 [rad/m] of ISO 8608.
 OMEGA0 = 1.0

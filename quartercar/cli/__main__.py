@@ -1,0 +1,7 @@
+"""``python -m quartercar.cli``."""
+
+import sys
+
+from quartercar.cli.app import main
+
+sys.exit(main())

@@ -1,0 +1,374 @@
+"""The ``quartercar`` command-line tool: a thin layer over the Python API.
+
+Sub-commands: ``sweep``, ``optimize``, ``simulate``, ``paper``,
+``sensitivity``. Speeds are in km/h, everything else in SI units. ``--json``
+prints one JSON object on stdout.
+
+Exit status: 0 on success, 2 for bad input or a reported failure (one line
+on stderr naming the flag or key and what it expects), 1 for an internal
+error (``--debug`` shows the traceback), 130 when interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import NoReturn
+
+from quartercar import __version__
+from quartercar.parameters.core import ISO_CLASSES
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _positive_float(flag: str):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{flag} expects a positive number, got {text!r}"
+            ) from None
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"{flag} expects a positive number, got {text!r}")
+        return value
+
+    return parse
+
+
+def _nonnegative_float(flag: str):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{flag} expects a non-negative number, got {text!r}"
+            ) from None
+        if not (math.isfinite(value) and value >= 0):
+            raise argparse.ArgumentTypeError(f"{flag} expects a non-negative number, got {text!r}")
+        return value
+
+    return parse
+
+
+def _weight(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--weights expects two numbers in [0, 1], got {text!r}"
+        ) from None
+    if not (0.0 <= value <= 1.0):
+        raise argparse.ArgumentTypeError(f"--weights expects numbers in [0, 1], got {text!r}")
+    return value
+
+
+def _road_class(text: str) -> str:
+    key = text.strip().upper()
+    if key not in ISO_CLASSES:
+        raise argparse.ArgumentTypeError(
+            f"--road expects an ISO 8608 class {', '.join(ISO_CLASSES)}, got {text!r}"
+        )
+    return key
+
+
+def _nonnegative_int(flag: str):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{flag} expects a non-negative integer, got {text!r}"
+            ) from None
+        if value < 0:
+            raise argparse.ArgumentTypeError(f"{flag} expects a non-negative integer, got {text!r}")
+        return value
+
+    return parse
+
+
+def _simulation_flags(p: argparse.ArgumentParser, jobs: bool = True) -> None:
+    g = p.add_argument_group("time-domain simulation (--model nonlinear)")
+    g.add_argument(
+        "--friction",
+        type=_nonnegative_float("--friction"),
+        metavar="N",
+        help="dry friction F_T in N (0 switches it off; default: parameters)",
+    )
+    g.add_argument(
+        "--length",
+        type=_positive_float("--length"),
+        metavar="M",
+        help="road length in m (default 2000)",
+    )
+    g.add_argument(
+        "--seed", type=_nonnegative_int("--seed"), metavar="S", help="seed of the road realisation"
+    )
+    g.add_argument(
+        "--dt", type=_positive_float("--dt"), metavar="S", help="RK4 time step in s (default 0.002)"
+    )
+    if jobs:
+        g.add_argument(
+            "--jobs",
+            type=_positive_int("--jobs"),
+            metavar="N",
+            help="parallel processes (default: the cores; 1 runs serially)",
+        )
+
+
+def _positive_int(flag: str):
+    inner = _nonnegative_int(flag)
+
+    def parse(text: str) -> int:
+        value = inner(text)
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{flag} expects a positive integer, got {text!r}")
+        return value
+
+    return parse
+
+
+def _one_weight_pair(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--weights",
+        nargs=2,
+        type=_weight,
+        metavar=("WK", "WB"),
+        default=None,
+        help="comfort and safety weights (default 0.5 0.5)",
+    )
+
+
+def _study_output(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="also write the figure (.png, .pdf) and the table (.json) into DIR",
+    )
+
+
+def _common(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+
+
+def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
+    if model:
+        p.add_argument("--model", choices=["linear", "nonlinear"], default="linear")
+        p.add_argument(
+            "--comfort",
+            choices=["none", "iso2631"],
+            default="none",
+            help="sigma_a unweighted (default) or ISO 2631-1 W_k weighted",
+        )
+    p.add_argument(
+        "--road",
+        action="append",
+        type=_road_class,
+        metavar="CLASS",
+        help="ISO 8608 road class A-H (repeatable; default: the study's roads)",
+    )
+    p.add_argument(
+        "--speed",
+        action="append",
+        type=_positive_float("--speed"),
+        metavar="KMH",
+        help="vehicle speed in km/h (repeatable; default: the study's speeds)",
+    )
+
+
+def _gamma_grid(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--gamma-min", type=_positive_float("--gamma-min"), metavar="G")
+    p.add_argument("--gamma-max", type=_positive_float("--gamma-max"), metavar="G")
+    p.add_argument("--gamma-step", type=_positive_float("--gamma-step"), metavar="G")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``quartercar`` command."""
+    parser = _Parser(
+        prog="quartercar",
+        description="Optimal passive-suspension damping with linear and non-linear "
+        "quarter-car models (after Lozia & Zdanowicz 2016).",
+    )
+    parser.add_argument("--version", action="version", version=f"quartercar {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    sp = sub.add_parser("sweep", help="sigma_a, sigma_F, sigma_uz over the gamma grid")
+    _cases(sp)
+    _gamma_grid(sp)
+    _simulation_flags(sp)
+    _common(sp)
+
+    op = sub.add_parser("optimize", help="optimum gamma by grid sweep and Ipopt NLP")
+    _cases(op)
+    _gamma_grid(op)
+    _simulation_flags(op)
+    op.add_argument(
+        "--weights",
+        nargs=2,
+        type=_weight,
+        action="append",
+        metavar=("WK", "WB"),
+        help="comfort and safety weights (repeatable; default: both paper sets)",
+    )
+    op.add_argument(
+        "--travel-limit",
+        type=_positive_float("--travel-limit"),
+        metavar="M",
+        help="suspension travel limit r_zg in m (default 0.12)",
+    )
+    _common(op)
+
+    sm = sub.add_parser("simulate", help="one time-domain simulation")
+    sm.add_argument("--model", choices=["nonlinear", "linear"], default="nonlinear")
+    sm.add_argument(
+        "--road",
+        type=_road_class,
+        metavar="CLASS",
+        default=None,
+        help="ISO 8608 road class A-H (default: the parameters' road)",
+    )
+    sm.add_argument(
+        "--speed",
+        type=_positive_float("--speed"),
+        metavar="KMH",
+        default=60.0,
+        help="vehicle speed in km/h (default 60)",
+    )
+    sm.add_argument(
+        "--gamma",
+        type=_positive_float("--gamma"),
+        metavar="G",
+        default=0.3,
+        help="relative damping c1/c1kr (default 0.3)",
+    )
+    sm.add_argument(
+        "--profile", metavar="CSV", help="measured road profile: CSV of distance [m], height [m]"
+    )
+    _simulation_flags(sm, jobs=False)
+    _common(sm)
+
+    sn = sub.add_parser("sensitivity", help="derivatives of the optimum gamma* (AD + IFT)")
+    _cases(sn)
+    _gamma_grid(sn)
+    _one_weight_pair(sn)
+    sn.add_argument("--travel-limit", type=_positive_float("--travel-limit"), metavar="M")
+    sn.add_argument("--plot", metavar="FILE", help="write a tornado plot of the elasticities")
+    _simulation_flags(sn, jobs=False)
+    _study_output(sn)
+    _common(sn)
+
+    fr = sub.add_parser("friction", help="optimum gamma against dry friction F_T")
+    _cases(fr, model=False)
+    _gamma_grid(fr)
+    _one_weight_pair(fr)
+    fr.add_argument(
+        "--friction-max",
+        type=_nonnegative_float("--friction-max"),
+        default=300.0,
+        metavar="N",
+        help="largest F_T in N (default 300)",
+    )
+    fr.add_argument(
+        "--friction-step",
+        type=_positive_float("--friction-step"),
+        default=50.0,
+        metavar="N",
+        help="F_T step in N (default 50)",
+    )
+    _simulation_flags(fr)
+    _study_output(fr)
+    _common(fr)
+
+    pa = sub.add_parser("pareto", help="sigma_a vs sigma_F over gamma, optima of many weights")
+    _cases(pa)
+    _gamma_grid(pa)
+    pa.add_argument(
+        "--n-weights",
+        type=_positive_int("--n-weights"),
+        default=11,
+        metavar="N",
+        help="weight pairs w_k = 0..1, w_b = 1 - w_k (default 11)",
+    )
+    _simulation_flags(pa)
+    _study_output(pa)
+    _common(pa)
+
+    ci = sub.add_parser(
+        "confidence", help="optimum gamma over independent road realisations (non-linear)"
+    )
+    _cases(ci, model=False)
+    _gamma_grid(ci)
+    _one_weight_pair(ci)
+    ci.add_argument(
+        "--realisations",
+        type=_positive_int("--realisations"),
+        default=8,
+        metavar="N",
+        help="independent seeds per length (default 8)",
+    )
+    ci.add_argument(
+        "--lengths",
+        type=_positive_float("--lengths"),
+        nargs="+",
+        default=[250.0, 500.0, 1000.0, 2000.0],
+        metavar="M",
+        help="road lengths in m (default 250 500 1000 2000)",
+    )
+    _simulation_flags(ci)
+    _study_output(ci)
+    _common(ci)
+
+    asy = sub.add_parser(
+        "asymmetric", help="optimum gamma and rebound/compression ratio (non-linear)"
+    )
+    _cases(asy, model=False)
+    _gamma_grid(asy)
+    _one_weight_pair(asy)
+    asy.add_argument(
+        "--ratio-bounds",
+        nargs=2,
+        type=_positive_float("--ratio-bounds"),
+        metavar=("LO", "HI"),
+        default=(0.25, 4.0),
+        help="range of r = kappa_r/kappa_c (default 0.25 4)",
+    )
+    asy.add_argument(
+        "--n-ratio",
+        type=_positive_int("--n-ratio"),
+        default=9,
+        metavar="N",
+        help="grid points in r for the cross-check (default 9)",
+    )
+    asy.add_argument(
+        "--normalisation",
+        choices=["symmetric", "domain"],
+        default="symmetric",
+        help="Qz normalisation from the r = 1 sweep (default) or the 2-D grid",
+    )
+    _simulation_flags(asy, jobs=False)
+    _study_output(asy)
+    _common(asy)
+
+    pp = sub.add_parser("paper", help="reproduce the paper's study: figures 2-5, tables, report")
+    pp.add_argument(
+        "--out", metavar="DIR", default="results", help="output folder (default ./results)"
+    )
+    pp.add_argument(
+        "--quick", action="store_true", help="reduced study (shorter roads, fewer gamma values)"
+    )
+    pp.add_argument(
+        "--jobs",
+        type=_positive_int("--jobs"),
+        metavar="N",
+        help="parallel processes for the simulations (default: the cores; 1 runs serially)",
+    )
+    _common(pp)
+    return parser

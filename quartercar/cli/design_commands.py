@@ -1,0 +1,254 @@
+"""The design-study sub-commands: sensitivity, friction, pareto, confidence,
+asymmetric.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from quartercar.cli.inputs import _executor, _load, _model, _nonlinear_factory, _single_case, _study
+from quartercar.cli.output import _emit, _table, _write_study
+from quartercar.errors import ParameterError
+from quartercar.parameters.assumed import assumed_in_use
+from quartercar.parameters.core import Study
+
+
+def cmd_sensitivity(args: argparse.Namespace) -> int:
+    """``quartercar sensitivity``: total derivatives of gamma* by AD and the IFT."""
+    from quartercar.optimize.sensitivity import optimum_sensitivity
+    from quartercar.plotting.design import plot_tornado
+
+    params = _load(args)
+    study = _study(args, params)
+    if len(study.roads) != 1 or len(study.speeds_kmh) != 1:
+        raise ParameterError("sensitivity needs exactly one --road and one --speed")
+    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    Study(weights=(weights,))
+    model = _model(args, params)
+    road = params.road.with_class(study.roads[0])
+    sens = optimum_sensitivity(
+        model, params, road, study.speeds_kmh[0], weights, study, study.travel_limit
+    )
+    from quartercar.plotting.base import new_figure
+
+    fig, ax = new_figure(figsize=(6.5, 4.0))
+    plot_tornado(sens, ax)
+    if args.plot:
+        from quartercar.io import atomic_save
+
+        fig.tight_layout()
+        fmt = args.plot.rsplit(".", 1)[-1].lower() if "." in args.plot else "png"
+        atomic_save(args.plot, lambda fh: fig.savefig(fh, format=fmt, dpi=150))
+    rec = sens.record()
+    rec["model"] = model.name
+    rec["assumed"] = assumed_in_use(params)
+    rec["files"] = _write_study(args, "sensitivity", fig, rec)
+    rows = [[k, sens.theta.get(k, 0.0), v, sens.elasticity[k]] for k, v in sens.d_gamma_d.items()]
+    text = (
+        f"{model.name} model, road {road.name}, {study.speeds_kmh[0]:g} km/h, "
+        f"weights {weights[0]:g}/{weights[1]:g}\n"
+        f"gamma* = {sens.gamma:.4f}, c1* = {sens.c1:.1f} N s/m ({sens.condition})\n"
+        + _table(["parameter", "value", "d gamma*/d", "elasticity"], rows)
+    )
+    _emit(args, rec, text)
+    return 0
+
+
+def cmd_friction(args: argparse.Namespace) -> int:
+    """``quartercar friction``: gamma* against F_T (non-linear model)."""
+
+    import numpy as np
+
+    from quartercar.design.friction import friction_sweep
+    from quartercar.plotting.base import new_figure
+    from quartercar.plotting.design import plot_friction_sweep
+
+    params = _load(args)
+    study = _study(args, params)
+    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    frictions = np.arange(0.0, args.friction_max + 1e-9, args.friction_step)
+    factory = _nonlinear_factory(args, sweeps_friction=True)
+    with _executor(args) as executor:
+        fs = friction_sweep(
+            factory,
+            params,
+            frictions,
+            weights,
+            study=study,
+            executor=executor,
+        )
+    fig, axes = new_figure(
+        figsize=(4.2 * len(fs.roads), 3.8), ncols=len(fs.roads), sharey=True, squeeze=False
+    )
+    plot_friction_sweep(fs, axes[0])
+    data = {
+        **fs.record(),
+        "assumed": assumed_in_use(params),
+        "units": {"friction": "N", "gamma": "-", "speeds_kmh": "km/h", "c1kr": "N s/m"},
+    }
+    data["files"] = _write_study(args, "friction_sweep", fig, data)
+    rows = []
+    for i, f in enumerate(fs.friction):
+        for r, road in enumerate(fs.roads):
+            rows.append(
+                [f, road]
+                + [
+                    round(float(fs.gamma[i, r, v]), 4)
+                    if fs.feasible[i, r, v]
+                    else f"{fs.gamma[i, r, v]:.3f} (infeasible)"
+                    for v in range(len(fs.speeds_kmh))
+                ]
+            )
+    text = (
+        f"optimum gamma* (Ipopt) against dry friction F_T, weights {weights[0]:g}/{weights[1]:g}, "
+        f"roads of {params.road.length:g} m\n"
+        + _table(["F_T N", "road", *[f"{v:g} km/h" for v in fs.speeds_kmh]], rows)
+    )
+    _emit(args, data, text)
+    return 0
+
+
+def cmd_pareto(args: argparse.Namespace) -> int:
+    """``quartercar pareto``: the comfort-safety trade-off at one road and speed."""
+    from quartercar.design.pareto import pareto_front
+    from quartercar.plotting.base import new_figure
+    from quartercar.plotting.design import plot_pareto
+
+    params = _load(args)
+    study = _study(args, params)
+    road_name, speed = _single_case(study, "pareto")
+    with _executor(args) as executor:
+        model = _model(args, params, executor)
+        front = pareto_front(
+            model, params, params.road.with_class(road_name), speed, args.n_weights, study
+        )
+    fig, ax = new_figure(figsize=(6.5, 4.5))
+    plot_pareto([front], ax)
+    data = {
+        **front.record(),
+        "assumed": assumed_in_use(params),
+        "units": {"sigma_a": "m/s^2", "sigma_F": "N", "gamma": "-", "speed_kmh": "km/h"},
+    }
+    data["files"] = _write_study(args, "pareto", fig, data)
+    rows = [
+        [f"{o.weights[0]:g}/{o.weights[1]:g}", round(o.gamma, 4), o.sigma_a, o.sigma_F, o.feasible]
+        for o in front.optima
+    ]
+    text = (
+        f"{model.name} model, road {road_name}, {speed:g} km/h: optima along the Pareto front\n"
+        + _table(["wk/wb", "gamma", "sigma_a m/s2", "sigma_F N", "feasible"], rows)
+    )
+    _emit(args, data, text)
+    return 0
+
+
+def cmd_confidence(args: argparse.Namespace) -> int:
+    """``quartercar confidence``: gamma* over independent realisations (non-linear)."""
+
+    from quartercar.design.spread import optimum_spread
+    from quartercar.plotting.base import new_figure
+    from quartercar.plotting.design import plot_spread
+
+    params = _load(args)
+    study = _study(args, params)
+    road_name, speed = _single_case(study, "confidence")
+    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    factory = _nonlinear_factory(args)
+    road = params.road.with_class(road_name)
+    with _executor(args) as executor:
+        spread = optimum_spread(
+            factory,
+            params,
+            road,
+            speed,
+            args.lengths,
+            args.realisations,
+            weights,
+            study,
+            executor,
+            first_seed=params.road.seed,
+        )
+    fig, ax = new_figure(figsize=(6.5, 4.2))
+    plot_spread(spread, ax)
+    data = {
+        **spread.record(),
+        "assumed": assumed_in_use(params),
+        "units": {"lengths": "m", "gamma": "-", "speed_kmh": "km/h"},
+    }
+    data["files"] = _write_study(args, "confidence", fig, data)
+    rows = [
+        [length, round(float(m), 4), float(sd), f"{lo:.3f}..{hi:.3f}", f"{a:.3f}..{b:.3f}"]
+        for length, m, sd, (lo, hi), (a, b) in zip(
+            spread.lengths, spread.mean, spread.std, spread.ci_mean, spread.interval, strict=True
+        )
+    ]
+    text = (
+        f"non-linear model, road {road_name}, {speed:g} km/h, {args.realisations} realisations "
+        f"per length\n"
+        + _table(["length m", "mean gamma*", "std", "95% CI of mean", "95% one road"], rows)
+    )
+    _emit(args, data, text)
+    return 0
+
+
+def cmd_asymmetric(args: argparse.Namespace) -> int:
+    """``quartercar asymmetric``: two-variable NLP over gamma and r (non-linear)."""
+    from quartercar.design.asymmetric import optimize_asymmetric
+    from quartercar.plotting.base import new_figure
+    from quartercar.plotting.design import plot_asymmetric
+
+    params = _load(args)
+    study = _study(args, params)
+    road_name, speed = _single_case(study, "asymmetric")
+    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    lo, hi = args.ratio_bounds
+    if not lo < hi:
+        raise ParameterError(f"--ratio-bounds expects LO < HI, got {lo:g} {hi:g}")
+    opt, grid = optimize_asymmetric(
+        params,
+        params.road.with_class(road_name),
+        speed,
+        weights,
+        (lo, hi),
+        args.n_ratio,
+        study=study,
+        travel_limit=study.travel_limit,
+        normalisation_mode=args.normalisation,
+        friction=args.friction,
+        dt=args.dt,
+    )
+    fig, ax = new_figure(figsize=(6.5, 4.5))
+    plot_asymmetric(grid, opt, ax)
+    data = {
+        **opt.record(),
+        "assumed": assumed_in_use(params),
+        "units": {
+            "gamma": "-",
+            "ratio": "-",
+            "c1": "N s/m",
+            "Qz": "%",
+            "speed_kmh": "km/h",
+            "friction": "N",
+        },
+    }
+    data["files"] = _write_study(args, "asymmetric", fig, data)
+    rows = [
+        [
+            "asymmetric (NLP)",
+            round(opt.gamma, 4),
+            round(opt.ratio, 4),
+            opt.c1_compression,
+            opt.c1_rebound,
+            opt.Qz,
+        ],
+        ["asymmetric (grid)", opt.gamma_grid, opt.ratio_grid, "", "", opt.Qz_grid],
+        ["symmetric (NLP)", round(opt.gamma_symmetric, 4), 1.0, "", "", opt.Qz_symmetric],
+    ]
+    text = (
+        f"non-linear model, road {road_name}, {speed:g} km/h, weights "
+        f"{weights[0]:g}/{weights[1]:g}, F_T = {opt.friction:g} N "
+        f"({'feasible' if opt.feasible else 'INFEASIBLE'}; {opt.solver_status})\n"
+        + _table(["damper", "gamma", "r = kr/kc", "c1 comp N s/m", "c1 reb N s/m", "Qz %"], rows)
+    )
+    _emit(args, data, text)
+    return 0

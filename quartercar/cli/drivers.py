@@ -1,0 +1,148 @@
+"""Entry points of the ``studies/`` drivers."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+from pathlib import Path
+
+from quartercar.design.asymmetric import asymmetric_grid, optimize_asymmetric
+from quartercar.errors import QuartercarError
+from quartercar.io import Progress
+from quartercar.paper.report import run
+from quartercar.parameters.assumed import paper_case
+from quartercar.parameters.core import Params
+from quartercar.plotting.design import plot_asymmetric
+
+
+def study_driver(
+    argv: Sequence[str] | None,
+    description: str | None,
+    job: Callable[[str, Params, bool], tuple[str | None, Sequence[Path]]],
+) -> int:
+    """Entry point of a ``studies/`` driver: ``--out DIR [--quick] [--params F]``.
+
+    ``job(out_dir, params, quick)`` runs the study and returns ``(note, files)``
+    (the note, e.g. the quick-mode warning, is printed first). Returns the
+    exit status (0, 2 for bad input, 130 when interrupted).
+    """
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--out", default="results", metavar="DIR", help="output folder")
+    parser.add_argument("--quick", action="store_true", help="reduced study (tests, notebooks)")
+    parser.add_argument("--params", metavar="FILE", help="TOML parameter file")
+    args = parser.parse_args(argv)
+    try:
+        if args.params:
+            from quartercar.parameters.loader import load_params
+
+            params = load_params(args.params)
+        else:
+            params = paper_case()
+        note, files = job(args.out, params, args.quick)
+    except QuartercarError as exc:
+        sys.stderr.write(f"{parser.prog}: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write(f"{parser.prog}: interrupted\n")
+        return 130
+    if note:
+        print(note)
+    for f in files:
+        print(f)
+    return 0
+
+
+def paper_driver_main(
+    argv: Sequence[str] | None, outputs: Sequence[str], description: str | None = None
+) -> int:
+    """Entry point of the paper's ``studies/`` drivers (see :func:`study_driver`)."""
+
+    def job(out: str, params: Params, quick: bool) -> tuple[str | None, Sequence[Path]]:
+        ps, files = run(out, params, quick=quick, outputs=outputs, progress=Progress())
+        return (ps.quick_note if ps.quick else None), files
+
+    return study_driver(argv, description, job)
+
+
+#: The cases of the full study: roads and speeds [km/h].
+STUDY_ROADS = ("B", "C", "D")
+
+
+STUDY_SPEEDS = (30.0, 60.0, 90.0, 120.0)
+
+
+QUICK_NOTE = "QUICK MODE: road C, 60 km/h, 300 m road, coarse grids"
+
+
+def asymmetric_study(
+    out: str | Path,
+    params: Params,
+    quick: bool = False,
+    weights: Sequence[tuple[float, float]] | None = None,
+) -> list[Path]:
+    """The asymmetric-damper study: optima for every road and speed, figure of one case.
+
+    Writes ``asymmetric.json`` (every optimum, SI units) and
+    ``asymmetric.png`` / ``asymmetric.pdf`` (Qz over ``(gamma, r)`` for
+    road C at 60 km/h and the first weight set), all or none of them
+    (:func:`quartercar.io.write_files`).
+    """
+    import json
+
+    from quartercar.io import to_jsonable, write_files
+    from quartercar.plotting.base import figure_bytes
+
+    weights = [tuple(w) for w in (weights or params.study.weights)]
+    if quick:
+        cases = [("C", 60.0)]
+        study = replace(params.study, gamma_step=0.1)
+        n_ratio, length = 5, 300.0
+        weights = weights[:1]
+    else:
+        cases = [(r, v) for r in STUDY_ROADS for v in STUDY_SPEEDS]
+        study, n_ratio, length = params.study, 9, None
+    rows = []
+    shown = None
+    for road_class, speed in cases:
+        road = params.road.with_class(road_class)
+        base = asymmetric_grid(
+            params, road, speed, weights[0], n_ratio=n_ratio, study=study, length=length
+        )
+        for w in weights:
+            opt, g = optimize_asymmetric(
+                params,
+                road,
+                speed,
+                w,
+                n_ratio=n_ratio,
+                study=study,
+                length=length,
+                grid=base.reweighted(w),
+            )
+            rows.append(opt.record())
+            if shown is None and road_class == "C" and speed == 60.0:
+                shown = (g, opt)
+    data = {
+        "note": QUICK_NOTE if quick else "full study",
+        "parameterisation": "kappa_c = 2/(1+r), kappa_r = 2r/(1+r)",
+        "results": rows,
+    }
+    files = {"asymmetric.json": (json.dumps(to_jsonable(data), indent=2) + "\n").encode()}
+    if shown is not None:
+        fig = plot_asymmetric(*shown).figure
+        fig.tight_layout()
+        for ext in ("png", "pdf"):
+            files[f"asymmetric.{ext}"] = figure_bytes(fig, ext)
+    return write_files(out, files)
+
+
+def asymmetric_driver_main(argv: Sequence[str] | None, description: str | None = None) -> int:
+    """Entry point of ``studies/asymmetric_damper.py`` (see :func:`paper.study_driver`)."""
+    from quartercar.cli.drivers import study_driver
+
+    def job(out: str, params: Params, quick: bool) -> tuple[str | None, Sequence[Path]]:
+        return (QUICK_NOTE if quick else None), asymmetric_study(out, params, quick=quick)
+
+    return study_driver(argv, description, job)

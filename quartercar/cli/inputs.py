@@ -1,0 +1,127 @@
+"""From flags to API objects: parameters, study grid, models, executors."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+from collections.abc import Iterator
+from dataclasses import replace
+from typing import Any
+
+from quartercar.errors import ParameterError
+from quartercar.parameters.assumed import paper_case
+from quartercar.parameters.core import Params, Study
+
+
+def _load(args: argparse.Namespace) -> Params:
+    if args.params:
+        from quartercar.parameters.loader import load_params
+
+        params = load_params(args.params)
+    else:
+        params = paper_case()
+    road_changes = {
+        k: getattr(args, k) for k in ("seed", "length") if getattr(args, k, None) is not None
+    }
+    if road_changes:
+        params = replace(params, road=replace(params.road, **road_changes))
+    return params
+
+
+def _study(args: argparse.Namespace, params: Params) -> Study:
+    study = params.study
+    changes: dict[str, Any] = {}
+    for flag, key in (
+        ("gamma_min", "gamma_min"),
+        ("gamma_max", "gamma_max"),
+        ("gamma_step", "gamma_step"),
+    ):
+        value = getattr(args, flag, None)
+        if value is not None:
+            changes[key] = value
+    if getattr(args, "road", None):
+        changes["roads"] = tuple(dict.fromkeys(args.road))
+    if getattr(args, "speed", None):
+        changes["speeds_kmh"] = tuple(dict.fromkeys(args.speed))
+    if getattr(args, "weights", None):
+        changes["weights"] = tuple(tuple(w) for w in args.weights)
+    if getattr(args, "travel_limit", None) is not None:
+        changes["travel_limit"] = args.travel_limit
+    try:
+        return replace(study, **changes)
+    except ParameterError as exc:
+        msg = str(exc)
+        for key in ("gamma_min", "gamma_max", "gamma_step", "weights", "speeds_kmh"):
+            msg = msg.replace(f"study.{key}", "--" + key.replace("_", "-").replace("-kmh", ""))
+        raise ParameterError(msg) from None
+
+
+def _model_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The ``make_model`` options of ``args.model`` from the flags (checked)."""
+    options: dict[str, Any] = {}
+    comfort = getattr(args, "comfort", "none")
+    if comfort != "none":
+        options["weighting"] = comfort
+    if args.model == "linear":
+        for flag in ("friction", "dt", "length", "seed"):
+            if getattr(args, flag, None) is not None:
+                raise ParameterError(
+                    f"--{flag} applies to the time-domain model only (use --model nonlinear)"
+                )
+        return options
+    if getattr(args, "dt", None) is not None:
+        options["dt"] = args.dt
+    options["friction"] = getattr(args, "friction", None)
+    return options
+
+
+def _model(args: argparse.Namespace, params: Params, executor: Any = None) -> Any:
+    from quartercar.response.factory import make_model
+
+    options = _model_options(args)
+    if args.model != "linear":
+        options["executor"] = executor
+    return make_model(args.model, params, **options)
+
+
+def _nonlinear_factory(args: argparse.Namespace, sweeps_friction: bool = False) -> Any:
+    """``factory(params, **kw)`` of the non-linear model with the flags' options.
+
+    For the studies that build one model per case (friction sweep, spread).
+    """
+    import functools
+
+    from quartercar.response.factory import make_model
+
+    args.model = "nonlinear"
+    options = _model_options(args)
+    if sweeps_friction:
+        if options.pop("friction") is not None:
+            raise ParameterError(
+                "--friction is swept by this command: use --friction-max and --friction-step"
+            )
+    return functools.partial(make_model, "nonlinear", **options)
+
+
+@contextlib.contextmanager
+def _executor(args: argparse.Namespace) -> Iterator[Any]:
+    """A process pool for --jobs (None for the linear model or --jobs 1)."""
+    from quartercar.parallel import default_executor
+
+    if getattr(args, "model", "linear") == "linear":
+        yield None
+        return
+    pool = default_executor(getattr(args, "jobs", None))
+    if pool is None:
+        yield None
+        return
+    try:
+        yield pool
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _single_case(study: Study, what: str) -> tuple[str, float]:
+    if len(study.roads) != 1 or len(study.speeds_kmh) != 1:
+        raise ParameterError(f"{what} needs exactly one --road and one --speed")
+    return study.roads[0], study.speeds_kmh[0]

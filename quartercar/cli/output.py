@@ -1,0 +1,114 @@
+"""What the commands print and write: text tables, headers, JSON."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+from quartercar.io import to_jsonable
+from quartercar.parameters.assumed import assumed_in_use
+from quartercar.parameters.core import Params
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    def fmt(v: Any) -> str:
+        if isinstance(v, bool):
+            return "yes" if v else "NO"
+        if isinstance(v, float):
+            return f"{v:.4g}" if abs(v) < 1e5 else f"{v:.4e}"
+        return str(v)
+
+    cells = [[fmt(v) for v in row] for row in rows]
+    widths = [
+        max(len(h), *(len(r[i]) for r in cells)) if cells else len(h) for i, h in enumerate(headers)
+    ]
+    lines = ["  ".join(h.rjust(w) for h, w in zip(headers, widths, strict=True))]
+    lines.append("  ".join("-" * w for w in widths))
+    lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
+    return "\n".join(lines)
+
+
+def _header(params: Params, result: Any) -> str:
+    lines = [
+        f"omega01 = {result.omega01:.4f} rad/s, f01 = {result.f01:.4f} Hz, "
+        f"c1kr = {result.c1kr:.1f} N s/m"
+    ]
+    if result.friction is not None:
+        road = params.road
+        b1, b2, _ = params.nonlinear.tyre_coeffs(params.vehicle)
+        lines.append(f"tyre b1 = {b1:.0f} N/m, b2 = {b2:.0f} N/m^2")
+        lines.append(
+            f"dry friction F_T = {result.friction:g} N; road realisations of {road.length:g} m, "
+            f"seed {road.seed}"
+        )
+    assumed = assumed_in_use(params)
+    if assumed:
+        lines.append("assumed values in use (DESIGN.md section 5): " + ", ".join(assumed))
+    return "\n".join(lines)
+
+
+def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
+    if args.json:
+        sys.stdout.write(json.dumps(to_jsonable(data)) + "\n")
+    else:
+        sys.stdout.write(text + "\n")
+
+
+def _write_study(args: argparse.Namespace, stem: str, fig: Any, data: dict[str, Any]) -> list:
+    """Figure and JSON table of a design study into ``--out`` (all or nothing)."""
+    if not getattr(args, "out", None):
+        return []
+    from quartercar.io import write_files
+    from quartercar.plotting.base import figure_bytes
+
+    fig.tight_layout()
+    files = {
+        f"{stem}.png": figure_bytes(fig, "png"),
+        f"{stem}.pdf": figure_bytes(fig, "pdf"),
+        f"{stem}.json": (json.dumps(to_jsonable(data), indent=2) + "\n").encode(),
+    }
+    return [str(p) for p in write_files(args.out, files)]
+
+
+def _optimum_rows(optima: Sequence[Any]) -> list[list[Any]]:
+    return [
+        [
+            o.road,
+            o.speed_kmh,
+            f"{o.weights[0]:g}/{o.weights[1]:g}",
+            round(o.gamma, 4),
+            o.gamma_grid,
+            o.c1,
+            o.Qz,
+            o.feasible,
+            o.solver_status,
+        ]
+        for o in optima
+    ]
+
+
+def _optimum_record(o: Any) -> dict[str, Any]:
+    rec = o.record()
+    keys = [
+        "road",
+        "speed_kmh",
+        "weights",
+        "gamma",
+        "gamma_grid",
+        "c1",
+        "Qz",
+        "Qz_grid",
+        "feasible",
+        "sigma_a",
+        "sigma_F",
+        "sigma_uz",
+        "travel_margin",
+        "solver_status",
+        "agrees_with_grid",
+        "model",
+        "friction",
+    ]
+    return {k: rec[k] for k in keys}

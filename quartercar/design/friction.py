@@ -1,0 +1,135 @@
+"""The optimum against the dry friction F_T of the non-linear model
+(:class:`FrictionSweep`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from quartercar.errors import ParameterError
+from quartercar.optimize.optimum import Optimum, optimize
+from quartercar.optimize.sweep import sweep
+from quartercar.parallel import run_all
+from quartercar.parameters.core import Params, Road, Study
+from quartercar.response.base import ResponseModel
+
+ModelFactory = Callable[..., ResponseModel]
+
+
+@dataclass(frozen=True)
+class FrictionSweep:
+    """Optimum gamma against the dry friction force F_T.
+
+    Attributes
+    ----------
+    friction : numpy.ndarray
+        F_T [N].
+    roads : tuple of str
+    speeds_kmh : tuple of float
+        [km/h]
+    weights : (float, float)
+    gamma : numpy.ndarray
+        Shape ``(n_friction, n_roads, n_speeds)``: NLP optimum [-].
+    gamma_grid : numpy.ndarray
+        Same shape: grid optimum [-].
+    feasible : numpy.ndarray
+        Same shape, bool.
+    c1kr : float
+        [N s/m], to convert gamma to c1.
+    """
+
+    friction: np.ndarray
+    roads: tuple[str, ...]
+    speeds_kmh: tuple[float, ...]
+    weights: tuple[float, float]
+    gamma: np.ndarray
+    gamma_grid: np.ndarray
+    feasible: np.ndarray
+    c1kr: float
+
+    def record(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "friction": self.friction.tolist(),
+            "roads": list(self.roads),
+            "speeds_kmh": list(self.speeds_kmh),
+            "weights": list(self.weights),
+            "gamma": self.gamma.tolist(),
+            "gamma_grid": self.gamma_grid.tolist(),
+            "feasible": self.feasible.tolist(),
+            "c1kr": self.c1kr,
+        }
+
+
+def _run_case(task: tuple) -> tuple[list[Optimum], float]:
+    factory, params, kwargs, roads, speeds, study, weights = task
+    model = factory(params, **kwargs)
+    res = sweep(model, params, roads=roads, speeds_kmh=speeds, study=study)
+    return optimize(model, res, [weights], study.travel_limit, params), res.c1kr
+
+
+def friction_sweep(
+    factory: ModelFactory,
+    params: Params,
+    frictions: Sequence[float],
+    weights: tuple[float, float] = (0.5, 0.5),
+    roads: Sequence[Road] | None = None,
+    speeds_kmh: Sequence[float] | None = None,
+    study: Study | None = None,
+    executor: Executor | None = None,
+) -> FrictionSweep:
+    """Optimum gamma for each friction force F_T [N], road and speed.
+
+    Parameters
+    ----------
+    factory : callable
+        ``factory(params, friction=F_T)`` returns the (non-linear) ResponseModel,
+        e.g. ``functools.partial(make_model, "nonlinear")``.
+    params : Params
+    frictions : sequence of float
+        F_T values [N], non-negative.
+    weights : (float, float)
+    roads, speeds_kmh, study : optional
+        Defaults from ``params.study``.
+    executor : concurrent.futures.Executor, optional
+        Runs the friction values in parallel (results do not depend on it).
+    """
+    f = np.asarray(frictions, dtype=float)
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0):
+        raise ParameterError(f"frictions must be non-negative finite forces [N], got {frictions!r}")
+    study = study or params.study
+    Study(weights=(tuple(weights),))
+    roads = tuple(roads or [params.road.with_class(r) for r in study.roads])
+    speeds = tuple(float(v) for v in (speeds_kmh or study.speeds_kmh))
+    tasks = [
+        (factory, params, {"friction": float(x)}, roads, speeds, study, tuple(weights)) for x in f
+    ]
+    outs = run_all(_run_case, tasks, executor)
+    shape = (f.size, len(roads), len(speeds))
+    gamma = np.empty(shape)
+    gamma_grid = np.empty(shape)
+    feasible = np.empty(shape, dtype=bool)
+    for i, (optima, _) in enumerate(outs):
+        for o in optima:
+            r = [x.name for x in roads].index(o.road)
+            v = speeds.index(o.speed_kmh)
+            gamma[i, r, v], gamma_grid[i, r, v], feasible[i, r, v] = (
+                o.gamma,
+                o.gamma_grid,
+                o.feasible,
+            )
+    return FrictionSweep(
+        f,
+        tuple(r.name for r in roads),
+        speeds,
+        tuple(weights),
+        gamma,
+        gamma_grid,
+        feasible,
+        outs[0][1],
+    )

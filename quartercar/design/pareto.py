@@ -1,0 +1,92 @@
+"""The comfort-safety trade-off: sigma_a against sigma_F over gamma, with the
+optima of many weight sets (:class:`ParetoFront`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from quartercar.errors import ParameterError
+from quartercar.optimize.optimum import Optimum, optimize
+from quartercar.optimize.sweep import sweep
+from quartercar.parameters.core import Params, Road, Study
+from quartercar.response.base import ResponseModel
+
+
+@dataclass(frozen=True)
+class ParetoFront:
+    """sigma_a against sigma_F traced over gamma, with the optima of many weights.
+
+    Attributes
+    ----------
+    model : str
+    road : str
+    speed_kmh : float
+        [km/h]
+    gammas : numpy.ndarray
+        Relative damping [-] of the trace.
+    sigma_a : numpy.ndarray
+        [m/s^2] along the trace.
+    sigma_F : numpy.ndarray
+        [N] along the trace.
+    optima : list of Optimum
+        One per weight pair ``(w_k, 1 - w_k)``.
+    """
+
+    model: str
+    road: str
+    speed_kmh: float
+    gammas: np.ndarray
+    sigma_a: np.ndarray
+    sigma_F: np.ndarray
+    optima: list[Optimum]
+
+    def record(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "model": self.model,
+            "road": self.road,
+            "speed_kmh": self.speed_kmh,
+            "gamma": self.gammas.tolist(),
+            "sigma_a": self.sigma_a.tolist(),
+            "sigma_F": self.sigma_F.tolist(),
+            "optima": [o.record() for o in self.optima],
+        }
+
+
+def pareto_front(
+    model: ResponseModel,
+    params: Params,
+    road: Road,
+    speed_kmh: float,
+    n_weights: int = 11,
+    study: Study | None = None,
+) -> ParetoFront:
+    """The comfort-safety trade-off at one road and speed.
+
+    Parameters
+    ----------
+    model : ResponseModel
+    params : Params
+    road : Road
+    speed_kmh : float
+        [km/h]
+    n_weights : int
+        Number of weight pairs ``w_k = 0 ... 1``, ``w_b = 1 - w_k``.
+    study : Study, optional
+        gamma grid (default ``params.study``).
+    """
+    if isinstance(n_weights, bool) or not isinstance(n_weights, int) or n_weights < 2:
+        raise ParameterError(f"n_weights must be an integer >= 2, got {n_weights!r}")
+    study = study or params.study
+    res = sweep(model, params, roads=[road], speeds_kmh=[speed_kmh], study=study)
+    wk = np.linspace(0.0, 1.0, n_weights)
+    weights = [(float(a), float(1.0 - a)) for a in wk]
+    optima = optimize(model, res, weights, study.travel_limit, params)
+    s = res.sigma[0, 0]
+    return ParetoFront(
+        model.name, road.name, float(speed_kmh), res.gammas, s[:, 0], s[:, 1], optima
+    )

@@ -1,0 +1,125 @@
+"""The spread of the optimum over independent road realisations, with
+Student-t intervals (:class:`OptimumSpread`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from quartercar.design.friction import ModelFactory, _run_case
+from quartercar.errors import ParameterError
+from quartercar.parallel import run_all
+from quartercar.parameters.core import Params, Road, Study
+
+
+@dataclass(frozen=True)
+class OptimumSpread:
+    """The optimum gamma over independent road realisations.
+
+    Attributes
+    ----------
+    lengths : numpy.ndarray
+        Road lengths [m].
+    gammas : numpy.ndarray
+        Shape ``(n_lengths, n_realisations)``: optimum per realisation [-].
+    mean, std : numpy.ndarray
+        Per length [-].
+    ci_mean : numpy.ndarray
+        Shape ``(n_lengths, 2)``: 95 % confidence interval of the mean.
+    interval : numpy.ndarray
+        Shape ``(n_lengths, 2)``: 95 % prediction interval of one
+        realisation's optimum (``mean +- t s sqrt(1 + 1/N)``).
+    """
+
+    road: str
+    speed_kmh: float
+    weights: tuple[float, float]
+    lengths: np.ndarray
+    gammas: np.ndarray
+    mean: np.ndarray
+    std: np.ndarray
+    ci_mean: np.ndarray
+    interval: np.ndarray
+
+    def record(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.__dict__.items()
+        }
+
+
+def optimum_spread(
+    factory: ModelFactory,
+    params: Params,
+    road: Road,
+    speed_kmh: float,
+    lengths: Sequence[float],
+    n_realisations: int = 8,
+    weights: tuple[float, float] = (0.5, 0.5),
+    study: Study | None = None,
+    executor: Executor | None = None,
+    first_seed: int = 1,
+) -> OptimumSpread:
+    """Mean and 95 % intervals of gamma* over independent road realisations.
+
+    Parameters
+    ----------
+    factory : callable
+        ``factory(params, length=L)`` returns the ResponseModel for a road of
+        length L [m] (the seed comes from ``road.seed``).
+    lengths : sequence of float
+        Road lengths [m].
+    n_realisations : int
+        Independent seeds ``first_seed ... first_seed + N - 1`` (>= 2).
+    """
+    from scipy.stats import t as student_t
+
+    if (
+        isinstance(n_realisations, bool)
+        or not isinstance(n_realisations, int)
+        or (n_realisations < 2)
+    ):
+        raise ParameterError(f"n_realisations must be an integer >= 2, got {n_realisations!r}")
+    ls = np.asarray(lengths, dtype=float)
+    if ls.ndim != 1 or ls.size == 0 or not np.all(np.isfinite(ls)) or np.any(ls <= 0):
+        raise ParameterError(f"lengths must be positive road lengths [m], got {lengths!r}")
+    study = study or params.study
+    tasks = []
+    for length in ls:
+        for k in range(n_realisations):
+            rd = replace(road, seed=first_seed + k, length=float(length))
+            tasks.append(
+                (
+                    factory,
+                    replace(params, road=rd),
+                    {"length": float(length)},
+                    [rd],
+                    [float(speed_kmh)],
+                    study,
+                    tuple(weights),
+                )
+            )
+    outs = run_all(_run_case, tasks, executor)
+    g = np.array([o[0][0].gamma for o in outs]).reshape(ls.size, n_realisations)
+    mean = g.mean(axis=1)
+    std = g.std(axis=1, ddof=1)
+    tq = student_t.ppf(0.975, n_realisations - 1)
+    half_mean = tq * std / math.sqrt(n_realisations)
+    half_pred = tq * std * math.sqrt(1 + 1 / n_realisations)
+    return OptimumSpread(
+        road.name,
+        float(speed_kmh),
+        tuple(weights),
+        ls,
+        g,
+        mean,
+        std,
+        np.stack([mean - half_mean, mean + half_mean], axis=1),
+        np.stack([mean - half_pred, mean + half_pred], axis=1),
+    )

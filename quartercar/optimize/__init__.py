@@ -1,0 +1,17 @@
+"""The optimum damping, found two ways (grid sweep and Ipopt NLP, each checking
+the other), and its sensitivity to the parameters."""
+
+from quartercar.optimize.nlp import IpoptSettings
+from quartercar.optimize.optimum import Optimum, optimize
+from quartercar.optimize.sensitivity import Sensitivity, optimum_sensitivity
+from quartercar.optimize.sweep import SweepResult, sweep
+
+__all__ = [
+    "IpoptSettings",
+    "Optimum",
+    "Sensitivity",
+    "SweepResult",
+    "optimize",
+    "optimum_sensitivity",
+    "sweep",
+]

@@ -1,0 +1,230 @@
+"""Optimum damping, found two ways: a grid sweep over gamma and an Ipopt NLP.
+
+The sweep evaluates sigma_a, sigma_F and sigma_uz on the gamma grid for every
+road and speed of a study (for the linear model by
+:mod:`quartercar.spectral`, for the non-linear one by simulation). The
+criteria of :mod:`quartercar.criteria` then give Qz on the grid; the best
+feasible grid point is the *grid optimum*.
+
+The NLP maximises the same Qz over the continuous gamma domain,
+
+    max_gamma  Qz(gamma)   s.t.   6 sigma_uz(gamma) <= r_zg,
+               gamma_min <= gamma <= gamma_max,
+
+with the normalisation constants taken from the sweep, solved by Ipopt
+through ``casadi.nlpsol`` with exact derivatives, started from the grid
+optimum. Every NLP optimum is checked against the grid: it must lie within
+one grid step of the grid optimum and its Qz must not fall below the best grid
+Qz. A case where no gamma of the domain meets the travel constraint is
+reported as infeasible, with the gamma that comes closest.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from quartercar.criteria import TRAVEL_FACTOR, Normalisation, qz
+from quartercar.errors import (
+    ParameterError,
+    SolverError,
+    clear_callback_errors,
+    raise_callback_error,
+)
+from quartercar.parameters.core import Study
+
+#: Tolerance [% of Qz] for "the NLP's Qz is not below the best grid Qz".
+QZ_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True)
+class IpoptSettings:
+    """Options passed to Ipopt (``casadi.nlpsol(..., "ipopt", opts)``).
+
+    Parameters
+    ----------
+    tol : float
+        Ipopt's convergence tolerance ``tol``.
+    max_iter : int
+        Iteration limit.
+    print_level : int
+        Ipopt's verbosity (0 silent, up to 12).
+    hessian_approximation : str or None
+        ``"exact"`` or ``"limited-memory"``; ``None`` lets the model choose
+        (exact for the linear model, limited-memory for simulation).
+    """
+
+    tol: float = 1e-10
+    max_iter: int = 100
+    print_level: int = 0
+    hessian_approximation: str | None = None
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.tol, (int, float)) and self.tol > 0):
+            raise ParameterError(f"IpoptSettings.tol must be positive, got {self.tol!r}")
+        if (
+            isinstance(self.max_iter, bool)
+            or not isinstance(self.max_iter, int)
+            or (self.max_iter < 1)
+        ):
+            raise ParameterError(
+                f"IpoptSettings.max_iter must be a positive integer, got {self.max_iter!r}"
+            )
+        if self.hessian_approximation not in (None, "exact", "limited-memory"):
+            raise ParameterError(
+                "IpoptSettings.hessian_approximation must be 'exact', 'limited-memory' or None"
+            )
+
+    def options(self, default_hessian: str) -> dict[str, Any]:
+        """The ``opts`` dictionary given to ``casadi.nlpsol``."""
+        return {
+            "ipopt.tol": float(self.tol),
+            "ipopt.max_iter": int(self.max_iter),
+            "ipopt.print_level": int(self.print_level),
+            "ipopt.hessian_approximation": self.hessian_approximation or default_hessian,
+            "ipopt.bound_relax_factor": 0.0,
+            "ipopt.sb": "yes",
+            "print_time": False,
+            "calc_lam_p": False,
+        }
+
+
+@lru_cache(maxsize=16)
+def _nlp_solver(fn: ca.Function, opts_key: tuple, jet: ca.Function | None = None) -> ca.Function:
+    """Ipopt solver over gamma for a sigma Function (built once per Function).
+
+    The parameter vector is ``[p, normalisation (4), w_k, w_b, r_zg, mode]``;
+    ``mode = 1`` maximises Qz (eq. 12) under the travel constraint (eq. 13),
+    ``mode = 0`` minimises ``6 sigma_uz / r_zg`` (called with the constraint
+    bound lifted) to find the gamma closest to feasibility. One solver serves
+    both, so its derivatives are generated once.
+
+    With ``jet`` (``(gamma, p) -> (sigma, sigma', sigma'')``), the objective's
+    and constraint's exact first and second derivatives follow by the chain
+    rule through the three sigma's, and are handed to Ipopt as its gradient,
+    Jacobian and Hessian Functions; otherwise CasADi differentiates ``fn``.
+    """
+    opts = dict(opts_key)
+    n_p = fn.size1_in(1)
+    sym = ca.SX if fn.is_a("SXFunction") else ca.MX
+    gamma = sym.sym("gamma")
+    par = sym.sym("par", n_p + 8)
+    p = par[:n_p]
+    norm = [par[n_p + i] for i in range(4)]
+    weights = [par[n_p + 4], par[n_p + 5]]
+    r_zg, mode = par[n_p + 6], par[n_p + 7]
+
+    def objective(sig: Any) -> tuple[Any, Any]:
+        travel = TRAVEL_FACTOR * sig[2] / r_zg
+        f = mode * (-qz(sig[0], sig[1], norm, weights) / 100.0) + (1 - mode) * travel
+        return f, travel - 1.0
+
+    if jet is None:
+        f, g = objective(fn(gamma, p))
+        return ca.nlpsol("quartercar_nlp", "ipopt", {"x": gamma, "p": par, "f": f, "g": g}, opts)
+    # chain rule through the three sigma's, built on small symbols first
+    s0, s1, s2 = sym.sym("s", 3), sym.sym("ds", 3), sym.sym("d2s", 3)
+    chain = []
+    for expr in objective(s0):
+        grad = ca.gradient(expr, s0)
+        hess = ca.hessian(expr, s0)[0]
+        chain += [expr, ca.dot(grad, s1), ca.dot(grad, s2) + ca.bilin(hess, s1, s1)]
+    rule = ca.Function("nlp_chain_rule", [s0, s1, s2, par], chain)
+    f, df, d2f, g, dg, d2g = rule(*jet(gamma, p), par)
+    lam_f, lam_g = sym.sym("lam_f"), sym.sym("lam_g")
+    opts["grad_f"] = ca.Function("nlp_grad_f", [gamma, par], [f, df], ["x", "p"], ["f", "grad"])
+    opts["jac_g"] = ca.Function("nlp_jac_g", [gamma, par], [g, dg], ["x", "p"], ["g", "jac"])
+    opts["hess_lag"] = ca.Function(
+        "nlp_hess_l",
+        [gamma, par, lam_f, lam_g],
+        [lam_f * d2f + lam_g * d2g],
+        ["x", "p", "lam_f", "lam_g"],
+        ["hess"],
+    )
+    return ca.nlpsol("quartercar_nlp", "ipopt", {"x": gamma, "p": par, "f": f, "g": g}, opts)
+
+
+def solve_nlp(
+    fn: ca.Function,
+    p: np.ndarray,
+    norm: Normalisation,
+    weights: tuple[float, float],
+    travel_limit: float,
+    bounds: tuple[float, float],
+    x0: float,
+    hessian: str = "exact",
+    settings: IpoptSettings = IpoptSettings(),
+    objective: str = "qz",
+    jet: ca.Function | None = None,
+) -> tuple[float, str]:
+    """Solve the NLP for one case; return ``(gamma*, Ipopt return status)``.
+
+    ``objective="qz"`` maximises Qz under the travel constraint;
+    ``objective="travel"`` minimises ``6 sigma_uz / r_zg`` (for infeasible
+    cases). ``jet``, when the model has one, gives Ipopt the exact
+    derivatives by the chain rule (see :func:`_nlp_solver`).
+
+    Raises
+    ------
+    SolverError
+        If Ipopt does not report success.
+    """
+    if objective not in ("qz", "travel"):
+        raise ParameterError(f"objective must be 'qz' or 'travel', got {objective!r}")
+    solver = _nlp_solver(fn, tuple(sorted(settings.options(hessian).items())), jet)
+    mode = 1.0 if objective == "qz" else 0.0
+    par = np.concatenate(
+        [
+            np.asarray(p, dtype=float).ravel(),
+            norm.as_array(),
+            np.asarray(weights, dtype=float),
+            [travel_limit, mode],
+        ]
+    )
+    sol, status = run_ipopt(
+        solver,
+        x0=x0,
+        lbx=bounds[0],
+        ubx=bounds[1],
+        p=par,
+        ubg=0.0 if objective == "qz" else math.inf,
+    )
+    return float(sol["x"]), status
+
+
+def run_ipopt(solver: ca.Function, **inputs: Any) -> tuple[dict[str, Any], str]:
+    """Call an Ipopt ``nlpsol``; return ``(solution, return status)``.
+
+    Raises
+    ------
+    KeyboardInterrupt, QuartercarError
+        What a Python callback inside the solve raised (an interrupt, a
+        diverging simulation), as itself.
+    SolverError
+        If Ipopt does not report success; the message gives its status.
+    """
+    clear_callback_errors()
+    sol = solver(**inputs)
+    stats = solver.stats()
+    status = str(stats.get("return_status", "unknown"))
+    if not stats.get("success", False):
+        raise_callback_error()
+        raise SolverError(f"Ipopt did not converge: {status}")
+    return sol, status
+
+
+def resolve_travel_limit(study: Study, travel_limit: float | None) -> float:
+    """``r_zg`` [m]: ``travel_limit`` if given, else the study's; checked positive."""
+    r_zg = travel_limit if travel_limit is not None else study.travel_limit
+    if (
+        isinstance(r_zg, bool)
+        or not isinstance(r_zg, (int, float))
+        or not (math.isfinite(r_zg) and r_zg > 0)
+    ):
+        raise ParameterError(f"travel_limit must be positive [m], got {travel_limit!r}")
+    return float(r_zg)

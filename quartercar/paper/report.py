@@ -1,0 +1,426 @@
+"""The study's output files (figures, results.json, results.csv, report.md),
+rendered in memory and then written all or nothing, and the summaries the
+command prints.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Sequence
+from concurrent.futures import Executor
+from pathlib import Path
+from typing import Any
+
+from quartercar import __version__
+from quartercar.criteria import TRAVEL_FACTOR, feasibility_pattern
+from quartercar.errors import ParameterError
+from quartercar.io import Progress, sigterm_as_interrupt, to_jsonable, write_files
+from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_name, comparison
+from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
+from quartercar.parameters.assumed import ASSUMED, assumed_in_use
+from quartercar.parameters.core import ISO_CLASSES, Params
+
+#: Every output :func:`write_outputs` can write; figures as .png and .pdf.
+OUTPUTS: tuple[str, ...] = (
+    "fig2",
+    "fig3",
+    "fig4",
+    "fig5",
+    "results.json",
+    "results.csv",
+    "report.md",
+)
+
+
+def _sigma_records(ps: PaperStudy) -> list[dict[str, Any]]:
+    r_zg = ps.study.travel_limit
+    rows = []
+    for var in ps.variants:
+        res = ps.sweeps[var.key]
+        for rec in res.records():
+            rows.append(
+                {
+                    "variant": var.key,
+                    "model": var.model,
+                    "friction": var.has_friction,
+                    "friction_N": var.friction,
+                    **rec,
+                    "travel_ok": bool(TRAVEL_FACTOR * rec["sigma_uz"] <= r_zg),
+                }
+            )
+    return rows
+
+
+_UNITS = {
+    "sigma_a": "m/s^2",
+    "sigma_F": "N",
+    "sigma_uz": "m",
+    "gamma": "-",
+    "c1": "N s/m",
+    "Qz": "%",
+    "speed_kmh": "km/h",
+    "friction_N": "N",
+    "omega01": "rad/s",
+    "f01": "Hz",
+    "c1kr": "N s/m",
+    "travel_limit": "m",
+}
+
+
+def results_json(ps: PaperStudy) -> dict[str, Any]:
+    """The content of ``results.json``: every sigma, the optima and the setup."""
+    assumed = assumed_in_use(ps.params)
+    return {
+        "title": "Lozia & Zdanowicz (2016) study reproduced by quartercar",
+        "quartercar_version": __version__,
+        "quick": ps.quick,
+        "note": ps.quick_note or "full study",
+        "omega01": ps.omega01,
+        "f01": ps.f01,
+        "c1kr": ps.c1kr,
+        "tyre_b1": _tyre(ps)[0],
+        "tyre_b2": _tyre(ps)[1],
+        "assumed": assumed,
+        "assumed_values": {k: ASSUMED[k] for k in assumed},
+        "study": {
+            "roads": list(ps.roads),
+            "road_sd0": {r: ISO_CLASSES[r] for r in ps.roads},
+            "speeds_kmh": list(ps.study.speeds_kmh),
+            "gammas": ps.gammas,
+            "gamma_step": ps.study.gamma_step,
+            "weights": [list(w) for w in ps.study.weights],
+            "travel_limit": ps.study.travel_limit,
+            "nonlinear_options": ps.nonlinear_options,
+        },
+        "models": [
+            {
+                "variant": v.key,
+                "model": v.model,
+                "friction": v.has_friction,
+                "friction_N": v.friction,
+                "label": v.label,
+            }
+            for v in ps.variants
+        ],
+        "sigma": _sigma_records(ps),
+        "optima": [e for v in ps.variants for e in _entries(ps, v.key)],
+        "c1_eq16_17": _c1_equations(ps),
+        "comparison": [
+            {"topic": f.topic, "paper": f.paper, "run": f.run, "verdict": f.verdict}
+            for f in comparison(ps)
+        ],
+        "timings_s": ps.timings,
+        "units": _UNITS,
+    }
+
+
+_CSV_COLUMNS = (
+    "variant",
+    "model",
+    "friction",
+    "friction_N",
+    "road",
+    "speed_kmh",
+    "gamma",
+    "c1",
+    "sigma_a",
+    "sigma_F",
+    "sigma_uz",
+    "travel_ok",
+    "quick",
+)
+
+
+def results_csv(ps: PaperStudy) -> str:
+    """``results.csv``: the sigma table in long form (one row per variant, road,
+    speed and gamma), SI units, speeds in km/h; column ``quick`` marks a
+    reduced run."""
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=_CSV_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for rec in _sigma_records(ps):
+        row = {k: rec.get(k) for k in _CSV_COLUMNS}
+        row["friction_N"] = "" if rec["friction_N"] is None else f"{rec['friction_N']:g}"
+        row["quick"] = ps.quick
+        for k in ("c1", "sigma_a", "sigma_F", "sigma_uz"):
+            row[k] = repr(float(rec[k]))
+        writer.writerow(row)
+    return buf.getvalue()
+
+
+def _md_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def report_markdown(ps: PaperStudy) -> str:
+    """``report.md``: optima, eq. 16-17, feasibility and the comparison with the paper."""
+    lines: list[str] = ["# Lozia & Zdanowicz (2016) reproduced with quartercar", ""]
+    if ps.quick:
+        lines += [f"> **{ps.quick_note}.** Do not read the paper comparison from it.", ""]
+    lines += [
+        f"quartercar {__version__}. Paper case: m1 = {ps.params.vehicle.m1:g} kg, "
+        f"m2 = {ps.params.vehicle.m2:g} kg, c2 = {ps.params.vehicle.c2:g} N s/m, "
+        f"r_zg = {ps.study.travel_limit:g} m; roads {', '.join(ps.roads)}; "
+        f"V = {', '.join(f'{v:g}' for v in ps.study.speeds_kmh)} km/h; "
+        f"gamma = {ps.gammas[0]:.2f} to {ps.gammas[-1]:.2f} in steps of "
+        f"{ps.study.gamma_step:g} ({len(ps.gammas)} values).",
+        "",
+        f"Derived: omega01 = {ps.omega01:.4f} rad/s, f01 = {ps.f01:.4f} Hz, "
+        f"c1kr = {ps.c1kr:.1f} N s/m; tyre b1 = {_tyre(ps)[0]:.0f} N/m, "
+        f"b2 = {_tyre(ps)[1]:.0f} N/m^2 (from Fs2(delta0) = (m1+m2) g, Fs2'(delta0) = k2).",
+        "",
+        "Models: "
+        + "; ".join(v.label for v in ps.variants)
+        + "."
+        + (
+            f" Non-linear model options: {ps.nonlinear_options}."
+            if ps.nonlinear_options and any(v.model == "nonlinear" for v in ps.variants)
+            else ""
+        ),
+        "",
+        "## Assumed parameters",
+        "",
+        "The paper's text lost these numbers; the values used are **assumed** "
+        "(DESIGN.md section 5):",
+        "",
+    ]
+    lines += [f"- **assumed** `{k}`: {ASSUMED[k]}" for k in assumed_in_use(ps.params)]
+    lines += [""]
+
+    eqs = _c1_equations(ps)
+    lines += ["## Optimum damping, eq. 16-17 (linear model)", ""]
+    if eqs:
+        for n, e in enumerate(eqs, start=16):
+            lines.append(
+                f"- eq. {n}, {_set_name(ps, tuple(e['weights']))}: c1 = {e['gamma']:.3f} c1kr "
+                f"= {e['gamma']:.3f} x {ps.c1kr:.1f} = **{e['c1']:.0f} N s/m** "
+                f"(median NLP gamma over {e['cases']} cases the travel limit does not decide; "
+                f"range {_fmt_range([e['gamma_min'], e['gamma_max']])})"
+            )
+    else:
+        lines.append("- linear optima not computed in this run")
+    lines += [""]
+
+    lines += ["## Optima", ""]
+    lines += [
+        "gamma_grid: best feasible grid point; gamma_NLP: Ipopt optimum over the continuous "
+        "gamma domain (for an infeasible case, the gamma closest to meeting 6 sigma_uz <= r_zg). "
+        "'binding': the travel limit decides the optimum.",
+        "",
+    ]
+    for var in ps.variants:
+        entries = _entries(ps, var.key)
+        if not entries:
+            continue
+        n_agree = sum(e["agrees_with_grid"] for e in entries)
+        lines += [
+            f"### {var.label}",
+            "",
+            f"NLP within one grid step of the grid optimum (and not below its Qz) in "
+            f"{n_agree} of {len(entries)} cases.",
+            "",
+        ]
+        rows = [
+            [
+                e["road"],
+                f"{e['speed_kmh']:g}",
+                f"{e['weights'][0]:g}/{e['weights'][1]:g}",
+                f"{e['gamma_grid']:.2f}",
+                f"{e['gamma_nlp']:.3f}",
+                f"{e['c1']:.0f}",
+                f"{e['Qz']:.2f}",
+                ("binding" if e["travel_binding"] else "yes") if e["feasible"] else "**NO**",
+            ]
+            for e in entries
+        ]
+        lines += [
+            _md_table(
+                [
+                    "road",
+                    "V km/h",
+                    "w_k/w_b",
+                    "gamma_grid",
+                    "gamma_NLP",
+                    "c1 N s/m",
+                    "Qz %",
+                    "feasible",
+                ],
+                rows,
+            ),
+            "",
+        ]
+
+    lines += ["## Feasibility of 6 sigma_uz <= r_zg on the gamma grid", ""]
+    for var in ps.variants:
+        pat = feasibility_pattern(ps.sweeps[var.key], ps.study.travel_limit)
+        rows = [[r] + [pat[(r, v)] for v in ps.study.speeds_kmh] for r in ps.roads]
+        lines += [
+            f"### {var.label}",
+            "",
+            _md_table(["road"] + [f"{v:g} km/h" for v in ps.study.speeds_kmh], rows),
+            "",
+        ]
+
+    lines += ["## Comparison with the paper", ""]
+    lines += [
+        "Each point sets a finding the paper reports (DESIGN.md section 5) beside this "
+        "run's numbers; the verdict is computed from them.",
+        "",
+    ]
+    for n, f in enumerate(comparison(ps), start=1):
+        lines += [
+            f"{n}. **{f.topic}: {f.verdict}.**",
+            f"   - paper: {f.paper}",
+            f"   - this run: {f.run}",
+        ]
+        if f.why:
+            lines.append(f"   - why: {f.why}")
+    lines += [""]
+
+    lines += ["## Timings (wall clock)", ""]
+    rows = [
+        [ps.variant(k).label, f"{t['sweep']:.2f}", f"{t['optimize']:.2f}"]
+        for k, t in ps.timings.items()
+    ]
+    lines += [_md_table(["model", "sweep s", "optimum s"], rows), ""]
+    return "\n".join(lines)
+
+
+def _needs(outputs: Sequence[str]) -> tuple[tuple[str, ...], bool]:
+    """Variants and whether optima are needed for ``outputs``."""
+    bad = [o for o in outputs if o not in OUTPUTS]
+    if bad:
+        raise ParameterError(f"outputs must be among {', '.join(OUTPUTS)}, got {bad!r}")
+    keys: set[str] = set()
+    optima = False
+    for o in outputs:
+        if o in ("fig2", "fig3"):
+            keys |= {"linear", "nonlinear"}
+        elif o == "fig4":
+            keys |= {"linear", "nonlinear"}
+            optima = True
+        elif o == "fig5":
+            keys |= {"linear", "nonlinear_no_friction"}
+            optima = True
+        else:
+            keys |= set(VARIANT_KEYS)
+            optima = True
+    return tuple(k for k in VARIANT_KEYS if k in keys), optima
+
+
+def render_outputs(ps: PaperStudy, outputs: Sequence[str] = OUTPUTS) -> dict[str, bytes]:
+    """Every output file's name and content, rendered in memory."""
+    from quartercar.plotting.base import figure_bytes
+    from quartercar.plotting.figures import FIGURES
+
+    files: dict[str, bytes] = {}
+    for o in outputs:
+        if o.startswith("fig"):
+            fig = FIGURES[o](ps)
+            for fmt in ("png", "pdf"):
+                files[f"{o}.{fmt}"] = figure_bytes(fig, fmt)
+        elif o == "results.json":
+            import json
+
+            files[o] = (json.dumps(to_jsonable(results_json(ps)), indent=2) + "\n").encode()
+        elif o == "results.csv":
+            files[o] = results_csv(ps).encode()
+        elif o == "report.md":
+            files[o] = report_markdown(ps).encode()
+    return files
+
+
+def write_outputs(
+    ps: PaperStudy, out_dir: str | Path, outputs: Sequence[str] = OUTPUTS
+) -> list[Path]:
+    """Render ``outputs`` in memory, then write each file atomically into ``out_dir``.
+
+    Returns the paths written. Nothing is written if rendering fails or is
+    interrupted; an interrupt during the writing is held until every file is
+    written.
+    """
+    return write_files(out_dir, render_outputs(ps, outputs))
+
+
+def run(
+    out_dir: str | Path = "results",
+    params: Params | None = None,
+    *,
+    quick: bool = False,
+    outputs: Sequence[str] = OUTPUTS,
+    progress: Progress | None = None,
+    executor: Executor | None = None,
+) -> tuple[PaperStudy, list[Path]]:
+    """Run the study for ``outputs`` and write them into ``out_dir``.
+
+    SIGTERM is turned into KeyboardInterrupt for the whole run; the progress
+    line (if any) is closed before returning or raising.
+    """
+    keys, with_optima = _needs(outputs)
+    try:
+        with sigterm_as_interrupt():
+            ps = run_study(
+                params,
+                quick=quick,
+                variant_keys=keys,
+                with_optima=with_optima,
+                progress=progress,
+                executor=executor,
+            )
+            if progress is not None:
+                progress.close()
+            return ps, write_outputs(ps, out_dir, outputs)
+    finally:
+        if progress is not None:
+            progress.close()
+
+
+def summary_json(ps: PaperStudy, files: Sequence[Path]) -> dict[str, Any]:
+    """The JSON object ``quartercar paper --json`` prints."""
+    data = results_json(ps)
+    return {
+        "quick": data["quick"],
+        "note": data["note"],
+        "files": [str(f) for f in files],
+        "omega01": data["omega01"],
+        "f01": data["f01"],
+        "c1kr": data["c1kr"],
+        "assumed": data["assumed"],
+        "optima": data["optima"],
+        "c1_eq16_17": data["c1_eq16_17"],
+        "comparison": data["comparison"],
+        "timings_s": data["timings_s"],
+    }
+
+
+def _tyre(ps: PaperStudy) -> tuple[float, float, float]:
+    """``(b1, b2, b3)`` of the non-linear tyre (DESIGN.md section 5)."""
+    return ps.params.nonlinear.tyre_coeffs(ps.params.vehicle)
+
+
+def summary_text(ps: PaperStudy, files: Sequence[Path]) -> str:
+    """The text ``quartercar paper`` prints."""
+    lines = ["Lozia & Zdanowicz (2016) study"]
+    if ps.quick:
+        lines.append(ps.quick_note)
+    lines.append(
+        f"omega01 = {ps.omega01:.4f} rad/s, f01 = {ps.f01:.4f} Hz, c1kr = {ps.c1kr:.1f} N s/m; "
+        f"tyre b1 = {_tyre(ps)[0]:.0f} N/m, b2 = {_tyre(ps)[1]:.0f} N/m^2"
+    )
+    assumed = assumed_in_use(ps.params)
+    if assumed:
+        lines.append("assumed values in use (DESIGN.md section 5): " + ", ".join(assumed))
+    for n, e in enumerate(_c1_equations(ps), start=16):
+        lines.append(
+            f"eq. {n} {_set_name(ps, tuple(e['weights']))}: gamma = {e['gamma']:.3f}, "
+            f"c1 = {e['c1']:.0f} N s/m"
+        )
+    for f in comparison(ps):
+        lines.append(f"{f.verdict:>11}: {f.topic}")
+    t = sum(v["sweep"] + v["optimize"] for v in ps.timings.values())
+    lines.append(f"computed in {t:.1f} s; wrote {len(files)} files:")
+    lines += [f"  {f}" for f in files]
+    return "\n".join(lines)

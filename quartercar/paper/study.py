@@ -1,0 +1,287 @@
+"""The paper's study: Lozia & Zdanowicz (2016), sections 7-8, figures 2-5.
+
+:func:`run_study` runs the grid sweep (3 roads x 4 speeds x 26 gamma for the
+paper case) and the optimum (grid and Ipopt NLP, both weight sets) for three
+model variants, all through the one :class:`~quartercar.optimize.SigmaModel`
+interface of :func:`~quartercar.optimize.make_model`:
+
+* ``linear``: ``make_model("linear", params)``;
+* ``nonlinear``: ``make_model("nonlinear", params, friction=F_T, **options)``
+  with ``F_T = params.nonlinear.friction``;
+* ``nonlinear_no_friction``: the same with ``friction=0``.
+
+:func:`write_outputs` renders the figures (:mod:`quartercar.plotting`),
+``results.json``, ``results.csv`` and ``report.md`` in memory and only then
+writes each file atomically, with SIGINT/SIGTERM held back until the last
+one is written, so an interrupted run leaves no partial or mixed output.
+:func:`run` does both; ``quartercar paper`` and the ``studies/`` drivers are
+thin layers over it.
+
+``quick=True`` is a reduced study for tests and notebooks (gamma step
+:data:`QUICK_GAMMA_STEP`, non-linear roads of :data:`QUICK_ROAD_LENGTH` m);
+every output says so.
+
+The paper's reported findings (:data:`PAPER_REPORTED`, DESIGN.md section 5)
+are used only to set them beside this run's numbers in the report; every
+agree/differ verdict is computed from the run.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from quartercar.errors import ParameterError
+from quartercar.models.linear import critical_damping, natural_frequencies
+from quartercar.optimize.optimum import Optimum, optimize
+from quartercar.optimize.sweep import SweepResult, sweep
+from quartercar.parameters.assumed import paper_case
+from quartercar.parameters.core import Params, Study
+from quartercar.response.factory import make_model
+
+#: Gamma step of the quick study (the paper's is 0.02).
+QUICK_GAMMA_STEP = 0.05
+
+
+#: Road length [m] of the non-linear model's realisation in the quick study.
+QUICK_ROAD_LENGTH = 300.0
+
+
+#: The three model variants of the study, in order.
+VARIANT_KEYS: tuple[str, ...] = ("linear", "nonlinear", "nonlinear_no_friction")
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One model variant of the study.
+
+    Attributes
+    ----------
+    key : str
+        ``"linear"``, ``"nonlinear"`` or ``"nonlinear_no_friction"``.
+    model : str
+        ``"linear"`` or ``"nonlinear"`` (the name given to ``make_model``).
+    friction : float or None
+        Dry friction ``F_T`` [N] given to ``make_model``; ``None`` for linear.
+    label : str
+        For legends and tables.
+    """
+
+    key: str
+    model: str
+    friction: float | None
+    label: str
+
+    @property
+    def has_friction(self) -> bool:
+        """Whether the variant includes dry friction (``F_T > 0``)."""
+        return self.friction is not None and self.friction > 0
+
+
+def variants(params: Params, keys: Sequence[str] = VARIANT_KEYS) -> tuple[Variant, ...]:
+    """The model variants ``keys`` for ``params`` (see :data:`VARIANT_KEYS`)."""
+    f_t = float(params.nonlinear.friction)
+    table = {
+        "linear": Variant("linear", "linear", None, "linear"),
+        "nonlinear": Variant("nonlinear", "nonlinear", f_t, f"non-linear, F_T = {f_t:g} N"),
+        "nonlinear_no_friction": Variant(
+            "nonlinear_no_friction", "nonlinear", 0.0, "non-linear, no friction"
+        ),
+    }
+    out = []
+    for k in keys:
+        if k not in table:
+            raise ParameterError(f"study variant must be one of {', '.join(table)}, got {k!r}")
+        out.append(table[k])
+    return tuple(out)
+
+
+def study_settings(params: Params, quick: bool) -> tuple[Study, dict[str, Any]]:
+    """The study grid and the non-linear model's options, full or quick."""
+    study = params.study
+    options: dict[str, Any] = {}
+    if quick:
+        if study.gamma_step < QUICK_GAMMA_STEP <= study.gamma_max - study.gamma_min:
+            study = replace(study, gamma_step=QUICK_GAMMA_STEP)
+        options["length"] = min(QUICK_ROAD_LENGTH, params.road.length)
+    return study, options
+
+
+@dataclass(frozen=True)
+class PaperStudy:
+    """Everything one run of the study computed.
+
+    Attributes
+    ----------
+    params : Params
+    study : Study
+        The grid actually used (reduced when ``quick``).
+    quick : bool
+    nonlinear_options : dict
+        Options given to ``make_model("nonlinear", ...)`` (e.g. ``length``).
+    variants : tuple of Variant
+    sweeps : dict
+        Variant key to :class:`~quartercar.optimize.SweepResult`.
+    optima : dict
+        Variant key to the list of :class:`~quartercar.optimize.Optimum`
+        (empty when the optimum was not asked for).
+    timings : dict
+        Variant key to ``{"sweep": s, "optimize": s}`` wall-clock seconds.
+    """
+
+    params: Params
+    study: Study
+    quick: bool
+    nonlinear_options: dict[str, Any]
+    variants: tuple[Variant, ...]
+    sweeps: dict[str, SweepResult]
+    optima: dict[str, list[Optimum]] = field(default_factory=dict)
+    timings: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    @property
+    def omega01(self) -> float:
+        """Lower undamped natural frequency of the linear model [rad/s]."""
+        v = self.params.vehicle
+        return float(natural_frequencies(v.m1, v.m2, v.k1, v.k2)[0])
+
+    @property
+    def f01(self) -> float:
+        """``omega01 / 2 pi`` [Hz]."""
+        return self.omega01 / (2 * math.pi)
+
+    @property
+    def c1kr(self) -> float:
+        """Critical damping ``2 m1 omega01`` [N s/m]."""
+        v = self.params.vehicle
+        return float(critical_damping(v.m1, v.m2, v.k1, v.k2))
+
+    @property
+    def roads(self) -> tuple[str, ...]:
+        """ISO classes of the roads studied."""
+        return tuple(self.study.roads)
+
+    @property
+    def gammas(self) -> np.ndarray:
+        """The gamma grid [-]."""
+        return np.asarray(self.study.gammas, dtype=float)
+
+    def variant(self, key: str) -> Variant:
+        """The variant called ``key``."""
+        for v in self.variants:
+            if v.key == key:
+                return v
+        raise KeyError(key)
+
+    def has(self, key: str) -> bool:
+        """Whether the variant ``key`` was run."""
+        return key in self.sweeps
+
+    @property
+    def quick_note(self) -> str:
+        """One line saying what was reduced (empty for the full study)."""
+        if not self.quick:
+            return ""
+        parts = [f"gamma step {self.study.gamma_step:g} ({len(self.gammas)} values)"]
+        if "length" in self.nonlinear_options:
+            parts.append(f"non-linear road {self.nonlinear_options['length']:g} m")
+        return "QUICK MODE (reduced study, not the paper's resolution): " + ", ".join(parts)
+
+
+def run_study(
+    params: Params | None = None,
+    *,
+    quick: bool = False,
+    variant_keys: Sequence[str] = VARIANT_KEYS,
+    with_optima: bool = True,
+    progress: Callable[[int, int, str], None] | None = None,
+    executor: Executor | None = None,
+) -> PaperStudy:
+    """Sweep (and optimise) every road, speed and gamma for each model variant.
+
+    Parameters
+    ----------
+    params : Params, optional
+        Default: the paper case.
+    quick : bool
+        Reduced study (see :func:`study_settings`).
+    variant_keys : sequence of str
+        Which of :data:`VARIANT_KEYS` to run.
+    with_optima : bool
+        Also find the optimum (grid and NLP) for every weight set.
+    progress : callable, optional
+        Called as ``progress(done, total, label)`` before each step.
+    executor : concurrent.futures.Executor, optional
+        Runs the non-linear simulations of each sweep in parallel processes
+        (results do not depend on it).
+
+    Raises
+    ------
+    QuartercarError
+        From the models or the optimiser (e.g. the non-linear model is not
+        available).
+    """
+    params = params or paper_case()
+    study, options = study_settings(params, quick)
+    chosen = variants(params, variant_keys)
+    roads = [params.road.with_class(r) for r in study.roads]
+    total = len(chosen) * len(roads) * (2 if with_optima else 1)
+    done = 0
+    sweeps: dict[str, SweepResult] = {}
+    optima: dict[str, list[Optimum]] = {}
+    timings: dict[str, dict[str, float]] = {}
+
+    def step(label: str) -> None:
+        if progress is not None:
+            progress(done, total, label)
+
+    for var in chosen:
+        t_sweep = t_opt = 0.0
+        step(f"{var.label}: building the model")
+        t0 = time.perf_counter()
+        if var.model == "linear":
+            model = make_model("linear", params)
+        else:
+            model = make_model(
+                "nonlinear", params, friction=var.friction, executor=executor, **options
+            )
+        t_sweep += time.perf_counter() - t0
+        parts: list[SweepResult] = []
+        found: list[Optimum] = []
+        for road in roads:
+            step(f"{var.label}, road {road.name}: sweep")
+            t0 = time.perf_counter()
+            part = sweep(model, params, roads=[road], study=study)
+            part = replace(part, model=var.model, friction=var.friction)
+            t_sweep += time.perf_counter() - t0
+            done += 1
+            parts.append(part)
+            if with_optima:
+                step(f"{var.label}, road {road.name}: optimum")
+                t0 = time.perf_counter()
+                found += optimize(model, part, study.weights, study.travel_limit, params)
+                t_opt += time.perf_counter() - t0
+                done += 1
+        sweeps[var.key] = replace(
+            parts[0],
+            roads=tuple(roads),
+            sigma=np.concatenate([p.sigma for p in parts], axis=0),
+        )
+        optima[var.key] = found
+        timings[var.key] = {"sweep": t_sweep, "optimize": t_opt}
+    step("done")
+    return PaperStudy(
+        params=params,
+        study=study,
+        quick=quick,
+        nonlinear_options=options,
+        variants=chosen,
+        sweeps=sweeps,
+        optima=optima,
+        timings=timings,
+    )

@@ -1,0 +1,33 @@
+"""Inputs: frozen, validated parameter dataclasses (SI units, speeds in km/h),
+the paper case with its assumed values, TOML parameter files and polynomial
+fits of measured characteristics."""
+
+from quartercar.parameters.assumed import ASSUMED, assumed_in_use, paper_case
+from quartercar.parameters.core import (
+    ISO_CLASSES,
+    NonlinearParams,
+    Params,
+    Road,
+    Study,
+    Vehicle,
+)
+from quartercar.parameters.fitting import PolynomialFit, TyreFit, fit_spring, fit_tyre
+from quartercar.parameters.loader import load_params, params_from_dict
+
+__all__ = [
+    "ASSUMED",
+    "ISO_CLASSES",
+    "NonlinearParams",
+    "Params",
+    "PolynomialFit",
+    "Road",
+    "Study",
+    "TyreFit",
+    "Vehicle",
+    "assumed_in_use",
+    "fit_spring",
+    "fit_tyre",
+    "load_params",
+    "paper_case",
+    "params_from_dict",
+]

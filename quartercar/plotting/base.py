@@ -1,0 +1,84 @@
+"""Figure helpers shared by every plot: colours, labels, a figure without
+pyplot, and rendering to bytes.
+"""
+
+from __future__ import annotations
+
+import io
+from typing import TYPE_CHECKING, Any
+
+from quartercar import __version__
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+#: One colour per speed (colour-blind safe, Okabe-Ito), cycled if more speeds.
+SPEED_COLOURS = ("#0072B2", "#009E73", "#E69F00", "#D55E00", "#CC79A7", "#56B4E9")
+
+
+_ROAD_WORDS = {"A": "very good", "B": "good", "C": "average", "D": "poor", "E": "very poor"}
+
+
+_GAMMA_LABEL = r"relative damping $\gamma = c_1/c_{1kr}$ [-]"
+
+
+_SIGMA = {
+    0: (r"$\sigma_a$ [m/s$^2$]", 1.0),
+    1: (r"$\sigma_F$ [N]", 1.0),
+    2: (r"$\sigma_{uz}$ [mm]", 1000.0),
+}
+
+
+_SUBPLOT_KEYS = ("nrows", "ncols", "sharex", "sharey", "squeeze")
+
+
+def new_figure(**kwargs: Any) -> tuple[Any, Any]:
+    """A figure and its axes, without pyplot's global state (safe headless).
+
+    ``nrows``, ``ncols``, ``sharex``, ``sharey`` and ``squeeze`` go to
+    ``Figure.subplots``; everything else to ``Figure``.
+    """
+    from matplotlib.figure import Figure
+
+    sub = {k: kwargs.pop(k) for k in _SUBPLOT_KEYS if k in kwargs}
+    fig = Figure(**kwargs)
+    return fig, fig.subplots(**sub)
+
+
+def _colour(j: int) -> str:
+    return SPEED_COLOURS[j % len(SPEED_COLOURS)]
+
+
+def _road_title(letter: str, road: str) -> str:
+    word = _ROAD_WORDS.get(road)
+    return f"({letter}) road {road}" + (f" ({word})" if word else "")
+
+
+def _new_figure(width: float, height: float, quick: bool = False) -> Figure:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height))
+    # keep a strip at the bottom free for the footer (two lines in a quick run)
+    strip = (0.42 if quick else 0.24) / height
+    fig.set_layout_engine("constrained", rect=(0.0, strip, 1.0, 1.0 - strip))
+    return fig
+
+
+def _tex(label: str) -> str:
+    return label.replace("F_T", "$F_T$")
+
+
+def figure_bytes(fig: Figure, fmt: str) -> bytes:
+    """The figure rendered as ``fmt`` ("png" at 200 dpi, or "pdf")."""
+    buf = io.BytesIO()
+    if fmt == "png":
+        fig.savefig(buf, format="png", dpi=200, metadata={"Software": f"quartercar {__version__}"})
+    elif fmt == "pdf":
+        fig.savefig(
+            buf,
+            format="pdf",
+            metadata={"Creator": f"quartercar {__version__}", "CreationDate": None},
+        )
+    else:
+        raise ValueError(f"figure format must be 'png' or 'pdf', got {fmt!r}")
+    return buf.getvalue()

@@ -1,0 +1,15 @@
+"""Time-domain statistics: RK4 graphs in CasADi, compiled to C and cached, driven
+chunk after chunk over a sampled road, with forward-mode derivatives."""
+
+from quartercar.response.timedomain.graph import DEFAULT_DT, DEFAULT_SETTLE
+from quartercar.response.timedomain.model import SimulatedModel
+from quartercar.response.timedomain.run import SimulationResult, simulate, simulate_sweep
+
+__all__ = [
+    "DEFAULT_DT",
+    "DEFAULT_SETTLE",
+    "SimulatedModel",
+    "SimulationResult",
+    "simulate",
+    "simulate_sweep",
+]

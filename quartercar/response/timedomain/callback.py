@@ -1,0 +1,144 @@
+"""CasADi callbacks that give Ipopt the simulated sigma's and their exact
+Jacobian (one tangent run per point, memoised).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from quartercar.errors import guarded
+from quartercar.parameters.core import Params, Road
+from quartercar.response.timedomain.run import (
+    _check_dt,
+    _finish,
+    _run_forward,
+    _Setup,
+    _setup,
+    _sigma_derivative,
+)
+from quartercar.road.profiles import RoadProfile
+
+
+class MemoisedSigma(ca.Callback):
+    """``x (n_x) -> [sigma_a, sigma_F, sigma_uz]`` with its 3 x n_x Jacobian.
+
+    A subclass's :meth:`compute` gives the sigma's and their Jacobian at a
+    point from one (tangent) simulation; both are memoised, so Ipopt's calls
+    for the objective, the constraint and their gradients at one point cost
+    one run. Errors raised inside (interrupts, divergence) are recorded for
+    the caller (:func:`quartercar.errors.guarded`).
+    """
+
+    n_x = 1
+    _MEMO = 256
+
+    def __init__(self, name: str) -> None:
+        ca.Callback.__init__(self)
+        self._memo: dict[tuple[float, ...], tuple[np.ndarray, np.ndarray]] = {}
+        self._jac: ca.Callback | None = None
+        self.construct(name, {"enable_fd": False})
+
+    def compute(self, x: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """``(sigma's (3,), Jacobian (3, n_x))`` at ``x``."""
+        raise NotImplementedError
+
+    def values(self, x: Any) -> tuple[np.ndarray, np.ndarray]:
+        """``(sigma's, Jacobian)`` at ``x`` (memoised)."""
+        key = tuple(float(v) for v in np.atleast_1d(np.asarray(x, dtype=float)).ravel())
+        if key not in self._memo:
+            if len(self._memo) >= self._MEMO:
+                self._memo.clear()
+            sig, jac = self.compute(key)
+            self._memo[key] = (sig, np.reshape(jac, (3, self.n_x)))
+        return self._memo[key]
+
+    def get_n_in(self) -> int:
+        return 1
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(self.n_x, 1)
+
+    def get_sparsity_out(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(3, 1)
+
+    @guarded
+    def eval(self, args: list) -> list:
+        return [ca.DM(self.values(args[0])[0])]
+
+    def has_jacobian(self) -> bool:
+        return True
+
+    def get_jacobian(self, name: str, inames: list, onames: list, opts: dict) -> ca.Callback:
+        self._jac = _MemoisedJacobian(self, name, opts)
+        return self._jac
+
+
+class _MemoisedJacobian(ca.Callback):
+    """The Jacobian of a :class:`MemoisedSigma` (inputs: x, nominal output)."""
+
+    def __init__(self, parent: MemoisedSigma, name: str, opts: dict) -> None:
+        ca.Callback.__init__(self)
+        self._parent = parent
+        self.construct(name, {**opts, "enable_fd": False})
+
+    def get_n_in(self) -> int:
+        return 2
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(self._parent.n_x, 1) if i == 0 else ca.Sparsity.dense(3, 1)
+
+    def get_sparsity_out(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity.dense(3, self._parent.n_x)
+
+    @guarded
+    def eval(self, args: list) -> list:
+        return [ca.DM(self._parent.values(args[0])[1])]
+
+
+class _SigmaCallback(MemoisedSigma):
+    """``gamma -> sigma's`` through the compiled simulation (one tangent run each)."""
+
+    def __init__(self, setup: _Setup) -> None:
+        self._setup = setup
+        MemoisedSigma.__init__(self, "sigma_sim")
+
+    def compute(self, x: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+        setup = self._setup
+        acc, dacc = _run_forward(setup, x[0] * setup.c1kr)
+        sig = _finish(setup, acc)[0]
+        return sig, _sigma_derivative(setup, acc, dacc) * setup.c1kr
+
+
+def simulated_sigma_function(
+    params: Params,
+    road: Road | RoadProfile | None = None,
+    speed_kmh: float = 30.0,
+    *,
+    model: str = "nonlinear",
+    friction: float | None = None,
+    dt: float | None = None,
+    length: float | None = None,
+    settle: float | None = None,
+    weighting: str = "none",
+) -> ca.Function:
+    """The CasADi Function ``gamma -> [sigma_a, sigma_F, sigma_uz]`` (3x1).
+
+    The road samples and all parameters are bound. Its Jacobian is
+    forward-mode AD through the compiled simulation (one tangent run gives
+    value and derivative, memoised per gamma), so an NLP (Ipopt with a
+    limited-memory Hessian) gets exact gradients. A diverging run raises
+    :class:`~quartercar.errors.SimulationDivergedError`. ``weighting`` as in
+    :func:`simulate`.
+    """
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+    _check_dt(setup, setup.c1kr * 0.1)
+    return _SigmaCallback(setup)

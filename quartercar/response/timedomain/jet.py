@@ -1,0 +1,159 @@
+"""Second-order forward derivatives through the compiled simulation
+(:class:`SigmaJet`): sigma, its gradient along gamma and one parameter
+direction, and their mixed second derivative, in one run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from quartercar.parameters.core import Params, Road
+from quartercar.response.timedomain.graph import _N_Q, _SUMS, _U, CHUNK_STEPS, _jet_chunk
+from quartercar.response.timedomain.run import (
+    _check_dt,
+    _check_number,
+    _drive,
+    _finish,
+    _samples,
+    _Setup,
+    _setup,
+)
+from quartercar.road.profiles import RoadProfile
+
+
+@dataclass(frozen=True, eq=False)
+class JetDirection:
+    """A parameter direction ``theta_j`` of :meth:`SigmaJet.evaluate`.
+
+    Attributes
+    ----------
+    dp : numpy.ndarray
+        ``dp / d theta_j``, the model's parameter vector.
+    dc1kr : float
+        ``d c1kr / d theta_j`` [N s/m per unit] (``c1 = gamma c1kr``).
+    dq : numpy.ndarray
+        ``d[dt, ., .] / d theta_j`` (only the step ``dt`` may move).
+    dU0, dU : numpy.ndarray or None
+        Derivatives of the first road sample (2,) and of the road samples
+        (shape of the setup's ``U``); None: the road does not move.
+    """
+
+    dp: np.ndarray
+    dc1kr: float = 0.0
+    dq: np.ndarray = field(default_factory=lambda: np.zeros(_N_Q))
+    dU0: np.ndarray | None = None
+    dU: np.ndarray | None = None
+
+
+def _run_jet(
+    setup: _Setup, gamma: float, p: np.ndarray, c1kr: float, direction: JetDirection | None
+) -> tuple[np.ndarray, ...]:
+    """Final accumulator, its derivatives along gamma and ``direction``, and the mixed one.
+
+    ``direction=None`` is gamma itself (the mixed derivative is then the
+    second derivative in gamma).
+    """
+    chunk = _jet_chunk(setup.model, setup.weighting)
+    n_acc = setup.acc0.size
+    carried = [setup.acc0, np.zeros(n_acc), np.zeros(n_acc), np.zeros(n_acc)]
+    if direction is None:
+        dc1 = np.array([c1kr, c1kr, 0.0])
+        dp = np.zeros_like(p)
+        dq = np.zeros(_N_Q)
+        du = (np.zeros((CHUNK_STEPS, 4)), 0)
+    else:
+        dc1 = np.array([c1kr, gamma * direction.dc1kr, direction.dc1kr])
+        dp = np.ascontiguousarray(direction.dp, dtype=float)
+        dq = np.ascontiguousarray(direction.dq, dtype=float)
+        if direction.dU is None:
+            du = (np.zeros((CHUNK_STEPS, 4)), 0)
+        else:
+            du = (direction.dU, CHUNK_STEPS)
+        if direction.dU0 is not None:
+            carried[2] = carried[2].copy()
+            carried[2][_U] = direction.dU0
+    fixed = {
+        6: np.array([gamma * c1kr]),
+        7: dc1,
+        8: np.ascontiguousarray(p, dtype=float),
+        9: dp,
+        10: setup.q,
+        11: dq,
+    }
+    streamed = {4: (setup.U, CHUNK_STEPS), 5: du}
+    return tuple(_drive(chunk, setup.n_chunks, carried, fixed, streamed))
+
+
+def _jet_sigmas(
+    setup: _Setup, acc: np.ndarray, d1: np.ndarray, d2: np.ndarray, d12: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``sigma``, ``d1 sigma``, ``d2 sigma`` and ``d1 d2 sigma`` from the sums."""
+    sig = _finish(setup, acc)[0]
+    n = setup.n_counted
+    s, s1, s2, s12 = (v[_SUMS] / n for v in (acc, d1, d2, d12))
+    mean = s[0:6:2]
+    dv1 = s1[1:6:2] - 2 * mean * s1[0:6:2]
+    dv2 = s2[1:6:2] - 2 * mean * s2[0:6:2]
+    dv12 = s12[1:6:2] - 2 * s1[0:6:2] * s2[0:6:2] - 2 * mean * s12[0:6:2]
+    return sig, dv1 / (2 * sig), dv2 / (2 * sig), dv12 / (2 * sig) - dv1 * dv2 / (4 * sig**3)
+
+
+class SigmaJet:
+    """Statistics on one bound road with first and mixed second derivatives.
+
+    Forward-over-forward AD through the compiled simulation
+    (:func:`_jet_chunk`): :meth:`evaluate` gives, in one run, ``sigma``,
+    ``d sigma / d gamma``, ``d sigma / d theta_j`` and
+    ``d^2 sigma / d gamma d theta_j`` for one parameter direction
+    (:class:`JetDirection`). The arguments are those of :func:`simulate`.
+
+    Attributes
+    ----------
+    p : numpy.ndarray
+        The model's nominal parameter vector.
+    c1kr : float
+        ``c1kr`` [N s/m] of the nominal parameters.
+    """
+
+    def __init__(
+        self,
+        params: Params,
+        road: Road | RoadProfile | None = None,
+        speed_kmh: float = 30.0,
+        *,
+        model: str = "nonlinear",
+        friction: float | None = None,
+        dt: float | None = None,
+        length: float | None = None,
+        settle: float | None = None,
+        weighting: str = "none",
+    ) -> None:
+        self.setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+        self.p = self.setup.p
+        self.c1kr = self.setup.c1kr
+        _check_dt(self.setup, self.c1kr * 0.1)
+
+    def road_samples(self, profile: RoadProfile) -> tuple[np.ndarray, np.ndarray]:
+        """``(U0, U)`` of ``profile`` on this run's time grid (layout of the setup)."""
+        st = self.setup
+        s, _ = _samples(profile, st.speed, st.dt, st.steps, st.t0)
+        return s[0], s[1:].reshape(-1, 4)
+
+    def evaluate(
+        self,
+        gamma: float,
+        direction: JetDirection | None = None,
+        p: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(sigma, d sigma/d gamma, d sigma/d theta, d^2 sigma/d gamma d theta)``.
+
+        Each is ``[sigma_a, sigma_F, sigma_uz]``-shaped. ``direction=None``
+        takes ``theta = gamma``. ``p`` overrides the model's parameter vector
+        (``c1kr`` stays that of the nominal vehicle).
+        """
+        g = _check_number("gamma", gamma, unit=" [-]")
+        pv = self.p if p is None else np.asarray(p, dtype=float)
+        acc, d1, d2, d12 = _run_jet(self.setup, g, pv, self.c1kr, direction)
+        return _jet_sigmas(self.setup, acc, d1, d2, d12)

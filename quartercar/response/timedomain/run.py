@@ -1,0 +1,450 @@
+"""One simulation: problem set-up (road samples on the RK4 grid, checks),
+the chunk driver, and the statistics of a run (:func:`simulate`,
+:func:`simulate_sweep`). The method is described in
+:mod:`quartercar.response.timedomain.graph`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, replace
+from functools import cache, lru_cache
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from quartercar.errors import ParameterError, SimulationDivergedError
+from quartercar.models.linear import critical_damping
+from quartercar.models.nonlinear import NonlinearQuarterCar
+from quartercar.parameters.core import Params, Road
+from quartercar.response.timedomain.graph import (
+    _LIN_PARAMS,
+    _MINFZ,
+    _SUMS,
+    _U,
+    CHUNK_STEPS,
+    DEFAULT_DT,
+    DEFAULT_SETTLE,
+    MAX_STEPS,
+    MODELS,
+    _chunk,
+    _filter,
+    _model_functions,
+    _n_acc,
+    _tangent_chunk,
+)
+from quartercar.road.profiles import RoadProfile, random_profile
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Statistics of one simulation.
+
+    Attributes
+    ----------
+    sigma_a : float
+        Std of the body acceleration [m/s^2].
+    sigma_F : float
+        Std of the dynamic tyre force [N].
+    sigma_uz : float
+        Std of the suspension deflection [m].
+    lift_off_fraction : float
+        Fraction [-] of the counted steps with the wheel off the road.
+    min_tyre_force : float
+        Minimum total tyre force ``Fz`` [N] over the counted steps
+        (non-negative for the non-linear model).
+    steps : int
+        RK4 steps taken (settling included, padding excluded).
+    dt : float
+        Step [s].
+    wall_s : float
+        Wall time [s] of the call, road sampling included.
+    gradient : numpy.ndarray or None
+        ``d[sigma_a, sigma_F, sigma_uz] / d gamma`` [m/s^2, N, m] if asked.
+    """
+
+    sigma_a: float
+    sigma_F: float
+    sigma_uz: float
+    lift_off_fraction: float
+    min_tyre_force: float
+    steps: int
+    dt: float
+    wall_s: float
+    gradient: np.ndarray | None = None
+
+    @property
+    def sigmas(self) -> np.ndarray:
+        """``[sigma_a, sigma_F, sigma_uz]``."""
+        return np.array([self.sigma_a, self.sigma_F, self.sigma_uz])
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON fields (SI units)."""
+        out = {
+            "sigma_a": self.sigma_a,
+            "sigma_F": self.sigma_F,
+            "sigma_uz": self.sigma_uz,
+            "steps": self.steps,
+            "wall_s": self.wall_s,
+            "lift_off_fraction": self.lift_off_fraction,
+            "min_tyre_force": self.min_tyre_force,
+            "dt": self.dt,
+        }
+        if self.gradient is not None:
+            out["dsigma_dgamma"] = [float(v) for v in self.gradient]
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class _Setup:
+    model: str
+    p: np.ndarray
+    c1kr: float
+    dt: float
+    steps: int  # settling + counted
+    n_counted: int
+    q: np.ndarray
+    acc0: np.ndarray
+    U: np.ndarray  # (n_chunks * CHUNK_STEPS, 4), C order
+    n_chunks: int
+    sampling_s: float
+    weighting: str = "none"
+    profile: RoadProfile | None = None
+    speed: float = 0.0  # [m/s]
+    t0: float = 0.0  # [s]
+
+
+def _model_params(params: Params, model: str, friction: float | None) -> np.ndarray:
+    if model == "nonlinear":
+        return NonlinearQuarterCar.params(params.vehicle, params.nonlinear, friction)
+    v = params.vehicle
+    return np.array([getattr(v, n) for n in _LIN_PARAMS], dtype=float)
+
+
+def _check_number(name: str, value: Any, *, positive: bool = True, unit: str = "") -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f"{name} must be a number{unit}, got {value!r}")
+    ok = math.isfinite(value) and (value > 0 if positive else value >= 0)
+    if not ok:
+        kind = "positive" if positive else "non-negative"
+        raise ParameterError(f"{name} must be a {kind} finite number{unit}, got {value!r}")
+    return float(value)
+
+
+def _setup(
+    params: Params,
+    road: Road | RoadProfile | None,
+    speed_kmh: float,
+    model: str,
+    friction: float | None,
+    dt: float | None,
+    length: float | None,
+    settle: float | None,
+    weighting: str = "none",
+) -> _Setup:
+    if not isinstance(params, Params):
+        raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
+    if model not in MODELS:
+        raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    _filter(weighting)  # validates it
+    speed_kmh = _check_number("speed_kmh", speed_kmh, unit=" [km/h]")
+    dt = DEFAULT_DT if dt is None else _check_number("dt", dt, unit=" [s]")
+    settle = (
+        DEFAULT_SETTLE
+        if settle is None
+        else _check_number("settle", settle, positive=False, unit=" [s]")
+    )
+    if friction is not None:
+        friction = _check_number("friction", friction, positive=False, unit=" [N]")
+    if length is not None:
+        length = _check_number("length", length, unit=" [m]")
+    speed = speed_kmh / 3.6
+    road = params.road if road is None else road
+    if isinstance(road, Road):
+        if length is not None:
+            road = replace(road, length=length)
+        profile = random_profile(road, speed, params.vehicle.contact_length)
+    elif isinstance(road, RoadProfile):
+        profile = road
+    else:
+        raise ParameterError(f"road must be a Road or a RoadProfile, got {type(road).__name__}")
+
+    v = params.vehicle
+    p = _model_params(params, model, friction)
+    c1kr = float(critical_damping(v.m1, v.m2, v.k1, v.k2))
+    n_settle = round(settle / dt)
+    if profile.periodic:
+        run_length = profile.length if length is None else length
+        n_counted = round(run_length / (speed * dt))
+        t0 = -n_settle * dt
+    else:
+        run_length = profile.length if length is None else length
+        n_counted = round(run_length / (speed * dt)) - n_settle
+        t0 = 0.0
+    if n_counted < 2:
+        raise ParameterError(
+            f"the road {profile.name!r} is too short for the settling time {settle} s at "
+            f"{speed_kmh} km/h with dt = {dt} s: no steps left for the statistics"
+        )
+    steps = n_settle + n_counted
+    if steps > MAX_STEPS:
+        raise ParameterError(
+            f"the run would take {steps:.3g} RK4 steps (at most {MAX_STEPS:.0e}): road "
+            f"length {run_length:g} m at {speed_kmh:g} km/h with dt = {dt:g} s and "
+            f"{settle:g} s settling; expected a shorter road, a higher speed or a larger dt"
+        )
+    t_start = time.perf_counter()
+    samples, n_chunks = _samples(profile, speed, dt, steps, t0)
+    sampling_s = time.perf_counter() - t_start
+    acc0 = np.zeros(_n_acc(weighting))
+    acc0[_U] = samples[0]
+    acc0[_MINFZ] = np.inf
+    q = np.array([dt, float(n_settle), float(steps)])
+    U = samples[1:].reshape(-1, 4)
+    return _Setup(
+        model,
+        p,
+        c1kr,
+        dt,
+        steps,
+        n_counted,
+        q,
+        acc0,
+        U,
+        n_chunks,
+        sampling_s,
+        weighting,
+        profile,
+        speed,
+        t0,
+    )
+
+
+@lru_cache(maxsize=4)
+def _samples(
+    profile: RoadProfile, speed: float, dt: float, steps: int, t0: float
+) -> tuple[np.ndarray, int]:
+    n_chunks = -(-steps // CHUNK_STEPS)
+    s = profile.samples(speed, dt, steps, t0)
+    pad = n_chunks * CHUNK_STEPS - steps
+    if pad:
+        s = np.concatenate([s, np.repeat(s[-1:], 2 * pad, axis=0)])
+    s.setflags(write=False)
+    return s, n_chunks
+
+
+def _check_dt(setup: _Setup, c1: float) -> None:
+    """Reject a step outside RK4's stability region for the fastest mode."""
+    jac = _jacobian(setup.model)
+    a = np.asarray(jac(np.zeros(4), np.zeros(2), c1, setup.p))
+    lam = np.linalg.eigvals(a)
+    filt = _filter(setup.weighting)
+    if filt is not None:  # the filter is driven by, not coupled back into, the model
+        lam = np.concatenate([lam, np.linalg.eigvals(np.asarray(filt[0]))])
+    z = lam * setup.dt
+    amp = np.abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24)
+    if np.any(amp > 1.0 + 1e-12):
+        fastest = float(np.max(np.abs(lam)))
+        raise SimulationDivergedError(
+            f"dt = {setup.dt:g} s is too large for the model's fastest mode "
+            f"(|lambda| = {fastest:.4g} 1/s at equilibrium, RK4 unstable); "
+            f"use a smaller dt, e.g. dt <= {2.0 / fastest:.3g} s"
+        )
+
+
+@cache
+def _jacobian(model: str) -> ca.Function:
+    f, n_p = _model_functions(model)
+    x = ca.SX.sym("x", 4)
+    u = ca.SX.sym("u", 2)
+    c1 = ca.SX.sym("c1")
+    p = ca.SX.sym("p", n_p)
+    return ca.Function("model_jacobian", [x, u, c1, p], [ca.jacobian(f(x, u, c1, p)[0], x)])
+
+
+def _c1(setup: _Setup, gamma: Any) -> float:
+    g = _check_number("gamma", gamma, unit=" [-]")
+    return g * setup.c1kr
+
+
+def _drive(
+    chunk: ca.Function,
+    n_chunks: int,
+    carried: list[np.ndarray],
+    fixed: dict[int, np.ndarray],
+    streamed: dict[int, tuple[np.ndarray, int]],
+) -> list[np.ndarray]:
+    """Call a compiled chunk ``n_chunks`` times through its buffer (no copies).
+
+    Parameters
+    ----------
+    chunk : casadi.Function
+        Inputs ``0 .. k-1`` are the carried arrays, whose next values are
+        outputs ``0 .. k-1``.
+    carried : list of numpy.ndarray
+        Initial values of the carried arrays (not modified).
+    fixed : dict
+        Input index -> array passed unchanged to every call.
+    streamed : dict
+        Input index -> ``(rows, stride)``: call ``i`` reads
+        ``rows[i * stride : i * stride + CHUNK_STEPS]`` (stride 0: the same rows).
+    """
+    buf, trigger = chunk.buffer()
+    for idx, arr in fixed.items():
+        buf.set_arg(idx, memoryview(arr))
+    cur = [a.copy() for a in carried]
+    nxt = [np.empty_like(a) for a in carried]
+    for i in range(n_chunks):
+        for k in range(len(cur)):
+            buf.set_arg(k, memoryview(cur[k]))
+            buf.set_res(k, memoryview(nxt[k]))
+        for idx, (rows, stride) in streamed.items():
+            j = i * stride
+            buf.set_arg(idx, memoryview(rows[j : j + CHUNK_STEPS]))
+        trigger()
+        cur, nxt = nxt, cur
+    return cur
+
+
+def _run(setup: _Setup, c1: float) -> np.ndarray:
+    """Final accumulator: the compiled chunk called chunk after chunk."""
+    chunk = _chunk(setup.model, False, setup.weighting)[0]
+    fixed = {2: np.array([c1]), 3: setup.p, 4: setup.q}
+    return _drive(chunk, setup.n_chunks, [setup.acc0], fixed, {1: (setup.U, CHUNK_STEPS)})[0]
+
+
+def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
+    """Final accumulator and its derivative with respect to ``c1`` (forward mode)."""
+    chunk = _tangent_chunk(setup.model, setup.weighting)
+    carried = [setup.acc0, np.zeros(setup.acc0.size)]
+    fixed = {3: np.array([c1]), 4: setup.p, 5: setup.q}
+    acc, dacc = _drive(chunk, setup.n_chunks, carried, fixed, {2: (setup.U, CHUNK_STEPS)})
+    return acc, dacc
+
+
+def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
+    if not np.all(np.isfinite(acc[:_MINFZ])):
+        raise SimulationDivergedError(
+            f"the simulation diverged (non-finite state) with dt = {setup.dt:g} s; "
+            f"try a smaller dt, e.g. dt = {setup.dt / 4:g} s"
+        )
+    n = setup.n_counted
+    s = acc[_SUMS]
+    mean = s[0:6:2] / n
+    var = np.maximum(s[1:6:2] / n - mean**2, 0.0)
+    return np.sqrt(var), float(s[6] / n), float(acc[_MINFZ])
+
+
+def _sigma_derivative(setup: _Setup, acc: np.ndarray, dacc: np.ndarray) -> np.ndarray:
+    n = setup.n_counted
+    s, ds = acc[_SUMS], dacc[_SUMS]
+    mean = s[0:6:2] / n
+    sig = np.sqrt(np.maximum(s[1:6:2] / n - mean**2, 0.0))
+    dvar = ds[1:6:2] / n - 2 * mean * ds[0:6:2] / n
+    return dvar / (2 * sig)
+
+
+def simulate(
+    params: Params,
+    road: Road | RoadProfile | None = None,
+    speed_kmh: float = 30.0,
+    gamma: float = 0.3,
+    *,
+    model: str = "nonlinear",
+    friction: float | None = None,
+    dt: float | None = None,
+    length: float | None = None,
+    settle: float | None = None,
+    gradient: bool = False,
+    weighting: str = "none",
+) -> SimulationResult:
+    """Simulate one run and return its statistics.
+
+    Parameters
+    ----------
+    params : Params
+        Vehicle and non-linear characteristics (``params.road`` is the default
+        road).
+    road : Road or RoadProfile, optional
+        A random road (realised with its seed and ``length``) or a profile
+        (e.g. :meth:`RoadProfile.from_csv`).
+    speed_kmh : float
+        Vehicle speed [km/h].
+    gamma : float
+        Relative damping ``c1 / c1kr`` [-], ``c1kr`` of the linear model.
+    model : {"nonlinear", "linear"}
+    friction : float, optional
+        Override of the dry friction ``F_T`` [N] (non-linear model; 0 = off).
+    dt : float, optional
+        RK4 step [s], default :data:`DEFAULT_DT`.
+    length : float, optional
+        Road length [m] of the statistics (default: the road's length).
+    settle : float, optional
+        Settling time [s] before the statistics, default :data:`DEFAULT_SETTLE`.
+    gradient : bool
+        Also compute ``d sigma / d gamma`` by forward-mode AD.
+    weighting : {"none", "iso2631"}
+        ``"iso2631"``: sigma_a is the std of the ISO 2631-1 W_k-weighted body
+        acceleration, the filter integrated as a state extension
+        (:func:`quartercar.comfort.wk_state_space`).
+
+    Raises
+    ------
+    ParameterError
+        For a bad argument.
+    SimulationDivergedError
+        If ``dt`` is too large or the state becomes non-finite.
+    """
+    t_start = time.perf_counter()
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+    c1 = _c1(setup, gamma)
+    _check_dt(setup, c1)
+    if gradient:
+        acc, dacc = _run_forward(setup, c1)
+    else:
+        acc = _run(setup, c1)
+    sig, lift, minfz = _finish(setup, acc)
+    grad = _sigma_derivative(setup, acc, dacc) * setup.c1kr if gradient else None
+    return SimulationResult(
+        sigma_a=float(sig[0]),
+        sigma_F=float(sig[1]),
+        sigma_uz=float(sig[2]),
+        lift_off_fraction=lift,
+        min_tyre_force=minfz,
+        steps=setup.steps,
+        dt=setup.dt,
+        wall_s=time.perf_counter() - t_start,
+        gradient=grad,
+    )
+
+
+def simulate_sweep(
+    params: Params,
+    road: Road | RoadProfile | None,
+    speed_kmh: float,
+    gammas: Any,
+    *,
+    model: str = "nonlinear",
+    friction: float | None = None,
+    dt: float | None = None,
+    length: float | None = None,
+    settle: float | None = None,
+    weighting: str = "none",
+) -> np.ndarray:
+    """``[sigma_a, sigma_F, sigma_uz]`` for each ``gamma``, shape ``(n, 3)``.
+
+    The road is sampled once and shared by every ``gamma`` (common random
+    numbers); the arguments are those of :func:`simulate`.
+    """
+    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+    g = np.atleast_1d(np.asarray(gammas, dtype=float))
+    if g.ndim != 1 or g.size == 0:
+        raise ParameterError(f"gammas must be a non-empty 1-D sequence, got {gammas!r}")
+    out = np.empty((g.size, 3))
+    for i, gi in enumerate(g):
+        c1 = _c1(setup, float(gi))
+        _check_dt(setup, c1)
+        out[i] = _finish(setup, _run(setup, c1))[0]
+    return out
