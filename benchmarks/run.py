@@ -48,10 +48,10 @@ def linear_study() -> None:
     t0 = time.perf_counter()
     params = paper_case()
     model = LinearSpectral(params)
-    optima = optimize(model, sweep(model, params))
+    optima = optimize(model, sweep(model))
     first = time.perf_counter() - t0
     t0 = time.perf_counter()
-    optimize(model, sweep(model, params))
+    optimize(model, sweep(model))
     again = time.perf_counter() - t0
     row("linear full study", f"{first:.3f} s", f"({again:.3f} s repeated; {len(optima)} NLPs)")
 
@@ -93,14 +93,13 @@ def nonlinear_sweep() -> None:
     params = paper_case()
     roads = [Road.iso("B", seed=777)]
     t0 = time.perf_counter()
-    sweep(make_model("nonlinear", params), params, roads=roads, speeds_kmh=[30.0])
+    sweep(make_model("nonlinear", params), roads=roads, speeds_kmh=[30.0])
     one = time.perf_counter() - t0
     with ProcessPoolExecutor(2) as ex:
         ex.submit(math.sqrt, 1.0).result()  # start the workers
         t0 = time.perf_counter()
         sweep(
             make_model("nonlinear", params, executor=ex),
-            params,
             roads=[Road.iso("B", seed=778)],
             speeds_kmh=[30.0],
         )

@@ -116,6 +116,23 @@ def qz(sigma_a: Any, sigma_F: Any, norm: Any, weights: Any) -> Any:
     return wk * wp1 + wb * wp2
 
 
+#: Distance [-] in gamma within which an optimum counts as on a bound of the domain.
+BOUND_TOL = 1e-7
+
+#: Relative tolerance of "the travel constraint is active (decides the optimum)":
+#: ``|r_zg - 6 sigma_uz| <= TRAVEL_ACTIVE_TOL * r_zg``.
+TRAVEL_ACTIVE_TOL = 1e-7
+
+
+def travel_active(sigma_uz: float, travel_limit: float) -> bool:
+    """Whether the travel constraint holds with equality at ``sigma_uz`` [m].
+
+    The one rule for "the travel limit decides the optimum", used by the
+    report, the sensitivity analysis and every study.
+    """
+    return bool(abs(travel_limit - TRAVEL_FACTOR * sigma_uz) <= TRAVEL_ACTIVE_TOL * travel_limit)
+
+
 def travel_feasible(sigma_uz: Any, travel_limit: float) -> Any:
     """Whether ``6 sigma_uz <= r_zg`` (eq. 13), elementwise."""
     return TRAVEL_FACTOR * np.asarray(sigma_uz) <= travel_limit

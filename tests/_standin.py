@@ -1,4 +1,4 @@
-"""A stand-in for the non-linear model while it is being built on another branch.
+"""A fast stand-in for the non-linear model in tests of the study's plumbing.
 
 ``StandInNonlinear`` satisfies the SigmaModel interface that
 ``make_model("nonlinear", params, friction=F_T, **options)`` will return
@@ -20,6 +20,11 @@ _real_make_model = make_model
 
 class StandInNonlinear:
     name = "nonlinear"
+    time_domain = True
+    weighting = "none"
+
+    def jet_function(self):
+        return None
 
     def __init__(self, params, friction=None, **options):
         self.params = params

@@ -42,8 +42,8 @@ def test_nlp_agrees_with_2d_grid(paper, cls: str, speed: float) -> None:
         assert abs(opt.travel_margin) < 1e-6
     # the symmetric restriction is the one-variable problem of quartercar.optimize
     model = SimulatedModel(paper)
-    res = sweep(model, paper, roads=[road], speeds_kmh=[speed])
-    (one,) = optimize(model, res, [WEIGHTS], None, paper)
+    res = sweep(model, roads=[road], speeds_kmh=[speed])
+    (one,) = optimize(model, res, [WEIGHTS], None)
     assert opt.gamma_symmetric == pytest.approx(one.gamma, abs=1e-5)
     assert opt.Qz_symmetric == pytest.approx(one.Qz, abs=1e-5)
     ax = plot_asymmetric(grid, opt)

@@ -16,7 +16,7 @@ from quartercar.response import LinearSpectral
 
 
 def test_pareto_front_is_a_trade_off(paper) -> None:
-    front = pareto_front(LinearSpectral(paper), paper, Road.iso("C"), 60.0, n_weights=6)
+    front = pareto_front(LinearSpectral(paper), Road.iso("C"), 60.0, n_weights=6)
     assert len(front.optima) == 6
     sa = [o.sigma_a for o in front.optima]
     sf = [o.sigma_F for o in front.optima]

@@ -20,7 +20,7 @@ from quartercar.response.spectral import spectral_sigma_function as sigma_functi
 @pytest.fixture(scope="module")
 def linear_study(paper):
     model = LinearSpectral(paper)
-    result = sweep(model, paper)
+    result = sweep(model)
     return model, result, optimize(model, result)
 
 
@@ -89,7 +89,7 @@ def test_active_travel_constraint(paper) -> None:
     road = Road.iso("D")
     s04 = spectral_sigmas(paper.vehicle, road, 90 / 3.6, [0.4])[0]
     model = LinearSpectral(paper)
-    res = sweep(model, paper, roads=[road], speeds_kmh=[90.0])
+    res = sweep(model, roads=[road], speeds_kmh=[90.0])
     (o,) = optimize(model, res, weights=[(0.5, 0.5)], travel_limit=6 * s04[2])
     assert o.feasible
     assert o.gamma == pytest.approx(0.4, abs=1e-6)
@@ -108,7 +108,7 @@ def test_ipopt_settings_reach_nlpsol(paper) -> None:
         == "limited-memory"
     )
     model = LinearSpectral(paper)
-    res = sweep(model, paper, roads=[Road.iso("B")], speeds_kmh=[60.0])
+    res = sweep(model, roads=[Road.iso("B")], speeds_kmh=[60.0])
     # one iteration cannot converge: the option must have reached Ipopt
     with pytest.raises(SolverError, match=r"Maximum_Iterations_Exceeded.*grid optimum"):
         optimize(model, res, weights=[(0.5, 0.5)], settings=IpoptSettings(max_iter=1))
@@ -172,7 +172,6 @@ def test_optimize_rejects_bad_weights(paper) -> None:
     model = LinearSpectral(paper)
     res = sweep(
         model,
-        paper,
         roads=[Road.iso("B")],
         speeds_kmh=[60.0],
         study=replace(Study(), gamma_step=0.1),
@@ -185,9 +184,10 @@ def test_jet_and_plain_ad_nlps_agree(paper) -> None:
     """Ipopt with the chain-rule derivatives and with CasADi's own AD: same optima."""
 
     class PlainAD(LinearSpectral):
-        jet_function = None  # no jet: optimize lets CasADi differentiate
+        def jet_function(self):  # no jet: optimize lets CasADi differentiate
+            return None
 
-    res = sweep(LinearSpectral(paper), paper, roads=[Road.iso("C")], speeds_kmh=[30.0, 120.0])
+    res = sweep(LinearSpectral(paper), roads=[Road.iso("C")], speeds_kmh=[30.0, 120.0])
     with_jet = optimize(LinearSpectral(paper), res)
     plain = optimize(PlainAD(paper), res)
     for a, b in zip(with_jet, plain, strict=True):

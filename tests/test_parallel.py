@@ -18,7 +18,7 @@ ROADS = [Road.iso("B", length=200.0, seed=4), Road.iso("D", length=200.0, seed=4
 
 def _sweep(params, executor=None) -> np.ndarray:
     model = make_model("nonlinear", params, executor=executor)
-    return sweep(model, params, roads=ROADS, speeds_kmh=[30.0, 90.0], study=STUDY).sigma
+    return sweep(model, roads=ROADS, speeds_kmh=[30.0, 90.0], study=STUDY).sigma
 
 
 def test_process_pool_gives_bit_identical_results(paper) -> None:
@@ -30,10 +30,10 @@ def test_process_pool_gives_bit_identical_results(paper) -> None:
 
 def test_one_case_is_split_across_workers(paper) -> None:
     model = make_model("nonlinear", paper)
-    serial = sweep(model, paper, roads=ROADS[:1], speeds_kmh=[30.0], study=STUDY).sigma
+    serial = sweep(model, roads=ROADS[:1], speeds_kmh=[30.0], study=STUDY).sigma
     with ProcessPoolExecutor(2) as ex:
         model = make_model("nonlinear", paper, executor=ex)
-        parallel = sweep(model, paper, roads=ROADS[:1], speeds_kmh=[30.0], study=STUDY).sigma
+        parallel = sweep(model, roads=ROADS[:1], speeds_kmh=[30.0], study=STUDY).sigma
     np.testing.assert_array_equal(serial, parallel)
 
 

@@ -17,8 +17,8 @@ WEIGHTS = (0.5, 0.5)
 
 def _resolve(params: Params, road: Road, speed: float, travel_limit: float) -> float:
     model = LinearSpectral(params)
-    res = sweep(model, params, roads=[road], speeds_kmh=[speed])
-    return optimize(model, res, [WEIGHTS], travel_limit, params)[0].gamma
+    res = sweep(model, roads=[road], speeds_kmh=[speed])
+    return optimize(model, res, [WEIGHTS], travel_limit)[0].gamma
 
 
 def _perturbed(params: Params, road: Road, speed: float, name: str, value: float):
@@ -43,9 +43,7 @@ def test_linear_sensitivity_matches_finite_differences(paper, condition: str) ->
         r_zg = 10.0  # constraint far away
     else:  # r_zg = 6 sigma_uz(0.4): the constraint holds the optimum at gamma = 0.4
         r_zg = 6 * spectral_sigmas(paper.vehicle, road, speed / 3.6, [0.4])[0][2]
-    sens = optimum_sensitivity(
-        LinearSpectral(paper), paper, road, speed, WEIGHTS, travel_limit=r_zg
-    )
+    sens = optimum_sensitivity(LinearSpectral(paper), road, speed, WEIGHTS, travel_limit=r_zg)
     assert sens.condition == condition
     assert set(sens.d_gamma_d) == set(SENSITIVITY_PARAMS)
     assert sens.d_gamma_d["friction"] == 0.0  # no friction in the linear model
@@ -58,7 +56,7 @@ def test_linear_sensitivity_matches_finite_differences(paper, condition: str) ->
 
 def test_roughness_does_not_move_the_linear_optimum(paper) -> None:
     """sigma ~ sqrt(sd0) cancels in the normalised Qz: d gamma*/d sd0 = 0."""
-    sens = optimum_sensitivity(LinearSpectral(paper), paper, Road.iso("C"), 60.0, WEIGHTS)
+    sens = optimum_sensitivity(LinearSpectral(paper), Road.iso("C"), 60.0, WEIGHTS)
     assert sens.condition == "interior"
     assert abs(sens.elasticity["sd0"]) < 1e-9
 
@@ -66,14 +64,12 @@ def test_roughness_does_not_move_the_linear_optimum(paper) -> None:
 def test_bound_optimum_has_zero_sensitivity(paper) -> None:
     # w_k = 1 (comfort only) on a domain ending below the comfort optimum
     study = replace(paper.study, gamma_min=0.02, gamma_max=0.1, gamma_step=0.02)
-    sens = optimum_sensitivity(
-        LinearSpectral(paper), paper, Road.iso("C"), 60.0, (0.0, 1.0), study=study
-    )
+    sens = optimum_sensitivity(LinearSpectral(paper), Road.iso("C"), 60.0, (0.0, 1.0), study=study)
     assert sens.condition == "bound"
     assert all(v == 0.0 for v in sens.d_gamma_d.values())
 
 
 def test_tornado_plot(paper) -> None:
-    sens = optimum_sensitivity(LinearSpectral(paper), paper, Road.iso("B"), 30.0, WEIGHTS)
+    sens = optimum_sensitivity(LinearSpectral(paper), Road.iso("B"), 30.0, WEIGHTS)
     ax = plot_tornado(sens)
     assert len(ax.patches) == len(SENSITIVITY_PARAMS)

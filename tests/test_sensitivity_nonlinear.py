@@ -32,12 +32,12 @@ def _resolve(params: Params, name: str, value: float) -> float:
         speed = value
         kw = {"dt": DEFAULT_DT * SPEED / value, "settle": DEFAULT_SETTLE * SPEED / value}
     model = SimulatedModel(p, **kw)
-    res = sweep(model, p, roads=[road], speeds_kmh=[speed])
-    return optimize(model, res, [WEIGHTS], None, p)[0].gamma
+    res = sweep(model, roads=[road], speeds_kmh=[speed])
+    return optimize(model, res, [WEIGHTS], None)[0].gamma
 
 
 def test_nonlinear_sensitivity_matches_finite_differences(paper) -> None:
-    sens = optimum_sensitivity(SimulatedModel(paper), paper, ROAD, SPEED, WEIGHTS)
+    sens = optimum_sensitivity(SimulatedModel(paper), ROAD, SPEED, WEIGHTS)
     assert sens.condition == "interior"
     assert set(sens.d_gamma_d) == set(SENSITIVITY_PARAMS)
     for name in SENSITIVITY_PARAMS:
@@ -90,8 +90,8 @@ def test_simulated_linear_model_reproduces_spectral_sensitivities(paper) -> None
     from quartercar.response import LinearSpectral
 
     road = Road.iso("C")  # 2 km
-    sim = optimum_sensitivity(SimulatedModel(paper, "linear"), paper, road, SPEED, WEIGHTS)
-    ref = optimum_sensitivity(LinearSpectral(paper), paper, road, SPEED, WEIGHTS)
+    sim = optimum_sensitivity(SimulatedModel(paper, "linear"), road, SPEED, WEIGHTS)
+    ref = optimum_sensitivity(LinearSpectral(paper), road, SPEED, WEIGHTS)
     assert sim.gamma == pytest.approx(ref.gamma, rel=1e-3)
     for name in ("m1", "m2", "k1", "k2", "c2", "speed_kmh"):
         assert sim.elasticity[name] == pytest.approx(ref.elasticity[name], rel=0.02, abs=2e-3)

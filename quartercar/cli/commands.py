@@ -19,8 +19,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     study = _study(args, params)
     with _executor(args) as executor:
         model = _model(args, params, executor)
-        result = sweep(model, params, study=study)
-    records = result.records()
+        result = sweep(model, study=study)
+    records = result.table()
     r_zg = study.travel_limit
     data = {
         "model": result.model,
@@ -80,8 +80,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     study = _study(args, params)
     with _executor(args) as executor:
         model = _model(args, params, executor)
-        result = sweep(model, params, study=study)
-        optima = optimize(model, result, study.weights, study.travel_limit, params)
+        result = sweep(model, study=study)
+        optima = optimize(model, result, study.weights, study.travel_limit)
     data = {
         "model": result.model,
         "results": [_optimum_record(o) for o in optima],

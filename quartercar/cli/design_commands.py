@@ -26,9 +26,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
     Study(weights=(weights,))
     model = _model(args, params)
     road = params.road.with_class(study.roads[0])
-    sens = optimum_sensitivity(
-        model, params, road, study.speeds_kmh[0], weights, study, study.travel_limit
-    )
+    sens = optimum_sensitivity(model, road, study.speeds_kmh[0], weights, study, study.travel_limit)
     from quartercar.plotting.base import new_figure
 
     fig, ax = new_figure(figsize=(6.5, 4.0))
@@ -39,7 +37,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         fig.tight_layout()
         fmt = args.plot.rsplit(".", 1)[-1].lower() if "." in args.plot else "png"
         atomic_save(args.plot, lambda fh: fig.savefig(fh, format=fmt, dpi=150))
-    rec = sens.record()
+    rec = sens.to_dict()
     rec["model"] = model.name
     rec["assumed"] = assumed_in_use(params)
     rec["files"] = _write_study(args, "sensitivity", fig, rec)
@@ -82,7 +80,7 @@ def cmd_friction(args: argparse.Namespace) -> int:
     )
     plot_friction_sweep(fs, axes[0])
     data = {
-        **fs.record(),
+        **fs.to_dict(),
         "assumed": assumed_in_use(params),
         "units": {"friction": "N", "gamma": "-", "speeds_kmh": "km/h", "c1kr": "N s/m"},
     }
@@ -119,13 +117,11 @@ def cmd_pareto(args: argparse.Namespace) -> int:
     road_name, speed = _single_case(study, "pareto")
     with _executor(args) as executor:
         model = _model(args, params, executor)
-        front = pareto_front(
-            model, params, params.road.with_class(road_name), speed, args.n_weights, study
-        )
+        front = pareto_front(model, params.road.with_class(road_name), speed, args.n_weights, study)
     fig, ax = new_figure(figsize=(6.5, 4.5))
     plot_pareto([front], ax)
     data = {
-        **front.record(),
+        **front.to_dict(),
         "assumed": assumed_in_use(params),
         "units": {"sigma_a": "m/s^2", "sigma_F": "N", "gamma": "-", "speed_kmh": "km/h"},
     }
@@ -171,7 +167,7 @@ def cmd_confidence(args: argparse.Namespace) -> int:
     fig, ax = new_figure(figsize=(6.5, 4.2))
     plot_spread(spread, ax)
     data = {
-        **spread.record(),
+        **spread.to_dict(),
         "assumed": assumed_in_use(params),
         "units": {"lengths": "m", "gamma": "-", "speed_kmh": "km/h"},
     }
@@ -220,7 +216,7 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
     fig, ax = new_figure(figsize=(6.5, 4.5))
     plot_asymmetric(grid, opt, ax)
     data = {
-        **opt.record(),
+        **opt.to_dict(),
         "assumed": assumed_in_use(params),
         "units": {
             "gamma": "-",

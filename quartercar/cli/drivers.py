@@ -121,7 +121,7 @@ def asymmetric_study(
                 length=length,
                 grid=base.reweighted(w),
             )
-            rows.append(opt.record())
+            rows.append(opt.to_dict())
             if shown is None and road_class == "C" and speed == 60.0:
                 shown = (g, opt)
     data = {

@@ -91,7 +91,7 @@ def _optimum_rows(optima: Sequence[Any]) -> list[list[Any]]:
 
 
 def _optimum_record(o: Any) -> dict[str, Any]:
-    rec = o.record()
+    rec = o.to_dict()
     keys = [
         "road",
         "speed_kmh",

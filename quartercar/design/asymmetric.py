@@ -39,7 +39,7 @@ checked against it: within one grid cell and Qz not below the best grid Qz.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import casadi as ca
@@ -48,11 +48,19 @@ import numpy as np
 from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
 from quartercar.errors import ParameterError, SolverError
 from quartercar.models.nonlinear import NONLINEAR_PARAMS
-from quartercar.optimize.nlp import QZ_TOLERANCE, IpoptSettings, resolve_travel_limit, run_ipopt
+from quartercar.optimize.nlp import (
+    IpoptSettings,
+    agrees_with_grid,
+    grid_start,
+    resolve_travel_limit,
+    solve_nlp,
+)
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.timedomain.callback import MemoisedSigma
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
+from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import simulate_sweep
+from quartercar.units import Result
 
 _IC = NONLINEAR_PARAMS.index("compression_factor")
 
@@ -80,8 +88,8 @@ def _with_ratio(params: Params, ratio: float) -> Params:
     return replace(params, nonlinear=nl)
 
 
-@dataclass(frozen=True)
-class AsymmetricGrid:
+@dataclass(frozen=True, repr=False)
+class AsymmetricGrid(Result):
     """Sigma's of the non-linear model on a ``(gamma, r)`` grid for one road and speed.
 
     Attributes
@@ -127,16 +135,19 @@ class AsymmetricGrid:
 
         If no point is feasible: the one with the smallest sigma_uz.
         """
-        if self.feasible.any():
-            flat = np.argmax(np.where(self.feasible, self.qz, -np.inf))
-        else:
-            flat = np.argmin(self.sigma[:, :, 2])
+        flat, _ = grid_start(self.qz, self.feasible, self.sigma[:, :, 2])
         i, j = np.unravel_index(flat, self.qz.shape)
         return int(i), int(j)
 
+    def plot(self, ax: Any = None) -> Any:
+        """The figure of this result (:func:`quartercar.plotting.plot_asymmetric`)."""
+        from quartercar.plotting.design import plot_asymmetric
 
-@dataclass(frozen=True)
-class AsymmetricOptimum:
+        return plot_asymmetric(self, None, ax)
+
+
+@dataclass(frozen=True, repr=False)
+class AsymmetricOptimum(Result):
     """The optimum asymmetric damper for one road, speed and weight set.
 
     Attributes
@@ -198,12 +209,6 @@ class AsymmetricOptimum:
     friction: float
     normalisation: str
 
-    def record(self) -> dict[str, Any]:
-        """A JSON-ready dict (SI units, speed in km/h)."""
-        d = asdict(self)
-        d["weights"] = list(self.weights)
-        return d
-
 
 def _ratio_grid(ratio_bounds: tuple[float, float], n_ratio: int) -> np.ndarray:
     """Geometric grid over the bounds holding ``r = 1`` (``n_ratio`` odd if symmetric)."""
@@ -234,18 +239,18 @@ def asymmetric_grid(
     study: Study | None = None,
     travel_limit: float | None = None,
     normalisation_mode: str = "symmetric",
-    friction: float | None = None,
-    dt: float | None = None,
-    length: float | None = None,
-    settle: float | None = None,
+    options: SimulationOptions | None = None,
+    **changes: Any,
 ) -> AsymmetricGrid:
     """Sigma's and Qz of the non-linear model on the ``(gamma, r)`` grid.
 
     ``gamma`` on the grid of ``study`` (default ``params.study``), ``r`` on
     ``n_ratio`` geometric points over ``ratio_bounds`` (holding 1). One road
     realisation shared by every point (common random numbers). The
-    simulation options are those of :func:`quartercar.simulate.simulate`.
+    simulation options are those of :func:`quartercar.simulate`
+    (``options`` and single ``**changes``).
     """
+    opts = resolve_options(options, **changes)
     study, r_zg = _resolve(params, study, travel_limit)
     if normalisation_mode not in ("symmetric", "domain"):
         raise ParameterError(
@@ -254,7 +259,8 @@ def asymmetric_grid(
     Study(weights=(tuple(weights),))  # validates the weights
     gammas = np.asarray(study.gammas, dtype=float)
     ratios = _ratio_grid(ratio_bounds, n_ratio)
-    f_t = float(params.nonlinear.friction if friction is None else friction)
+    f_t = float(params.nonlinear.friction if opts.friction is None else opts.friction)
+    opts = replace(opts, friction=f_t)
     sigma = np.empty((gammas.size, ratios.size, 3))
     for j, r in enumerate(ratios):
         sigma[:, j] = simulate_sweep(
@@ -263,10 +269,7 @@ def asymmetric_grid(
             speed_kmh,
             gammas,
             model="nonlinear",
-            friction=f_t,
-            dt=dt,
-            length=length,
-            settle=settle,
+            options=opts,
         )
     if normalisation_mode == "symmetric":
         k = int(np.flatnonzero(ratios == 1.0)[0])
@@ -313,30 +316,55 @@ class _AsymmetricSigma(MemoisedSigma):
         return sig, np.column_stack([dg, ds])
 
 
+def _as_function(fn: _AsymmetricSigma) -> ca.Function:
+    """``(x, p) -> sigma's`` (``p`` empty) over the callback, as the NLP driver takes it."""
+    x = ca.MX.sym("x", 2)
+    p = ca.MX.sym("p", 0)
+    return ca.Function("sigma_asym_x", [x, p], [fn(x)], ["x", "p"], ["sigma"])
+
+
 def _solve(
-    fn: _AsymmetricSigma,
-    norm: Normalisation,
-    weights: tuple[float, float],
-    r_zg: float,
-    lbx: list[float],
-    ubx: list[float],
+    fn: ca.Function,
+    grid: AsymmetricGrid,
+    bounds: tuple[list[float], list[float]],
     x0: list[float],
     objective: str,
     settings: IpoptSettings,
 ) -> tuple[np.ndarray, str]:
-    x = ca.MX.sym("x", 2)
-    sig = fn(x)
-    travel = TRAVEL_FACTOR * sig[2] / r_zg
-    if objective == "qz":
-        f = -qz(sig[0], sig[1], norm, weights) / 100.0
-        ubg = 0.0
-    else:
-        f = travel
-        ubg = math.inf
-    opts = settings.options("limited-memory")
-    solver = ca.nlpsol("quartercar_asym", "ipopt", {"x": x, "f": f, "g": travel - 1.0}, opts)
-    sol, status = run_ipopt(solver, x0=x0, lbx=lbx, ubx=ubx, ubg=ubg)
-    return np.asarray(sol["x"]).ravel(), status
+    """One solve of the shared NLP driver over ``(gamma, ln r)``."""
+    return solve_nlp(
+        fn,
+        np.zeros(0),
+        grid.norm,
+        grid.weights,
+        grid.travel_limit,
+        bounds[0],
+        bounds[1],
+        x0,
+        "limited-memory",
+        settings,
+        objective,
+    )
+
+
+def _symmetric_optimum(
+    fn: ca.Function,
+    cb: _AsymmetricSigma,
+    grid: AsymmetricGrid,
+    bounds: tuple,
+    settings: IpoptSettings,
+) -> tuple[float, float]:
+    """``(gamma, Qz)`` of the best symmetric damper (r = 1) on the same normalisation."""
+    k = int(np.flatnonzero(grid.ratios == 1.0)[0])
+    if not grid.feasible[:, k].any():
+        return math.nan, math.nan
+    i_sym, _ = grid_start(grid.qz[:, k], grid.feasible[:, k], grid.sigma[:, k, 2])
+    lbx, ubx = bounds
+    x_sym, _ = _solve(
+        fn, grid, ([lbx[0], 0.0], [ubx[0], 0.0]), [float(grid.gammas[i_sym]), 0.0], "qz", settings
+    )
+    sig = cb.values(x_sym)[0]
+    return float(x_sym[0]), float(qz(sig[0], sig[1], grid.norm, grid.weights))
 
 
 def optimize_asymmetric(
@@ -350,12 +378,10 @@ def optimize_asymmetric(
     study: Study | None = None,
     travel_limit: float | None = None,
     normalisation_mode: str = "symmetric",
-    friction: float | None = None,
-    dt: float | None = None,
-    length: float | None = None,
-    settle: float | None = None,
+    options: SimulationOptions | None = None,
     settings: IpoptSettings = IpoptSettings(),
     grid: AsymmetricGrid | None = None,
+    **changes: Any,
 ) -> tuple[AsymmetricOptimum, AsymmetricGrid]:
     """The optimum ``(gamma, r)`` of the non-linear model, and the 2-D grid that checks it.
 
@@ -378,8 +404,8 @@ def optimize_asymmetric(
         ``r_zg`` [m] (default ``study.travel_limit``).
     normalisation_mode : {"symmetric", "domain"}
         See the module docstring.
-    friction, dt, length, settle
-        Simulation options (:func:`quartercar.simulate.simulate`).
+    options : SimulationOptions, optional
+        Simulation options; ``**changes`` change single ones (``friction=0``).
     settings : IpoptSettings
     grid : AsymmetricGrid, optional
         A grid already computed with these arguments.
@@ -390,6 +416,7 @@ def optimize_asymmetric(
         If Ipopt fails.
     """
     study, r_zg = _resolve(params, study, travel_limit)
+    opts = resolve_options(options, **changes)
     if grid is None:
         grid = asymmetric_grid(
             params,
@@ -401,58 +428,23 @@ def optimize_asymmetric(
             study=study,
             travel_limit=r_zg,
             normalisation_mode=normalisation_mode,
-            friction=friction,
-            dt=dt,
-            length=length,
-            settle=settle,
+            options=opts,
         )
     jet = SigmaJet(
-        params,
-        road,
-        speed_kmh,
-        model="nonlinear",
-        friction=grid.friction,
-        dt=dt,
-        length=length,
-        settle=settle,
+        params, road, speed_kmh, model="nonlinear", options=replace(opts, friction=grid.friction)
     )
-    fn = _AsymmetricSigma(jet)
+    cb = _AsymmetricSigma(jet)
+    fn = _as_function(cb)
     g, r = grid.gammas, grid.ratios
     i, j = grid.best()
     feasible = bool(grid.feasible.any())
     objective = "qz" if feasible else "travel"
     lo, hi = _check_bounds(ratio_bounds)
-    lbx = [float(g[0]), math.log(lo)]
-    ubx = [float(g[-1]), math.log(hi)]
+    bounds = ([float(g[0]), math.log(lo)], [float(g[-1]), math.log(hi)])
     try:
-        x, status = _solve(
-            fn,
-            grid.norm,
-            grid.weights,
-            r_zg,
-            lbx,
-            ubx,
-            [float(g[i]), math.log(r[j])],
-            objective,
-            settings,
-        )
-        k = int(np.flatnonzero(r == 1.0)[0])
-        if feasible and grid.feasible[:, k].any():
-            i_sym = int(np.argmax(np.where(grid.feasible[:, k], grid.qz[:, k], -np.inf)))
-            x_sym, _ = _solve(
-                fn,
-                grid.norm,
-                grid.weights,
-                r_zg,
-                [lbx[0], 0.0],
-                [ubx[0], 0.0],
-                [float(g[i_sym]), 0.0],
-                "qz",
-                settings,
-            )
-            sig_sym = fn.values(x_sym)[0]
-            gamma_sym = float(x_sym[0])
-            qz_sym = float(qz(sig_sym[0], sig_sym[1], grid.norm, grid.weights))
+        x, status = _solve(fn, grid, bounds, [float(g[i]), math.log(r[j])], objective, settings)
+        if feasible:
+            gamma_sym, qz_sym = _symmetric_optimum(fn, cb, grid, bounds, settings)
         else:
             gamma_sym, qz_sym = math.nan, math.nan
     except SolverError as exc:
@@ -460,16 +452,19 @@ def optimize_asymmetric(
             f"{exc} (asymmetric damper, road {grid.road}, {speed_kmh:g} km/h); "
             f"grid optimum gamma = {g[i]:.3f}, r = {r[j]:.3f}"
         ) from None
-    sig = fn.values(x)[0]
+    sig = cb.values(x)[0]
     q = float(qz(sig[0], sig[1], grid.norm, grid.weights))
     gamma, ratio = float(x[0]), math.exp(float(x[1]))
     kc, kr = damper_factors(ratio)
     dg = float(np.max(np.diff(g))) if g.size > 1 else 0.0
     ds = float(np.max(np.diff(np.log(r))))
-    agrees = (
-        abs(gamma - g[i]) <= dg * (1 + 1e-9)
-        and abs(math.log(ratio) - math.log(r[j])) <= ds * (1 + 1e-9)
-        and (not feasible or q >= float(grid.qz[i, j]) - QZ_TOLERANCE)
+    agrees = agrees_with_grid(
+        [gamma, math.log(ratio)],
+        [g[i], math.log(r[j])],
+        [dg, ds],
+        q,
+        float(grid.qz[i, j]),
+        feasible,
     )
     c1 = gamma * jet.c1kr
     opt = AsymmetricOptimum(

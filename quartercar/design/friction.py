@@ -17,12 +17,13 @@ from quartercar.optimize.sweep import sweep
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.base import ResponseModel
+from quartercar.units import Result
 
 ModelFactory = Callable[..., ResponseModel]
 
 
-@dataclass(frozen=True)
-class FrictionSweep:
+@dataclass(frozen=True, repr=False)
+class FrictionSweep(Result):
     """Optimum gamma against the dry friction force F_T.
 
     Attributes
@@ -52,8 +53,8 @@ class FrictionSweep:
     feasible: np.ndarray
     c1kr: float
 
-    def record(self) -> dict[str, Any]:
-        """JSON-ready dict."""
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a JSON-ready dict (SI units, speeds in km/h)."""
         return {
             "friction": self.friction.tolist(),
             "roads": list(self.roads),
@@ -65,12 +66,18 @@ class FrictionSweep:
             "c1kr": self.c1kr,
         }
 
+    def plot(self, axes: Any = None) -> Any:
+        """The figure of this result (:func:`quartercar.plotting.plot_friction_sweep`)."""
+        from quartercar.plotting.design import plot_friction_sweep
+
+        return plot_friction_sweep(self, axes)
+
 
 def _run_case(task: tuple) -> tuple[list[Optimum], float]:
     factory, params, kwargs, roads, speeds, study, weights = task
     model = factory(params, **kwargs)
-    res = sweep(model, params, roads=roads, speeds_kmh=speeds, study=study)
-    return optimize(model, res, [weights], study.travel_limit, params), res.c1kr
+    res = sweep(model, roads=roads, speeds_kmh=speeds, study=study)
+    return optimize(model, res, [weights], study.travel_limit), res.c1kr
 
 
 def friction_sweep(

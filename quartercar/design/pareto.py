@@ -12,12 +12,13 @@ import numpy as np
 from quartercar.errors import ParameterError
 from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import sweep
-from quartercar.parameters.core import Params, Road, Study
+from quartercar.parameters.core import Road, Study
 from quartercar.response.base import ResponseModel
+from quartercar.units import Result
 
 
-@dataclass(frozen=True)
-class ParetoFront:
+@dataclass(frozen=True, repr=False)
+class ParetoFront(Result):
     """sigma_a against sigma_F traced over gamma, with the optima of many weights.
 
     Attributes
@@ -44,22 +45,27 @@ class ParetoFront:
     sigma_F: np.ndarray
     optima: list[Optimum]
 
-    def record(self) -> dict[str, Any]:
-        """JSON-ready dict."""
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a JSON-ready dict (SI units, speeds in km/h)."""
         return {
             "model": self.model,
             "road": self.road,
             "speed_kmh": self.speed_kmh,
-            "gamma": self.gammas.tolist(),
+            "gammas": self.gammas.tolist(),
             "sigma_a": self.sigma_a.tolist(),
             "sigma_F": self.sigma_F.tolist(),
-            "optima": [o.record() for o in self.optima],
+            "optima": [o.to_dict() for o in self.optima],
         }
+
+    def plot(self, ax: Any = None) -> Any:
+        """The figure of this result (:func:`quartercar.plotting.plot_pareto`)."""
+        from quartercar.plotting.design import plot_pareto
+
+        return plot_pareto([self], ax)
 
 
 def pareto_front(
     model: ResponseModel,
-    params: Params,
     road: Road,
     speed_kmh: float,
     n_weights: int = 11,
@@ -70,7 +76,6 @@ def pareto_front(
     Parameters
     ----------
     model : ResponseModel
-    params : Params
     road : Road
     speed_kmh : float
         [km/h]
@@ -81,11 +86,11 @@ def pareto_front(
     """
     if isinstance(n_weights, bool) or not isinstance(n_weights, int) or n_weights < 2:
         raise ParameterError(f"n_weights must be an integer >= 2, got {n_weights!r}")
-    study = study or params.study
-    res = sweep(model, params, roads=[road], speeds_kmh=[speed_kmh], study=study)
+    study = study or model.params.study
+    res = sweep(model, roads=[road], speeds_kmh=[speed_kmh], study=study)
     wk = np.linspace(0.0, 1.0, n_weights)
     weights = [(float(a), float(1.0 - a)) for a in wk]
-    optima = optimize(model, res, weights, study.travel_limit, params)
+    optima = optimize(model, res, weights, study.travel_limit)
     s = res.sigma[0, 0]
     return ParetoFront(
         model.name, road.name, float(speed_kmh), res.gammas, s[:, 0], s[:, 1], optima

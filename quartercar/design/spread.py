@@ -16,10 +16,11 @@ from quartercar.design.friction import ModelFactory, _run_case
 from quartercar.errors import ParameterError
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Params, Road, Study
+from quartercar.units import Result
 
 
-@dataclass(frozen=True)
-class OptimumSpread:
+@dataclass(frozen=True, repr=False)
+class OptimumSpread(Result):
     """The optimum gamma over independent road realisations.
 
     Attributes
@@ -47,11 +48,11 @@ class OptimumSpread:
     ci_mean: np.ndarray
     interval: np.ndarray
 
-    def record(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return {
-            k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in self.__dict__.items()
-        }
+    def plot(self, ax: Any = None) -> Any:
+        """The figure of this result (:func:`quartercar.plotting.plot_spread`)."""
+        from quartercar.plotting.design import plot_spread
+
+        return plot_spread(self, ax)
 
 
 def optimum_spread(

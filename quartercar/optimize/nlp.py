@@ -96,7 +96,11 @@ class IpoptSettings:
 
 @lru_cache(maxsize=16)
 def _nlp_solver(fn: ca.Function, opts_key: tuple, jet: ca.Function | None = None) -> ca.Function:
-    """Ipopt solver over gamma for a sigma Function (built once per Function).
+    """Ipopt solver over the design ``x`` of a sigma Function (built once per Function).
+
+    ``fn`` maps ``(x, p)`` to ``[sigma_a, sigma_F, sigma_uz]``; ``x`` is
+    gamma for the one-variable problem, or ``(gamma, ln r)`` for the
+    asymmetric damper, or any other design vector.
 
     The parameter vector is ``[p, normalisation (4), w_k, w_b, r_zg, mode]``;
     ``mode = 1`` maximises Qz (eq. 12) under the travel constraint (eq. 13),
@@ -112,7 +116,7 @@ def _nlp_solver(fn: ca.Function, opts_key: tuple, jet: ca.Function | None = None
     opts = dict(opts_key)
     n_p = fn.size1_in(1)
     sym = ca.SX if fn.is_a("SXFunction") else ca.MX
-    gamma = sym.sym("gamma")
+    gamma = sym.sym("x", fn.size1_in(0))
     par = sym.sym("par", n_p + 8)
     p = par[:n_p]
     norm = [par[n_p + i] for i in range(4)]
@@ -124,7 +128,7 @@ def _nlp_solver(fn: ca.Function, opts_key: tuple, jet: ca.Function | None = None
         f = mode * (-qz(sig[0], sig[1], norm, weights) / 100.0) + (1 - mode) * travel
         return f, travel - 1.0
 
-    if jet is None:
+    if jet is None or gamma.numel() != 1:
         f, g = objective(fn(gamma, p))
         return ca.nlpsol("quartercar_nlp", "ipopt", {"x": gamma, "p": par, "f": f, "g": g}, opts)
     # chain rule through the three sigma's, built on small symbols first
@@ -155,19 +159,23 @@ def solve_nlp(
     norm: Normalisation,
     weights: tuple[float, float],
     travel_limit: float,
-    bounds: tuple[float, float],
-    x0: float,
+    lbx: Any,
+    ubx: Any,
+    x0: Any,
     hessian: str = "exact",
     settings: IpoptSettings = IpoptSettings(),
     objective: str = "qz",
     jet: ca.Function | None = None,
-) -> tuple[float, str]:
-    """Solve the NLP for one case; return ``(gamma*, Ipopt return status)``.
+) -> tuple[np.ndarray, str]:
+    """Solve the NLP for one case; return ``(x*, Ipopt return status)``.
 
-    ``objective="qz"`` maximises Qz under the travel constraint;
-    ``objective="travel"`` minimises ``6 sigma_uz / r_zg`` (for infeasible
-    cases). ``jet``, when the model has one, gives Ipopt the exact
-    derivatives by the chain rule (see :func:`_nlp_solver`).
+    The one driver of every optimum in quartercar (one variable, the
+    asymmetric damper, designs). ``objective="qz"`` maximises Qz under the
+    travel constraint; ``objective="travel"`` minimises ``6 sigma_uz / r_zg``
+    (for infeasible cases, see :func:`grid_start`). ``lbx``, ``ubx`` and
+    ``x0`` are the bounds and start of ``x`` (scalars or sequences). ``jet``,
+    when the model has one, gives Ipopt the exact derivatives of a
+    one-variable problem by the chain rule (see :func:`_nlp_solver`).
 
     Raises
     ------
@@ -189,12 +197,40 @@ def solve_nlp(
     sol, status = run_ipopt(
         solver,
         x0=x0,
-        lbx=bounds[0],
-        ubx=bounds[1],
+        lbx=lbx,
+        ubx=ubx,
         p=par,
         ubg=0.0 if objective == "qz" else math.inf,
     )
-    return float(sol["x"]), status
+    return np.asarray(sol["x"], dtype=float).ravel(), status
+
+
+def grid_start(q: np.ndarray, feasible: np.ndarray, sigma_uz: np.ndarray) -> tuple[int, str]:
+    """Where the NLP starts on a grid, and which problem it solves.
+
+    Returns the flat index of the best feasible grid point and ``"qz"``; if
+    no grid point meets the travel constraint, the index of the smallest
+    sigma_uz and ``"travel"`` (the NLP then finds the design closest to
+    feasibility, reported as infeasible).
+    """
+    q, ok, su = (np.ravel(np.asarray(a)) for a in (q, feasible, sigma_uz))
+    if ok.any():
+        return int(np.argmax(np.where(ok, q, -np.inf))), "qz"
+    return int(np.argmin(su)), "travel"
+
+
+def agrees_with_grid(
+    x: Any, x_grid: Any, steps: Any, q: float, q_grid: float, feasible: bool
+) -> bool:
+    """The cross-check of an NLP optimum against its grid.
+
+    The NLP's ``x`` lies within one grid step of the grid optimum in every
+    coordinate, and (for a feasible problem) its Qz is not below the grid
+    optimum's by more than :data:`QZ_TOLERANCE`.
+    """
+    dx = np.abs(np.atleast_1d(np.asarray(x, float)) - np.atleast_1d(np.asarray(x_grid, float)))
+    near = bool(np.all(dx <= np.atleast_1d(np.asarray(steps, float)) * (1 + 1e-9)))
+    return near and (not feasible or q >= q_grid - QZ_TOLERANCE)
 
 
 def run_ipopt(solver: ca.Function, **inputs: Any) -> tuple[dict[str, Any], str]:

@@ -5,21 +5,28 @@ Ipopt NLP, each checking the other (:class:`Optimum`).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from quartercar.criteria import TRAVEL_FACTOR, qz
+from quartercar.criteria import BOUND_TOL, TRAVEL_FACTOR, qz, travel_active
 from quartercar.errors import SolverError
-from quartercar.optimize.nlp import QZ_TOLERANCE, IpoptSettings, resolve_travel_limit, solve_nlp
+from quartercar.optimize.nlp import (
+    IpoptSettings,
+    agrees_with_grid,
+    grid_start,
+    resolve_travel_limit,
+    solve_nlp,
+)
 from quartercar.optimize.sweep import SweepResult
-from quartercar.parameters.core import Params, Study
+from quartercar.parameters.core import Study
 from quartercar.response.base import ResponseModel
+from quartercar.units import Result
 
 
-@dataclass(frozen=True)
-class Optimum:
+@dataclass(frozen=True, repr=False)
+class Optimum(Result):
     """The optimum damping for one road, speed and weight set.
 
     Attributes
@@ -50,6 +57,13 @@ class Optimum:
         Ipopt's return status.
     agrees_with_grid : bool
         NLP within one grid step of the grid optimum and not below its Qz.
+    model : str
+        ``"linear"`` or ``"nonlinear"``.
+    friction : float
+        Dry friction F_T [N] in the model (0 when off or linear).
+    on_bound : bool
+        The optimum lies on a bound of the gamma domain: the best damping may
+        lie outside it (widen the domain to find it).
     """
 
     road: str
@@ -68,13 +82,26 @@ class Optimum:
     solver_status: str
     agrees_with_grid: bool
     model: str = "linear"
-    friction: float | None = field(default=None)
+    friction: float = 0.0
+    on_bound: bool = False
 
-    def record(self) -> dict[str, Any]:
-        """A JSON-ready dict (SI units, speed in km/h)."""
-        d = asdict(self)
-        d["weights"] = list(self.weights)
-        return d
+    @property
+    def has_friction(self) -> bool:
+        """Whether the model includes dry friction (``F_T > 0``)."""
+        return self.friction > 0
+
+    @property
+    def travel_limit(self) -> float:
+        """``r_zg`` [m] of the optimisation."""
+        return self.travel_margin + TRAVEL_FACTOR * self.sigma_uz
+
+    @property
+    def travel_active(self) -> bool:
+        """Whether the travel limit decides this (feasible) optimum."""
+        return self.feasible and travel_active(self.sigma_uz, self.travel_limit)
+
+    def _extra(self) -> dict[str, Any]:
+        return {"has_friction": self.has_friction, "travel_active": self.travel_active}
 
 
 def optimize(
@@ -82,7 +109,6 @@ def optimize(
     result: SweepResult,
     weights: Sequence[tuple[float, float]] | None = None,
     travel_limit: float | None = None,
-    params: Params | None = None,
     settings: IpoptSettings = IpoptSettings(),
 ) -> list[Optimum]:
     """Grid and NLP optimum for every road, speed and weight set of a sweep.
@@ -96,8 +122,6 @@ def optimize(
         Default: ``params.study.weights``.
     travel_limit : float, optional
         ``r_zg`` [m]; default ``params.study.travel_limit``.
-    params : Params, optional
-        Source of the defaults (the model's ``params`` if omitted).
     settings : IpoptSettings
 
     Returns
@@ -110,7 +134,7 @@ def optimize(
     SolverError
         If Ipopt fails; the message gives its status and the grid optimum.
     """
-    params = params or model.params  # type: ignore[attr-defined]
+    params = model.params
     weights = tuple(tuple(w) for w in (weights or params.study.weights))
     Study(weights=weights)  # validates the weight sets
     r_zg = resolve_travel_limit(params.study, travel_limit)
@@ -123,25 +147,20 @@ def optimize(
         for j, v in enumerate(result.speeds_kmh):
             s = result.sigma[i, j]
             fn, p, hess = model.function(road, v)
-            make_jet = getattr(model, "jet_function", None)
-            jet = make_jet() if make_jet is not None else None
+            jet = model.jet_function()
             feasible_grid = TRAVEL_FACTOR * s[:, 2] <= r_zg
             for w in weights:
                 q_grid = qz(s[:, 0], s[:, 1], norms[j], w)
-                if feasible_grid.any():
-                    k = int(np.argmax(np.where(feasible_grid, q_grid, -np.inf)))
-                    objective = "qz"
-                else:
-                    k = int(np.argmin(s[:, 2]))
-                    objective = "travel"
+                k, objective = grid_start(q_grid, feasible_grid, s[:, 2])
                 try:
-                    gamma, status = solve_nlp(
+                    x, status = solve_nlp(
                         fn,
                         p,
                         norms[j],
                         w,
                         r_zg,
-                        bounds,
+                        bounds[0],
+                        bounds[1],
                         float(g[k]),
                         hess,
                         settings,
@@ -153,13 +172,12 @@ def optimize(
                         f"{exc} (road {road.name}, {v:g} km/h, weights {w}); "
                         f"grid optimum gamma = {g[k]:.3f}"
                     ) from None
+                gamma = float(x[0])
                 sig = np.asarray(fn(gamma, p)).ravel()
                 q = float(qz(sig[0], sig[1], norms[j], w))
                 margin = r_zg - TRAVEL_FACTOR * sig[2]
                 feasible = objective == "qz"
-                agrees = abs(gamma - g[k]) <= step * (1 + 1e-9) and (
-                    not feasible or q >= q_grid[k] - QZ_TOLERANCE
-                )
+                agrees = agrees_with_grid(gamma, g[k], step, q, float(q_grid[k]), feasible)
                 out.append(
                     Optimum(
                         road=road.name,
@@ -179,6 +197,7 @@ def optimize(
                         agrees_with_grid=bool(agrees),
                         model=result.model,
                         friction=result.friction,
+                        on_bound=bool(min(gamma - bounds[0], bounds[1] - gamma) <= BOUND_TOL),
                     )
                 )
     return out

@@ -32,18 +32,13 @@ from quartercar.errors import ParameterError
 from quartercar.optimize.nlp import resolve_travel_limit
 from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import sweep
-from quartercar.parameters.core import Params, Road, Study
+from quartercar.parameters.core import Road, Study
 from quartercar.response.base import SENSITIVITY_PARAMS, ResponseModel
-
-#: Tolerances deciding which condition holds at the optimum.
-_BOUND_TOL = 1e-7
+from quartercar.units import Result
 
 
-_ACTIVE_TOL = 1e-7
-
-
-@dataclass(frozen=True)
-class Sensitivity:
+@dataclass(frozen=True, repr=False)
+class Sensitivity(Result):
     """Derivatives of the optimum for one road, speed and weight set.
 
     Attributes
@@ -72,8 +67,8 @@ class Sensitivity:
     optimum: Optimum = field(repr=False)
     theta: dict[str, float] = field(default_factory=dict)
 
-    def record(self) -> dict[str, Any]:
-        """JSON-ready dict."""
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a JSON-ready dict (SI units, speeds in km/h)."""
         return {
             "gamma": self.gamma,
             "c1": self.c1,
@@ -87,10 +82,15 @@ class Sensitivity:
             "weights": list(self.optimum.weights),
         }
 
+    def plot(self, ax: Any = None) -> Any:
+        """The figure of this result (:func:`quartercar.plotting.plot_tornado`)."""
+        from quartercar.plotting.design import plot_tornado
+
+        return plot_tornado(self, ax)
+
 
 def optimum_sensitivity(
     model: ResponseModel,
-    params: Params,
     road: Road,
     speed_kmh: float,
     weights: tuple[float, float],
@@ -112,7 +112,6 @@ def optimum_sensitivity(
         (AD) first derivatives and ``d^2 sigma / d gamma d(gamma, theta)``,
         which is all the optimality condition needs
         (:meth:`quartercar.simulated.SimulatedModel.sensitivity_function`).
-    params : Params
     road : Road
     speed_kmh : float
         [km/h]
@@ -125,10 +124,11 @@ def optimum_sensitivity(
     """
     if not hasattr(model, "sensitivity_function"):
         raise ParameterError(f"the {model.name} model does not provide sensitivities")
+    params = model.params
     study = study or params.study
     r_zg = resolve_travel_limit(study, travel_limit)
-    result = sweep(model, params, roads=[road], speeds_kmh=[speed_kmh], study=study)
-    (opt,) = optimize(model, result, [weights], r_zg, params)
+    result = sweep(model, roads=[road], speeds_kmh=[speed_kmh], study=study)
+    (opt,) = optimize(model, result, [weights], r_zg)
     fn, theta0, names = model.sensitivity_function(road, speed_kmh)
     theta0 = np.asarray(theta0, dtype=float)
     g = result.gammas
@@ -140,7 +140,7 @@ def optimum_sensitivity(
     # Function, an object whose ``taylor(gamma0, gamma, theta)`` is the local
     # expansion of sigma about (gamma0, theta0) that holds every derivative the
     # optimality condition needs there (forward AD through the simulation)
-    jets = hasattr(fn, "taylor")
+    jets = model.time_domain
     sym = ca.SX if jets or fn.is_a("SXFunction") else ca.MX
     gam = sym.sym("gamma")
     th = sym.sym("theta", theta0.size)
@@ -148,10 +148,10 @@ def optimum_sensitivity(
     def sigma(g0: float, g: Any) -> Any:
         return fn.taylor(g0, g, th) if jets else fn(g, th)
 
-    if opt.gamma - g[0] < _BOUND_TOL or g[-1] - opt.gamma < _BOUND_TOL:
+    if opt.on_bound:
         condition = "bound"
         residual = None
-    elif opt.feasible and abs(opt.travel_margin) <= _ACTIVE_TOL * r_zg:
+    elif opt.travel_active:
         condition = "travel constraint"
         residual = TRAVEL_FACTOR * sigma(opt.gamma, gam)[2] - r_zg
     elif opt.feasible:

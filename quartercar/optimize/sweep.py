@@ -6,20 +6,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from quartercar.criteria import Normalisation, normalisation
+from quartercar.criteria import Normalisation, normalisation, qz_grid
 from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.base import ResponseModel
+from quartercar.units import Result
 
 
-@dataclass(frozen=True)
-class SweepResult:
+@dataclass(frozen=True, repr=False)
+class SweepResult(Result):
     """Sigma's of one model on a gamma grid, for several roads and speeds.
 
     Attributes
@@ -38,8 +39,13 @@ class SweepResult:
     sigma : numpy.ndarray
         Shape ``(n_roads, n_speeds, n_gamma, 3)``: sigma_a [m/s^2],
         sigma_F [N], sigma_uz [m].
-    friction : float or None
-        Dry friction F_T [N] of the non-linear model (None for linear).
+    friction : float
+        Dry friction F_T [N] in the model (0 when off, and for the linear model).
+
+    Examples
+    --------
+    ``result.sel(road="C", speed_kmh=60).sigma_a`` is sigma_a [m/s^2] on the
+    gamma grid for road C at 60 km/h; ``result.qz((0.5, 0.5))`` is Qz [%].
     """
 
     model: str
@@ -49,7 +55,7 @@ class SweepResult:
     c1kr: float
     omega01: float
     sigma: np.ndarray
-    friction: float | None = None
+    friction: float = 0.0
 
     @property
     def c1(self) -> np.ndarray:
@@ -66,7 +72,86 @@ class SweepResult:
         s = self.sigma[road_index]
         return normalisation(s[:, :, 0], s[:, :, 1])
 
-    def records(self) -> list[dict[str, Any]]:
+    @property
+    def has_friction(self) -> bool:
+        """Whether the model includes dry friction (``F_T > 0``)."""
+        return self.friction > 0
+
+    @property
+    def sigma_a(self) -> np.ndarray:
+        """sigma_a [m/s^2], shape ``(n_roads, n_speeds, n_gamma)`` (squeezed by :meth:`sel`)."""
+        return self.sigma[..., 0]
+
+    @property
+    def sigma_F(self) -> np.ndarray:
+        """sigma_F [N], shape as :attr:`sigma_a`."""
+        return self.sigma[..., 1]
+
+    @property
+    def sigma_uz(self) -> np.ndarray:
+        """sigma_uz [m], shape as :attr:`sigma_a`."""
+        return self.sigma[..., 2]
+
+    def sel(self, road: str | None = None, speed_kmh: float | None = None) -> SweepResult:
+        """The same result for one road (ISO class or name) and/or one speed [km/h].
+
+        Raises
+        ------
+        ParameterError
+            If the road or speed is not in the sweep (naming those that are).
+        """
+        roads, sigma, speeds = self.roads, self.sigma, self.speeds_kmh
+        if road is not None:
+            names = [r.name for r in roads]
+            if road not in names:
+                raise ParameterError(
+                    f"road {road!r} is not in this sweep; it has {', '.join(names)}"
+                )
+            i = names.index(road)
+            roads, sigma = (roads[i],), sigma[i : i + 1]
+        if speed_kmh is not None:
+            match = [j for j, v in enumerate(speeds) if math.isclose(v, float(speed_kmh))]
+            if not match:
+                raise ParameterError(
+                    f"speed {speed_kmh!r} km/h is not in this sweep; it has "
+                    + ", ".join(f"{v:g}" for v in speeds)
+                )
+            j = match[0]
+            speeds, sigma = (speeds[j],), sigma[:, j : j + 1]
+        return replace(self, roads=roads, speeds_kmh=speeds, sigma=sigma)
+
+    def qz(self, weights: Sequence[float]) -> np.ndarray:
+        """Qz [%] on the grid for one weight set, shape ``(n_roads, n_speeds, n_gamma)``.
+
+        The WP offsets are the minima over every speed of this sweep (the
+        paper's "all V"), so Qz depends on which speeds were swept together.
+        """
+        return qz_grid(self, [tuple(weights)])[:, :, 0, :]
+
+    def _extra(self) -> dict[str, Any]:
+        return {
+            "roads": [r.name for r in self.roads],
+            "has_friction": self.has_friction,
+            "f01": self.f01,
+        }
+
+    def to_dataframe(self) -> Any:
+        """:meth:`table` as a pandas DataFrame (needs pandas, which quartercar does not require)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ParameterError(
+                "to_dataframe needs pandas (pip install pandas); use table()"
+            ) from None
+        return pd.DataFrame(self.table())
+
+    def plot(self, road: str | None = None, ax: Any = None) -> Any:
+        """sigma_a, sigma_F, sigma_uz against gamma for one road (default: the first)."""
+        from quartercar.plotting.sweep import plot_sweep
+
+        return plot_sweep(self, road, ax)
+
+    def table(self) -> list[dict[str, Any]]:
         """One dict per (road, speed, gamma), SI units, speeds in km/h."""
         out = []
         for i, road in enumerate(self.roads):
@@ -93,7 +178,6 @@ def _gammas(study: Study) -> np.ndarray:
 
 def sweep(
     model: ResponseModel,
-    params: Params,
     roads: Sequence[Road] | None = None,
     speeds_kmh: Sequence[float] | None = None,
     study: Study | None = None,
@@ -103,15 +187,20 @@ def sweep(
     Parameters
     ----------
     model : ResponseModel
-        E.g. :class:`LinearSpectral`.
-    params : Params
+        E.g. ``make_model("linear", params)``; its ``params`` give the
+        vehicle, the road settings and the default study.
     roads : sequence of Road, optional
-        Default: ``study.roads`` with ``params.road``'s band settings.
+        Default: ``study.roads`` with ``model.params.road``'s band settings.
     speeds_kmh : sequence of float, optional
-        Default: ``study.speeds_kmh``.
+        Speeds [km/h]; default ``study.speeds_kmh``.
     study : Study, optional
-        Default: ``params.study``.
+        The gamma grid; default ``model.params.study``.
     """
+    if isinstance(roads, Params):
+        raise ParameterError(
+            "sweep(model, ...) takes the parameters from the model: drop the params argument"
+        )
+    params = model.params
     study = study or params.study
     if roads is None:
         roads = [params.road.with_class(r) for r in study.roads]
@@ -134,5 +223,5 @@ def sweep(
         c1kr=float(critical_damping(veh.m1, veh.m2, veh.k1, veh.k2)),
         omega01=float(natural_frequencies(veh.m1, veh.m2, veh.k1, veh.k2)[0]),
         sigma=sigma,
-        friction=getattr(model, "friction", None),
+        friction=model.friction,
     )

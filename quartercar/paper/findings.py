@@ -48,7 +48,7 @@ def _optimum_entry(o: Optimum, var: Variant) -> dict[str, Any]:
         "Qz": o.Qz,
         "Qz_grid": o.Qz_grid,
         "feasible": o.feasible,
-        "travel_binding": bool(o.feasible and o.travel_margin <= 1e-6 * o.sigma_uz),
+        "travel_binding": o.travel_active,
         "sigma_a": o.sigma_a,
         "sigma_F": o.sigma_F,
         "sigma_uz": o.sigma_uz,

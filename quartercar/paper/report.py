@@ -38,7 +38,7 @@ def _sigma_records(ps: PaperStudy) -> list[dict[str, Any]]:
     rows = []
     for var in ps.variants:
         res = ps.sweeps[var.key]
-        for rec in res.records():
+        for rec in res.table():
             rows.append(
                 {
                     "variant": var.key,

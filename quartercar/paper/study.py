@@ -256,7 +256,7 @@ def run_study(
         for road in roads:
             step(f"{var.label}, road {road.name}: sweep")
             t0 = time.perf_counter()
-            part = sweep(model, params, roads=[road], study=study)
+            part = sweep(model, roads=[road], study=study)
             part = replace(part, model=var.model, friction=var.friction)
             t_sweep += time.perf_counter() - t0
             done += 1
@@ -264,7 +264,7 @@ def run_study(
             if with_optima:
                 step(f"{var.label}, road {road.name}: optimum")
                 t0 = time.perf_counter()
-                found += optimize(model, part, study.weights, study.travel_limit, params)
+                found += optimize(model, part, study.weights, study.travel_limit)
                 t_opt += time.perf_counter() - t0
                 done += 1
         sweeps[var.key] = replace(

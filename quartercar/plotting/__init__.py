@@ -17,7 +17,7 @@ from quartercar.plotting.figures import (
     fig4_qz,
     fig5_qz_no_friction,
 )
-from quartercar.plotting.sweep import plot_qz, plot_sigma
+from quartercar.plotting.sweep import plot_qz, plot_sigma, plot_sweep
 
 __all__ = [
     "FIGURES",
@@ -33,6 +33,7 @@ __all__ = [
     "plot_pareto",
     "plot_qz",
     "plot_sigma",
+    "plot_sweep",
     "plot_spread",
     "plot_tornado",
 ]

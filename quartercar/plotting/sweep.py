@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -85,3 +85,24 @@ def plot_qz(
     ax.set_ylabel(r"$Q_z$ [%]")
     ax.set_xlim(g[0], g[-1])
     ax.grid(True, alpha=0.3)
+
+
+def plot_sweep(result: SweepResult, road: str | None = None, axes: Any = None) -> Any:
+    """sigma_a, sigma_F and sigma_uz against gamma for one road, one line per speed.
+
+    ``road`` is the road's name (default: the sweep's first); ``axes`` three
+    axes to draw on (default: a new figure). Returns the figure.
+    """
+    from quartercar.plotting.base import new_figure
+
+    names = [r.name for r in result.roads]
+    i = names.index(road) if road is not None else 0
+    if axes is None:
+        fig, axes = new_figure(figsize=(12.0, 3.6), ncols=3)
+    else:
+        fig = axes[0].figure
+    for column, ax in enumerate(axes):
+        plot_sigma(ax, result, i, column)
+        ax.set_title(f"road {names[i]}, {result.model} model")
+    axes[-1].legend([f"{v:g} km/h" for v in result.speeds_kmh], fontsize=8)
+    return fig

@@ -6,30 +6,62 @@ optimum is reported (:data:`SENSITIVITY_PARAMS`).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Protocol
+from typing import Any, Protocol
 
 import casadi as ca
 import numpy as np
 
-from quartercar.parameters.core import Road
+from quartercar.parameters.core import Params, Road
 
 
 class ResponseModel(Protocol):
-    """What the sweep and the NLP need from a model.
+    """What the sweep, the NLP and the sensitivity analysis need from a model.
 
-    ``name`` is ``"linear"`` or ``"nonlinear"``; ``grid`` returns the sigma's
-    on a gamma grid; ``function`` returns a CasADi Function
-    ``(gamma, p) -> [sigma_a, sigma_F, sigma_uz]`` with its numeric ``p`` for
-    one road and speed, and the Hessian mode Ipopt should use.
+    Attributes
+    ----------
+    name : str
+        ``"linear"`` or ``"nonlinear"``.
+    params : Params
+        The parameters the model was built for (nothing asks for them twice).
+    friction : float
+        Dry friction F_T [N] in the model; 0 when it has none.
+    weighting : str
+        ``"none"`` or ``"iso2631"`` (W_k-weighted sigma_a).
+    time_domain : bool
+        Whether the statistics come from simulation (True) or from the
+        spectral quadrature (False).
     """
 
     name: str
+    params: Params
+    friction: float
+    weighting: str
+    time_domain: bool
 
     def grid(
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
-    ) -> np.ndarray: ...
+    ) -> np.ndarray:
+        """Sigma's on a gamma grid, shape ``(n_roads, n_speeds, n_gamma, 3)``."""
+        ...
 
-    def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]: ...
+    def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:
+        """``(fn, p, hessian)``: the CasADi Function ``(gamma, p) -> sigma's``
+        for one road and speed, its numeric ``p`` and the Hessian mode Ipopt
+        should use (``"exact"`` or ``"limited-memory"``)."""
+        ...
+
+    def jet_function(self) -> ca.Function | None:
+        """``(gamma, p) -> (sigma, sigma', sigma'')`` for exact NLP derivatives,
+        or None when the model has none (Ipopt then differentiates ``function``)."""
+        ...
+
+    def sensitivity_function(
+        self, road: Road, speed_kmh: float
+    ) -> tuple[Any, np.ndarray, dict[str, tuple[int | None, float]]]:
+        """What :func:`~quartercar.optimize.optimum_sensitivity` needs: a sigma
+        Function of ``(gamma, p)`` or an object with ``taylor``, its parameter
+        values, and where each of :data:`SENSITIVITY_PARAMS` sits in them."""
+        ...
 
 
 #: The parameters whose effect on gamma* is reported (speed in km/h).

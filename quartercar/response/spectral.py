@@ -266,6 +266,8 @@ class LinearSpectral:
     """
 
     name = "linear"
+    friction = 0.0
+    time_domain = False
 
     def __init__(
         self,

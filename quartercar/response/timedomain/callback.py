@@ -11,6 +11,7 @@ import numpy as np
 
 from quartercar.errors import guarded
 from quartercar.parameters.core import Params, Road
+from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import (
     _check_dt,
     _finish,
@@ -124,11 +125,8 @@ def simulated_sigma_function(
     speed_kmh: float = 30.0,
     *,
     model: str = "nonlinear",
-    friction: float | None = None,
-    dt: float | None = None,
-    length: float | None = None,
-    settle: float | None = None,
-    weighting: str = "none",
+    options: SimulationOptions | None = None,
+    **changes: Any,
 ) -> ca.Function:
     """The CasADi Function ``gamma -> [sigma_a, sigma_F, sigma_uz]`` (3x1).
 
@@ -139,6 +137,6 @@ def simulated_sigma_function(
     :class:`~quartercar.errors.SimulationDivergedError`. ``weighting`` as in
     :func:`simulate`.
     """
-    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+    setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
     _check_dt(setup, setup.c1kr * 0.1)
     return _SigmaCallback(setup)

@@ -6,11 +6,13 @@ direction, and their mixed second derivative, in one run.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from quartercar.parameters.core import Params, Road
 from quartercar.response.timedomain.graph import _N_Q, _SUMS, _U, CHUNK_STEPS, _jet_chunk
+from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import (
     _check_dt,
     _check_number,
@@ -124,13 +126,10 @@ class SigmaJet:
         speed_kmh: float = 30.0,
         *,
         model: str = "nonlinear",
-        friction: float | None = None,
-        dt: float | None = None,
-        length: float | None = None,
-        settle: float | None = None,
-        weighting: str = "none",
+        options: SimulationOptions | None = None,
+        **changes: Any,
     ) -> None:
-        self.setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+        self.setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
         self.p = self.setup.p
         self.c1kr = self.setup.c1kr
         _check_dt(self.setup, self.c1kr * 0.1)

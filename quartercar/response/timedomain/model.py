@@ -59,13 +59,14 @@ from quartercar.parameters.core import Params, Road
 from quartercar.response.base import SENSITIVITY_PARAMS
 from quartercar.response.timedomain.callback import simulated_sigma_function
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
+from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import simulate_sweep
 from quartercar.road.profiles import profile_derivative
 
 
 def _sweep_case(task: tuple) -> np.ndarray:
-    params, road, speed, gammas, kwargs = task
-    return simulate_sweep(params, road, speed, gammas, **kwargs)
+    params, road, speed, gammas, model, options = task
+    return simulate_sweep(params, road, speed, gammas, model=model, options=options)
 
 
 def _workers(executor: Executor | None) -> int:
@@ -83,52 +84,45 @@ class SimulatedModel:
     params : Params
     model : str
         ``"nonlinear"`` or ``"linear"``.
-    friction : float, optional
-        Dry friction F_T [N] (non-linear model); default
-        ``params.nonlinear.friction``.
-    dt : float, optional
-        Time step [s].
-    length : float, optional
-        Road length [m] (default ``params.road.length``).
-    settle : float, optional
-        Settling time [s] before the statistics.
+    options : SimulationOptions, optional
+        Friction, step, road length, settling time, seed, comfort weighting.
     executor : concurrent.futures.Executor, optional
         Runs the (road, speed) cases of a sweep in parallel.
-    weighting : {"none", "iso2631"}
-        ``"iso2631"``: sigma_a is the ISO 2631-1 W_k-weighted acceleration.
+    **changes
+        Single options changed on top of ``options`` (e.g. ``friction=0.0``).
+
+    Attributes
+    ----------
+    friction : float
+        Dry friction F_T [N] in the model (0 for the linear model).
     """
 
     def __init__(
         self,
         params: Params,
         model: str = "nonlinear",
-        friction: float | None = None,
-        dt: float | None = None,
-        length: float | None = None,
-        settle: float | None = None,
+        options: SimulationOptions | None = None,
         executor: Executor | None = None,
-        weighting: str = "none",
+        **changes: Any,
     ) -> None:
+        opts = resolve_options(options, **changes)
+        if model == "linear":
+            opts = replace(opts, friction=0.0)
+        elif opts.friction is None:
+            opts = replace(opts, friction=float(params.nonlinear.friction))
         self.params = params
         self.name = model
-        self.friction = (
-            None
-            if model == "linear"
-            else float(params.nonlinear.friction if friction is None else friction)
-        )
-        self.options: dict[str, Any] = {
-            "model": model,
-            "dt": dt,
-            "length": length,
-            "settle": settle,
-        }
-        if weighting != "none":
-            self.options["weighting"] = weighting
-        self.weighting = weighting
-        if model == "nonlinear":
-            self.options["friction"] = self.friction
+        self.options = opts
+        self.friction = float(opts.friction)
+        self.weighting = opts.weighting
         self.executor = executor
         self._functions: dict[tuple[Road, float], tuple[ca.Function, ca.Function]] = {}
+
+    time_domain = True
+
+    def jet_function(self) -> None:
+        """None: Ipopt differentiates :meth:`function` (exact gradients by forward AD)."""
+        return None
 
     def grid(
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
@@ -141,7 +135,7 @@ class SimulatedModel:
         workers = _workers(self.executor)
         pieces = max(1, min(len(g), -(-2 * workers // len(cases)))) if workers > 1 else 1
         chunks = np.array_split(g, pieces)
-        tasks = [(self.params, r, v, c, self.options) for r, v in cases for c in chunks]
+        tasks = [(self.params, r, v, c, self.name, self.options) for r, v in cases for c in chunks]
         out = run_all(_sweep_case, tasks, self.executor)
         return np.concatenate(out).reshape(len(roads), len(speeds_kmh), len(g), 3)
 
@@ -149,7 +143,9 @@ class SimulatedModel:
         """``(gamma, p) -> sigma's`` with the road bound (``p`` is empty)."""
         key = (road, float(speed_kmh))
         if key not in self._functions:
-            fn = simulated_sigma_function(self.params, road, speed_kmh, **self.options)
+            fn = simulated_sigma_function(
+                self.params, road, speed_kmh, model=self.name, options=self.options
+            )
             gamma = ca.MX.sym("gamma")
             p = ca.MX.sym("p", 0)
             wrapped = ca.Function(
@@ -197,12 +193,12 @@ class SimulatedSensitivity:
     def __init__(self, model: SimulatedModel, road: Road, speed_kmh: float) -> None:
         if not isinstance(road, Road):
             raise ParameterError("sensitivities need a random road (a quartercar Road)")
-        opts = dict(model.options)
-        if opts.get("length") is not None:
-            road = replace(road, length=float(opts["length"]))
-        self.jet = SigmaJet(model.params, road, speed_kmh, **opts)
+        opts = model.options
+        changes = {"length": opts.length, "seed": opts.seed}
+        road = replace(road, **{k: v for k, v in changes.items() if v is not None})
+        self.jet = SigmaJet(model.params, road, speed_kmh, model=model.name, options=opts)
         veh = model.params.vehicle
-        friction = model.friction if model.friction is not None else 0.0
+        friction = model.friction
         self.theta0 = np.array(
             [
                 veh.m1,

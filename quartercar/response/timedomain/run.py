@@ -25,8 +25,6 @@ from quartercar.response.timedomain.graph import (
     _SUMS,
     _U,
     CHUNK_STEPS,
-    DEFAULT_DT,
-    DEFAULT_SETTLE,
     MAX_STEPS,
     MODELS,
     _chunk,
@@ -35,11 +33,13 @@ from quartercar.response.timedomain.graph import (
     _n_acc,
     _tangent_chunk,
 )
+from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.road.profiles import RoadProfile, random_profile
+from quartercar.units import Result
 
 
-@dataclass(frozen=True)
-class SimulationResult:
+@dataclass(frozen=True, repr=False)
+class SimulationResult(Result):
     """Statistics of one simulation.
 
     Attributes
@@ -138,33 +138,22 @@ def _setup(
     road: Road | RoadProfile | None,
     speed_kmh: float,
     model: str,
-    friction: float | None,
-    dt: float | None,
-    length: float | None,
-    settle: float | None,
-    weighting: str = "none",
+    options: SimulationOptions,
 ) -> _Setup:
     if not isinstance(params, Params):
         raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
     if model not in MODELS:
         raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
-    _filter(weighting)  # validates it
+    if not isinstance(options, SimulationOptions):
+        raise ParameterError(f"options must be a SimulationOptions, got {type(options).__name__}")
     speed_kmh = _check_number("speed_kmh", speed_kmh, unit=" [km/h]")
-    dt = DEFAULT_DT if dt is None else _check_number("dt", dt, unit=" [s]")
-    settle = (
-        DEFAULT_SETTLE
-        if settle is None
-        else _check_number("settle", settle, positive=False, unit=" [s]")
-    )
-    if friction is not None:
-        friction = _check_number("friction", friction, positive=False, unit=" [N]")
-    if length is not None:
-        length = _check_number("length", length, unit=" [m]")
+    dt, settle, length, weighting = options.dt, options.settle, options.length, options.weighting
+    friction = options.friction
     speed = speed_kmh / 3.6
     road = params.road if road is None else road
     if isinstance(road, Road):
-        if length is not None:
-            road = replace(road, length=length)
+        changes = {"length": length, "seed": options.seed}
+        road = replace(road, **{k: v for k, v in changes.items() if v is not None})
         profile = random_profile(road, speed, params.vehicle.contact_length)
     elif isinstance(road, RoadProfile):
         profile = road
@@ -353,12 +342,9 @@ def simulate(
     gamma: float = 0.3,
     *,
     model: str = "nonlinear",
-    friction: float | None = None,
-    dt: float | None = None,
-    length: float | None = None,
-    settle: float | None = None,
+    options: SimulationOptions | None = None,
     gradient: bool = False,
-    weighting: str = "none",
+    **changes: Any,
 ) -> SimulationResult:
     """Simulate one run and return its statistics.
 
@@ -375,20 +361,14 @@ def simulate(
     gamma : float
         Relative damping ``c1 / c1kr`` [-], ``c1kr`` of the linear model.
     model : {"nonlinear", "linear"}
-    friction : float, optional
-        Override of the dry friction ``F_T`` [N] (non-linear model; 0 = off).
-    dt : float, optional
-        RK4 step [s], default :data:`DEFAULT_DT`.
-    length : float, optional
-        Road length [m] of the statistics (default: the road's length).
-    settle : float, optional
-        Settling time [s] before the statistics, default :data:`DEFAULT_SETTLE`.
+    options : SimulationOptions, optional
+        Friction, step, road length, settling time, seed and comfort
+        weighting (default: :class:`SimulationOptions` defaults).
     gradient : bool
         Also compute ``d sigma / d gamma`` by forward-mode AD.
-    weighting : {"none", "iso2631"}
-        ``"iso2631"``: sigma_a is the std of the ISO 2631-1 W_k-weighted body
-        acceleration, the filter integrated as a state extension
-        (:func:`quartercar.comfort.wk_state_space`).
+    **changes
+        Single options changed on top of ``options`` (e.g. ``friction=0.0``,
+        ``dt=1e-3``); a value of ``None`` keeps the option.
 
     Raises
     ------
@@ -398,7 +378,7 @@ def simulate(
         If ``dt`` is too large or the state becomes non-finite.
     """
     t_start = time.perf_counter()
-    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+    setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
     c1 = _c1(setup, gamma)
     _check_dt(setup, c1)
     if gradient:
@@ -427,18 +407,15 @@ def simulate_sweep(
     gammas: Any,
     *,
     model: str = "nonlinear",
-    friction: float | None = None,
-    dt: float | None = None,
-    length: float | None = None,
-    settle: float | None = None,
-    weighting: str = "none",
+    options: SimulationOptions | None = None,
+    **changes: Any,
 ) -> np.ndarray:
     """``[sigma_a, sigma_F, sigma_uz]`` for each ``gamma``, shape ``(n, 3)``.
 
     The road is sampled once and shared by every ``gamma`` (common random
     numbers); the arguments are those of :func:`simulate`.
     """
-    setup = _setup(params, road, speed_kmh, model, friction, dt, length, settle, weighting)
+    setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
     g = np.atleast_1d(np.asarray(gammas, dtype=float))
     if g.ndim != 1 or g.size == 0:
         raise ParameterError(f"gammas must be a non-empty 1-D sequence, got {gammas!r}")
