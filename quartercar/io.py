@@ -120,29 +120,64 @@ def write_files(out_dir: str | Path, files: Mapping[str, bytes]) -> list[Path]:
     return written
 
 
-@contextlib.contextmanager
-def sigterm_as_interrupt() -> Iterator[None]:
-    """Within the block, SIGTERM raises KeyboardInterrupt (as Ctrl-C does)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def handler(signum: int, frame: Any) -> None:
-        raise KeyboardInterrupt
-
-    old = signal.signal(signal.SIGTERM, handler)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old if old is not None else signal.SIG_DFL)
-
-
 class Terminated(KeyboardInterrupt):
     """Raised in the main thread when the process receives SIGTERM."""
 
 
-def _on_sigterm(signum: int, frame: Any) -> None:
-    raise Terminated()
+#: Exit status of a run stopped by Ctrl-C (SIGINT) and by SIGTERM.
+EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
+
+
+#: Interrupts raised by :func:`signal_policy`'s handlers since the last
+#: :func:`raise_pending_interrupt`: a C++ solver (Ipopt through CasADi) may
+#: swallow the exception and report a plain failure, so the caller re-raises it.
+_PENDING: list[KeyboardInterrupt] = []
+
+
+def _on_signal(signum: int, frame: Any) -> None:
+    exc = Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+    _PENDING.append(exc)
+    raise exc
+
+
+def raise_pending_interrupt() -> None:
+    """Re-raise an interrupt that arrived (and was swallowed) since the last call."""
+    if _PENDING:
+        exc = _PENDING[-1]
+        _PENDING.clear()
+        raise exc
+
+
+@contextlib.contextmanager
+def signal_policy() -> Iterator[None]:
+    """The one signal policy of every command and study.
+
+    Within the block SIGTERM raises :class:`Terminated` (a KeyboardInterrupt,
+    so the same clean-up runs as for Ctrl-C) and SIGINT KeyboardInterrupt;
+    both are remembered so that a solver that swallows them cannot turn
+    them into a failure (:func:`raise_pending_interrupt`); :func:`interrupt_status` maps
+    either to its exit status. Outputs are written through :func:`write_files`,
+    which holds both signals until the last file is in place, so nothing is
+    half-written. Outside the main thread signals are left alone.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _PENDING.clear()
+    old = {s: signal.signal(s, _on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler if handler is not None else signal.SIG_DFL)
+        _PENDING.clear()
+
+
+def interrupt_status(exc: KeyboardInterrupt) -> tuple[int, str]:
+    """``(exit status, word)`` for an interrupt: 143 terminated, 130 interrupted."""
+    if isinstance(exc, Terminated):
+        return EXIT_TERMINATED, "terminated"
+    return EXIT_INTERRUPTED, "interrupted"
 
 
 class Progress:

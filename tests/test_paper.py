@@ -31,7 +31,8 @@ OPTIMUM_KEYS = {
     "speed_kmh",
     "weights",
     "gamma_grid",
-    "gamma_nlp",
+    "gamma",
+    "has_friction",
     "c1",
     "Qz",
     "feasible",
@@ -142,14 +143,18 @@ def test_results_json_schema(quick_run) -> None:
     row = data["sigma"][0]
     assert {"model", "friction", "road", "speed_kmh", "gamma", "sigma_a", "sigma_F"} <= set(row)
     optima = data["optima"]
+    v = paper_case().vehicle  # c1kr = 2 m1 omega01, omega01 from the eigenvalues of M^-1 K
+    mk = np.linalg.solve(np.diag([v.m1, v.m2]), [[v.k1, -v.k1], [-v.k1, v.k1 + v.k2]])
+    c1kr_independent = 2 * v.m1 * np.sqrt(np.linalg.eigvals(mk).real.min())
     assert len(optima) == 3 * 3 * 4 * 2
     for o in optima:
         assert OPTIMUM_KEYS <= set(o)
         assert o["model"] in ("linear", "nonlinear")
-        assert isinstance(o["friction"], bool) and isinstance(o["feasible"], bool)
-        assert o["c1"] == pytest.approx(o["gamma_nlp"] * data["c1kr"])
+        assert isinstance(o["has_friction"], bool) and isinstance(o["feasible"], bool)
+        assert isinstance(o["friction"], float) and o["has_friction"] == (o["friction"] > 0)
+        assert o["c1"] == pytest.approx(o["gamma"] * c1kr_independent)
         assert o["weights"] in ([0.5, 0.5], [0.4, 0.6])
-    combos = {(o["model"], o["friction"]) for o in optima}
+    combos = {(o["model"], o["has_friction"]) for o in optima}
     assert combos == {("linear", False), ("nonlinear", True), ("nonlinear", False)}
     assert [m["variant"] for m in data["models"]] == list(study.VARIANT_KEYS)
     assert {c["verdict"] for c in data["comparison"]} <= {"agrees", "differs", "not checked"}
@@ -243,7 +248,7 @@ def test_real_quick_paper_with_the_nonlinear_model(tmp_path, capsys) -> None:
     data = json.loads(out)
     nonlinear = [o for o in data["optima"] if o["model"] == "nonlinear"]
     assert nonlinear and all(
-        abs(o["gamma_nlp"] - o["gamma_grid"]) <= 0.05 + 1e-9 for o in nonlinear if o["feasible"]
+        abs(o["gamma"] - o["gamma_grid"]) <= 0.05 + 1e-9 for o in nonlinear if o["feasible"]
     )
 
 
@@ -290,7 +295,7 @@ def test_sigterm_stops_cleanly(tmp_path, standin, monkeypatch, capsys) -> None:
     before = signal.getsignal(signal.SIGTERM)
     code = main(["paper", "--quick", "--out", str(tmp_path)])
     _, err = capsys.readouterr()
-    assert code == 130 and "Traceback" not in err
+    assert code == 143 and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
     assert signal.getsignal(signal.SIGTERM) is before  # handler restored
 

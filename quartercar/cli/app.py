@@ -4,7 +4,6 @@ the signal policy.
 
 from __future__ import annotations
 
-import signal
 import sys
 from collections.abc import Sequence
 
@@ -18,7 +17,7 @@ from quartercar.cli.design_commands import (
     cmd_sensitivity,
 )
 from quartercar.errors import QuartercarError
-from quartercar.io import Terminated, _on_sigterm
+from quartercar.io import interrupt_status, signal_policy
 
 _COMMANDS = {
     "sweep": cmd_sweep,
@@ -34,25 +33,24 @@ _COMMANDS = {
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``quartercar`` console script."""
+    """Entry point of the ``quartercar`` console script.
+
+    Exit status: 0 on success, 2 for bad input or a reported failure, 1 for
+    an internal error, 130 on Ctrl-C and 143 on SIGTERM (the one signal
+    policy, :func:`quartercar.io.signal_policy`).
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
-    previous = signal.getsignal(signal.SIGTERM)
     try:
-        signal.signal(signal.SIGTERM, _on_sigterm)
-    except ValueError:  # not the main thread: leave signals alone
-        previous = None
-    try:
-        return _COMMANDS[args.command](args)
+        with signal_policy():
+            return _COMMANDS[args.command](args)
     except QuartercarError as exc:
         sys.stderr.write(f"quartercar: error: {exc}\n")
         return 2
-    except Terminated:
-        sys.stderr.write("quartercar: terminated; no partial output was written\n")
-        return 143
-    except KeyboardInterrupt:
-        sys.stderr.write("quartercar: interrupted; no partial output was written\n")
-        return 130
+    except KeyboardInterrupt as exc:
+        status, word = interrupt_status(exc)
+        sys.stderr.write(f"quartercar: {word}; no partial output was written\n")
+        return status
     except Exception as exc:  # an internal error: short message unless --debug
         if getattr(args, "debug", False):
             raise
@@ -61,6 +59,3 @@ def main(argv: Sequence[str] | None = None) -> int:
             "(run again with --debug for the traceback)\n"
         )
         return 1
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from quartercar import __version__
 from quartercar.parameters.core import ISO_CLASSES
@@ -189,23 +189,17 @@ def _gamma_grid(p: argparse.ArgumentParser) -> None:
     p.add_argument("--gamma-step", type=_positive_float("--gamma-step"), metavar="G")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``quartercar`` command."""
-    parser = _Parser(
-        prog="quartercar",
-        description="Optimal passive-suspension damping with linear and non-linear "
-        "quarter-car models (after Lozia & Zdanowicz 2016).",
-    )
-    parser.add_argument("--version", action="version", version=f"quartercar {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    sub.required = True
-
+def _add_sweep(sub: Any) -> None:
+    """The ``sweep`` sub-command's flags."""
     sp = sub.add_parser("sweep", help="sigma_a, sigma_F, sigma_uz over the gamma grid")
     _cases(sp)
     _gamma_grid(sp)
     _simulation_flags(sp)
     _common(sp)
 
+
+def _add_optimize(sub: Any) -> None:
+    """The ``optimize`` sub-command's flags."""
     op = sub.add_parser("optimize", help="optimum gamma by grid sweep and Ipopt NLP")
     _cases(op)
     _gamma_grid(op)
@@ -226,6 +220,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _common(op)
 
+
+def _add_simulate(sub: Any) -> None:
+    """The ``simulate`` sub-command's flags."""
     sm = sub.add_parser("simulate", help="one time-domain simulation")
     sm.add_argument("--model", choices=["nonlinear", "linear"], default="nonlinear")
     sm.add_argument(
@@ -255,6 +252,9 @@ def build_parser() -> argparse.ArgumentParser:
     _simulation_flags(sm, jobs=False)
     _common(sm)
 
+
+def _add_sensitivity(sub: Any) -> None:
+    """The ``sensitivity`` sub-command's flags."""
     sn = sub.add_parser("sensitivity", help="derivatives of the optimum gamma* (AD + IFT)")
     _cases(sn)
     _gamma_grid(sn)
@@ -265,6 +265,9 @@ def build_parser() -> argparse.ArgumentParser:
     _study_output(sn)
     _common(sn)
 
+
+def _add_friction(sub: Any) -> None:
+    """The ``friction`` sub-command's flags."""
     fr = sub.add_parser("friction", help="optimum gamma against dry friction F_T")
     _cases(fr, model=False)
     _gamma_grid(fr)
@@ -287,6 +290,9 @@ def build_parser() -> argparse.ArgumentParser:
     _study_output(fr)
     _common(fr)
 
+
+def _add_pareto(sub: Any) -> None:
+    """The ``pareto`` sub-command's flags."""
     pa = sub.add_parser("pareto", help="sigma_a vs sigma_F over gamma, optima of many weights")
     _cases(pa)
     _gamma_grid(pa)
@@ -301,6 +307,9 @@ def build_parser() -> argparse.ArgumentParser:
     _study_output(pa)
     _common(pa)
 
+
+def _add_confidence(sub: Any) -> None:
+    """The ``confidence`` sub-command's flags."""
     ci = sub.add_parser(
         "confidence", help="optimum gamma over independent road realisations (non-linear)"
     )
@@ -326,6 +335,9 @@ def build_parser() -> argparse.ArgumentParser:
     _study_output(ci)
     _common(ci)
 
+
+def _add_asymmetric(sub: Any) -> None:
+    """The ``asymmetric`` sub-command's flags."""
     asy = sub.add_parser(
         "asymmetric", help="optimum gamma and rebound/compression ratio (non-linear)"
     )
@@ -357,6 +369,9 @@ def build_parser() -> argparse.ArgumentParser:
     _study_output(asy)
     _common(asy)
 
+
+def _add_paper(sub: Any) -> None:
+    """The ``paper`` sub-command's flags."""
     pp = sub.add_parser("paper", help="reproduce the paper's study: figures 2-5, tables, report")
     pp.add_argument(
         "--out", metavar="DIR", default="results", help="output folder (default ./results)"
@@ -371,4 +386,25 @@ def build_parser() -> argparse.ArgumentParser:
         help="parallel processes for the simulations (default: the cores; 1 runs serially)",
     )
     _common(pp)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``quartercar`` command."""
+    parser = _Parser(
+        prog="quartercar",
+        description="Optimal passive-suspension damping with linear and non-linear "
+        "quarter-car models (after Lozia & Zdanowicz 2016).",
+    )
+    parser.add_argument("--version", action="version", version=f"quartercar {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    _add_sweep(sub)
+    _add_optimize(sub)
+    _add_simulate(sub)
+    _add_sensitivity(sub)
+    _add_friction(sub)
+    _add_pareto(sub)
+    _add_confidence(sub)
+    _add_asymmetric(sub)
+    _add_paper(sub)
     return parser

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from quartercar.design.asymmetric import asymmetric_grid, optimize_asymmetric
 from quartercar.errors import QuartercarError
-from quartercar.io import Progress
+from quartercar.io import Progress, interrupt_status, signal_policy
 from quartercar.paper.report import run
 from quartercar.parameters.assumed import paper_case
 from quartercar.parameters.core import Params
@@ -26,7 +26,7 @@ def study_driver(
 
     ``job(out_dir, params, quick)`` runs the study and returns ``(note, files)``
     (the note, e.g. the quick-mode warning, is printed first). Returns the
-    exit status (0, 2 for bad input, 130 when interrupted).
+    exit status (0, 2 for bad input, 130 on Ctrl-C, 143 on SIGTERM).
     """
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--out", default="results", metavar="DIR", help="output folder")
@@ -34,19 +34,21 @@ def study_driver(
     parser.add_argument("--params", metavar="FILE", help="TOML parameter file")
     args = parser.parse_args(argv)
     try:
-        if args.params:
-            from quartercar.parameters.loader import load_params
+        with signal_policy():
+            if args.params:
+                from quartercar.parameters.loader import load_params
 
-            params = load_params(args.params)
-        else:
-            params = paper_case()
-        note, files = job(args.out, params, args.quick)
+                params = load_params(args.params)
+            else:
+                params = paper_case()
+            note, files = job(args.out, params, args.quick)
     except QuartercarError as exc:
         sys.stderr.write(f"{parser.prog}: error: {exc}\n")
         return 2
-    except KeyboardInterrupt:
-        sys.stderr.write(f"{parser.prog}: interrupted\n")
-        return 130
+    except KeyboardInterrupt as exc:
+        status, word = interrupt_status(exc)
+        sys.stderr.write(f"{parser.prog}: {word}; no partial output was written\n")
+        return status
     if note:
         print(note)
     for f in files:

@@ -73,6 +73,18 @@ def damper_factors(ratio: Any) -> tuple[Any, Any]:
     return 2.0 / (1.0 + ratio), 2.0 * ratio / (1.0 + ratio)
 
 
+def _slopes(c1: float, ratio: float) -> dict[str, float]:
+    """Mean slope ``c1`` [N s/m], the factors and the compression and rebound slopes."""
+    kc, kr = damper_factors(ratio)
+    return {
+        "kappa_c": float(kc),
+        "kappa_r": float(kr),
+        "c1": c1,
+        "c1_compression": c1 * kc,
+        "c1_rebound": c1 * kr,
+    }
+
+
 def _check_bounds(ratio_bounds: tuple[float, float]) -> tuple[float, float]:
     lo, hi = (float(v) for v in ratio_bounds)
     if not (0 < lo <= 1.0 <= hi < math.inf) or lo == hi:
@@ -419,17 +431,9 @@ def optimize_asymmetric(
     opts = resolve_options(options, **changes)
     if grid is None:
         grid = asymmetric_grid(
-            params,
-            road,
-            speed_kmh,
-            weights,
-            ratio_bounds,
-            n_ratio,
-            study=study,
-            travel_limit=r_zg,
-            normalisation_mode=normalisation_mode,
-            options=opts,
-        )
+            params, road, speed_kmh, weights, ratio_bounds, n_ratio, study=study,
+            travel_limit=r_zg, normalisation_mode=normalisation_mode, options=opts,
+        )  # fmt: skip
     jet = SigmaJet(
         params, road, speed_kmh, model="nonlinear", options=replace(opts, friction=grid.friction)
     )
@@ -455,7 +459,6 @@ def optimize_asymmetric(
     sig = cb.values(x)[0]
     q = float(qz(sig[0], sig[1], grid.norm, grid.weights))
     gamma, ratio = float(x[0]), math.exp(float(x[1]))
-    kc, kr = damper_factors(ratio)
     dg = float(np.max(np.diff(g))) if g.size > 1 else 0.0
     ds = float(np.max(np.diff(np.log(r))))
     agrees = agrees_with_grid(
@@ -466,18 +469,13 @@ def optimize_asymmetric(
         float(grid.qz[i, j]),
         feasible,
     )
-    c1 = gamma * jet.c1kr
     opt = AsymmetricOptimum(
         road=grid.road,
         speed_kmh=float(speed_kmh),
         weights=grid.weights,
         gamma=gamma,
         ratio=ratio,
-        kappa_c=float(kc),
-        kappa_r=float(kr),
-        c1=c1,
-        c1_compression=c1 * kc,
-        c1_rebound=c1 * kr,
+        **_slopes(gamma * jet.c1kr, ratio),
         Qz=q,
         gamma_grid=float(g[i]),
         ratio_grid=float(r[j]),

@@ -36,6 +36,7 @@ from quartercar.errors import (
     clear_callback_errors,
     raise_callback_error,
 )
+from quartercar.io import raise_pending_interrupt
 from quartercar.parameters.core import Study
 
 #: Tolerance [% of Qz] for "the NLP's Qz is not below the best grid Qz".
@@ -249,6 +250,7 @@ def run_ipopt(solver: ca.Function, **inputs: Any) -> tuple[dict[str, Any], str]:
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     if not stats.get("success", False):
+        raise_pending_interrupt()
         raise_callback_error()
         raise SolverError(f"Ipopt did not converge: {status}")
     return sol, status

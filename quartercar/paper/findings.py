@@ -36,14 +36,14 @@ CLOSE_PCT = 10.0
 def _optimum_entry(o: Optimum, var: Variant) -> dict[str, Any]:
     return {
         "model": var.model,
-        "friction": var.has_friction,
-        "friction_N": var.friction,
+        "friction": var.friction_n,
+        "has_friction": var.has_friction,
         "variant": var.key,
         "road": o.road,
         "speed_kmh": o.speed_kmh,
         "weights": list(o.weights),
         "gamma_grid": o.gamma_grid,
-        "gamma_nlp": o.gamma,
+        "gamma": o.gamma,
         "c1": o.c1,
         "Qz": o.Qz,
         "Qz_grid": o.Qz_grid,
@@ -69,7 +69,7 @@ def _c1_equations(ps: PaperStudy, key: str = "linear") -> list[dict[str, Any]]:
     out = []
     entries = [e for e in _entries(ps, key) if e["feasible"] and not e["travel_binding"]]
     for w in ps.study.weights:
-        gs = np.array([e["gamma_nlp"] for e in entries if tuple(e["weights"]) == w])
+        gs = np.array([e["gamma"] for e in entries if tuple(e["weights"]) == w])
         if gs.size == 0:
             continue
         gamma = float(np.median(gs))
@@ -133,21 +133,18 @@ def _set_name(ps: PaperStudy, w: tuple) -> str:
     return f"set {k} (w_k = {w[0]:g}, w_b = {w[1]:g})" if k else f"w = {w}"
 
 
-def comparison(ps: PaperStudy) -> list[Finding]:
-    """The paper's findings (DESIGN.md section 5), point by point, with verdicts."""
-    out: list[Finding] = []
-    w_sets = list(ps.study.weights)
-    quick_why = (
-        " This is a quick run: the non-linear statistics come from short roads "
-        "and carry several per cent of statistical error."
-        if ps.quick
-        else ""
-    )
-    lin = _entries(ps, "linear")
-    nl = _entries(ps, "nonlinear")
-    nf = _entries(ps, "nonlinear_no_friction")
+@dataclass(frozen=True)
+class _Context:
+    """What every finding rule reads from one study."""
 
-    def free(entries: list[dict[str, Any]], w: tuple) -> list[dict[str, Any]]:
+    ps: PaperStudy
+    w_sets: list
+    quick_why: str
+    lin: list
+    nl: list
+    nf: list
+
+    def free(self, entries: list[dict[str, Any]], w: tuple) -> list[dict[str, Any]]:
         """Optima that the travel limit does not decide."""
         return [
             e
@@ -155,11 +152,23 @@ def comparison(ps: PaperStudy) -> list[Finding]:
             if tuple(e["weights"]) == tuple(w) and e["feasible"] and not e["travel_binding"]
         ]
 
-    # 1. linear optimum 0.31 / 0.32
+
+def _linear_findings(c: _Context) -> list[Finding]:
+    """1. linear optimum 0.31 / 0.32"""
+    ps, w_sets, _quick_why, lin, _nl, _nf, free = (
+        c.ps,
+        c.w_sets,
+        c.quick_why,
+        c.lin,
+        c.nl,
+        c.nf,
+        c.free,
+    )
+    out: list[Finding] = []
     if lin:
         parts, ok_all, binding = [], True, []
         for w, ref in zip(w_sets, PAPER_REPORTED["linear_gamma"], strict=False):
-            gs = [e["gamma_nlp"] for e in free(lin, w)]
+            gs = [e["gamma"] for e in free(lin, w)]
             ok = bool(gs) and all(abs(g - ref) <= AGREE_TOL for g in gs)
             ok_all &= ok
             parts.append(f"{_set_name(ps, w)}: gamma = {_fmt_range(gs)} (paper {ref:.2f})")
@@ -192,7 +201,7 @@ def comparison(ps: PaperStudy) -> list[Finding]:
         for w in w_sets:
             cases = _by_case(free(lin, w))
             for v in ps.study.speeds_kmh:
-                gs = [cases[(r, v, tuple(w))]["gamma_nlp"] for r in ps.roads if (r, v, w) in cases]
+                gs = [cases[(r, v, tuple(w))]["gamma"] for r in ps.roads if (r, v, w) in cases]
                 if len(gs) > 1:
                     spreads.append(max(gs) - min(gs))
         spread = max(spreads) if spreads else float("nan")
@@ -208,17 +217,31 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                 "divide that scale out, so only the travel constraint can separate the roads.",
             )
         )
-    # 3-6. non-linear with friction
+    return out
+
+
+def _friction_findings(c: _Context) -> list[Finding]:
+    """3-6. non-linear with friction"""
+    ps, w_sets, quick_why, lin, nl, _nf, _free = (
+        c.ps,
+        c.w_sets,
+        c.quick_why,
+        c.lin,
+        c.nl,
+        c.nf,
+        c.free,
+    )
+    out: list[Finding] = []
     if lin and nl:
         lin_c, nl_c = _by_case(lin), _by_case(nl)
         common = [k for k in nl_c if k in lin_c]
-        lower = [k for k in common if nl_c[k]["gamma_nlp"] < lin_c[k]["gamma_nlp"]]
+        lower = [k for k in common if nl_c[k]["gamma"] < lin_c[k]["gamma"]]
         out.append(
             Finding(
                 "Friction lowers the optimum",
                 "the non-linear optimum is lower than the linear one for every road and speed",
                 f"lower in {len(lower)} of {len(common)} cases; non-linear gamma "
-                f"{_fmt_range([nl_c[k]['gamma_nlp'] for k in common])}",
+                f"{_fmt_range([nl_c[k]['gamma'] for k in common])}",
                 bool(common) and len(lower) == len(common),
                 "The shift is set by the dry friction F_T and its smoothing v_eps, both assumed "
                 "(chosen to match the paper's friction shift)." + quick_why,
@@ -230,7 +253,7 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                 gs = [nl_c.get((r, v, tuple(w))) for r in ps.roads]
                 if all(e is not None for e in gs) and len(gs) > 1:
                     n_cmp += 1
-                    vals = [e["gamma_nlp"] for e in gs]
+                    vals = [e["gamma"] for e in gs]
                     rising += all(a < b for a, b in itertools.pairwise(vals))
         out.append(
             Finding(
@@ -246,8 +269,8 @@ def comparison(ps: PaperStudy) -> list[Finding]:
         for (r, v), ref in PAPER_REPORTED["friction_examples"].items():
             e = nl_c.get((r, v, tuple(w_sets[0])))
             if e is not None:
-                ex.append(f"road {r}, {v:g} km/h: {e['gamma_nlp']:.3f} (paper {ref:.2f})")
-                ok_ex &= abs(e["gamma_nlp"] - ref) <= AGREE_TOL
+                ex.append(f"road {r}, {v:g} km/h: {e['gamma']:.3f} (paper {ref:.2f})")
+                ok_ex &= abs(e["gamma"] - ref) <= AGREE_TOL
         out.append(
             Finding(
                 "Friction optimum, extremes",
@@ -261,7 +284,7 @@ def comparison(ps: PaperStudy) -> list[Finding]:
         diffs = {}
         for r in ps.roads:
             d = [
-                lin_c[k]["gamma_nlp"] - nl_c[k]["gamma_nlp"]
+                lin_c[k]["gamma"] - nl_c[k]["gamma"]
                 for k in common
                 if k[0] == r and lin_c[k]["feasible"] and nl_c[k]["feasible"]
             ]
@@ -279,7 +302,21 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                 "suspension least." + quick_why,
             )
         )
-    # 7. weight set 2 above set 1, per model
+    return out
+
+
+def _weight_set_findings(c: _Context) -> list[Finding]:
+    """7. weight set 2 above set 1, per model"""
+    ps, w_sets, _quick_why, _lin, _nl, _nf, _free = (
+        c.ps,
+        c.w_sets,
+        c.quick_why,
+        c.lin,
+        c.nl,
+        c.nf,
+        c.free,
+    )
+    out: list[Finding] = []
     if len(w_sets) >= 2:
         parts, ok_all, any_run = [], True, False
         for key in ("linear", "nonlinear", "nonlinear_no_friction"):
@@ -295,7 +332,7 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                 if (r, v, w_sets[0]) in c and (r, v, w_sets[1]) in c
             ]
             pairs = [(a, b) for a, b in pairs if a["feasible"] and not a["travel_binding"]]
-            higher = sum(b["gamma_nlp"] > a["gamma_nlp"] for a, b in pairs)
+            higher = sum(b["gamma"] > a["gamma"] for a, b in pairs)
             ok_all &= higher == len(pairs)
             parts.append(f"{ps.variant(key).label}: higher in {higher} of {len(pairs)}")
         out.append(
@@ -309,7 +346,21 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                 "at higher damping than the sigma_a minimum.",
             )
         )
-    # 8-9. non-linear without friction
+    return out
+
+
+def _no_friction_findings(c: _Context) -> list[Finding]:
+    """8-9. non-linear without friction"""
+    ps, w_sets, quick_why, lin, _nl, nf, _free = (
+        c.ps,
+        c.w_sets,
+        c.quick_why,
+        c.lin,
+        c.nl,
+        c.nf,
+        c.free,
+    )
+    out: list[Finding] = []
     if nf:
         nf_c = _by_case(nf)
         top = max(ps.study.speeds_kmh)
@@ -317,7 +368,7 @@ def comparison(ps: PaperStudy) -> list[Finding]:
         parts, ok_all = [], True
         for w, ref in zip(w_sets, PAPER_REPORTED["no_friction_gamma"], strict=False):
             gs = [
-                nf_c[k]["gamma_nlp"]
+                nf_c[k]["gamma"]
                 for k in keep
                 if k[2] == tuple(w) and nf_c[k]["feasible"] and not nf_c[k]["travel_binding"]
             ]
@@ -341,7 +392,7 @@ def comparison(ps: PaperStudy) -> list[Finding]:
             parts, ok_all = [], True
             for w, ref in zip(w_sets, PAPER_REPORTED["no_friction_difference_pct"], strict=False):
                 d = [
-                    100.0 * (lin_c[k]["gamma_nlp"] - nf_c[k]["gamma_nlp"]) / lin_c[k]["gamma_nlp"]
+                    100.0 * (lin_c[k]["gamma"] - nf_c[k]["gamma"]) / lin_c[k]["gamma"]
                     for k in keep
                     if k[2] == tuple(w) and k in lin_c
                 ]
@@ -360,7 +411,21 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                     "medians above equal them." + quick_why,
                 )
             )
-    # 10. sigma_uz lower for the non-linear model
+    return out
+
+
+def _travel_sigma_findings(c: _Context) -> list[Finding]:
+    """10. sigma_uz lower for the non-linear model"""
+    ps, _w_sets, quick_why, _lin, _nl, _nf, _free = (
+        c.ps,
+        c.w_sets,
+        c.quick_why,
+        c.lin,
+        c.nl,
+        c.nf,
+        c.free,
+    )
+    out: list[Finding] = []
     if ps.has("linear") and ps.has("nonlinear"):
         a = ps.sweeps["linear"].sigma[..., 2]
         b = ps.sweeps["nonlinear"].sigma[..., 2]
@@ -378,7 +443,21 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                 + quick_why,
             )
         )
-    # 11-12. feasibility patterns
+    return out
+
+
+def _feasibility_findings(c: _Context) -> list[Finding]:
+    """11-12. feasibility patterns"""
+    ps, _w_sets, quick_why, _lin, _nl, _nf, _free = (
+        c.ps,
+        c.w_sets,
+        c.quick_why,
+        c.lin,
+        c.nl,
+        c.nf,
+        c.free,
+    )
+    out: list[Finding] = []
     r_zg = ps.study.travel_limit
     expect = {
         "linear": (
@@ -409,7 +488,45 @@ def comparison(ps: PaperStudy) -> list[Finding]:
                 + (quick_why if key != "linear" else ""),
             )
         )
+
     return out
+
+
+#: The finding rules, in the order the report lists them.
+_RULES = (
+    _linear_findings,
+    _friction_findings,
+    _weight_set_findings,
+    _no_friction_findings,
+    _travel_sigma_findings,
+    _feasibility_findings,
+)
+
+
+def comparison(ps: PaperStudy) -> list[Finding]:
+    """The paper's findings, point by point, with verdicts computed from the run.
+
+    Computed once per study (the report, results.json and the summaries share it).
+    """
+    cached = ps.__dict__.get("_findings")
+    if cached is not None:
+        return list(cached)
+    c = _Context(
+        ps=ps,
+        w_sets=list(ps.study.weights),
+        quick_why=(
+            " This is a quick run: the non-linear statistics come from short roads "
+            "and carry several per cent of statistical error."
+            if ps.quick
+            else ""
+        ),
+        lin=_entries(ps, "linear"),
+        nl=_entries(ps, "nonlinear"),
+        nf=_entries(ps, "nonlinear_no_friction"),
+    )
+    found = tuple(f for rule in _RULES for f in rule(c))
+    ps.__dict__["_findings"] = found  # a frozen dataclass: memoised beside its fields
+    return list(found)
 
 
 def _check_pattern(

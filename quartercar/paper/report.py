@@ -15,7 +15,7 @@ from typing import Any
 from quartercar import __version__
 from quartercar.criteria import TRAVEL_FACTOR, feasibility_pattern
 from quartercar.errors import ParameterError
-from quartercar.io import Progress, sigterm_as_interrupt, to_jsonable, write_files
+from quartercar.io import Progress, signal_policy, to_jsonable, write_files
 from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_name, comparison
 from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
 from quartercar.parameters.assumed import ASSUMED, assumed_in_use
@@ -43,8 +43,8 @@ def _sigma_records(ps: PaperStudy) -> list[dict[str, Any]]:
                 {
                     "variant": var.key,
                     "model": var.model,
-                    "friction": var.has_friction,
-                    "friction_N": var.friction,
+                    "friction": var.friction_n,
+                    "has_friction": var.has_friction,
                     **rec,
                     "travel_ok": bool(TRAVEL_FACTOR * rec["sigma_uz"] <= r_zg),
                 }
@@ -60,7 +60,7 @@ _UNITS = {
     "c1": "N s/m",
     "Qz": "%",
     "speed_kmh": "km/h",
-    "friction_N": "N",
+    "friction": "N",
     "omega01": "rad/s",
     "f01": "Hz",
     "c1kr": "N s/m",
@@ -97,8 +97,8 @@ def results_json(ps: PaperStudy) -> dict[str, Any]:
             {
                 "variant": v.key,
                 "model": v.model,
-                "friction": v.has_friction,
-                "friction_N": v.friction,
+                "friction": v.friction_n,
+                "has_friction": v.has_friction,
                 "label": v.label,
             }
             for v in ps.variants
@@ -119,7 +119,7 @@ _CSV_COLUMNS = (
     "variant",
     "model",
     "friction",
-    "friction_N",
+    "has_friction",
     "road",
     "speed_kmh",
     "gamma",
@@ -141,7 +141,7 @@ def results_csv(ps: PaperStudy) -> str:
     writer.writeheader()
     for rec in _sigma_records(ps):
         row = {k: rec.get(k) for k in _CSV_COLUMNS}
-        row["friction_N"] = "" if rec["friction_N"] is None else f"{rec['friction_N']:g}"
+        row["friction"] = f"{rec['friction']:g}"
         row["quick"] = ps.quick
         for k in ("c1", "sigma_a", "sigma_F", "sigma_uz"):
             row[k] = repr(float(rec[k]))
@@ -153,6 +153,128 @@ def _md_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
     lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
     return "\n".join(lines)
+
+
+def _md_equations(ps: PaperStudy) -> list[str]:
+    """Lines of one section of ``report.md``."""
+    lines: list[str] = []
+    eqs = _c1_equations(ps)
+    lines += ["## Optimum damping, eq. 16-17 (linear model)", ""]
+    if eqs:
+        for n, e in enumerate(eqs, start=16):
+            lines.append(
+                f"- eq. {n}, {_set_name(ps, tuple(e['weights']))}: c1 = {e['gamma']:.3f} c1kr "
+                f"= {e['gamma']:.3f} x {ps.c1kr:.1f} = **{e['c1']:.0f} N s/m** "
+                f"(median NLP gamma over {e['cases']} cases the travel limit does not decide; "
+                f"range {_fmt_range([e['gamma_min'], e['gamma_max']])})"
+            )
+    else:
+        lines.append("- linear optima not computed in this run")
+    lines += [""]
+    return lines
+
+
+def _md_optima(ps: PaperStudy) -> list[str]:
+    """Lines of one section of ``report.md``."""
+    lines: list[str] = []
+    lines += ["## Optima", ""]
+    lines += [
+        "gamma_grid: best feasible grid point; gamma_NLP: Ipopt optimum over the continuous "
+        "gamma domain (for an infeasible case, the gamma closest to meeting 6 sigma_uz <= r_zg). "
+        "'binding': the travel limit decides the optimum.",
+        "",
+    ]
+    for var in ps.variants:
+        entries = _entries(ps, var.key)
+        if not entries:
+            continue
+        n_agree = sum(e["agrees_with_grid"] for e in entries)
+        lines += [
+            f"### {var.label}",
+            "",
+            f"NLP within one grid step of the grid optimum (and not below its Qz) in "
+            f"{n_agree} of {len(entries)} cases.",
+            "",
+        ]
+        rows = [
+            [
+                e["road"],
+                f"{e['speed_kmh']:g}",
+                f"{e['weights'][0]:g}/{e['weights'][1]:g}",
+                f"{e['gamma_grid']:.2f}",
+                f"{e['gamma']:.3f}",
+                f"{e['c1']:.0f}",
+                f"{e['Qz']:.2f}",
+                ("binding" if e["travel_binding"] else "yes") if e["feasible"] else "**NO**",
+            ]
+            for e in entries
+        ]
+        lines += [
+            _md_table(
+                [
+                    "road",
+                    "V km/h",
+                    "w_k/w_b",
+                    "gamma_grid",
+                    "gamma_NLP",
+                    "c1 N s/m",
+                    "Qz %",
+                    "feasible",
+                ],
+                rows,
+            ),
+            "",
+        ]
+    return lines
+
+
+def _md_feasibility(ps: PaperStudy) -> list[str]:
+    """Lines of one section of ``report.md``."""
+    lines: list[str] = []
+    lines += ["## Feasibility of 6 sigma_uz <= r_zg on the gamma grid", ""]
+    for var in ps.variants:
+        pat = feasibility_pattern(ps.sweeps[var.key], ps.study.travel_limit)
+        rows = [[r] + [pat[(r, v)] for v in ps.study.speeds_kmh] for r in ps.roads]
+        lines += [
+            f"### {var.label}",
+            "",
+            _md_table(["road"] + [f"{v:g} km/h" for v in ps.study.speeds_kmh], rows),
+            "",
+        ]
+    return lines
+
+
+def _md_comparison(ps: PaperStudy) -> list[str]:
+    """Lines of one section of ``report.md``."""
+    lines: list[str] = []
+    lines += ["## Comparison with the paper", ""]
+    lines += [
+        "Each point sets a finding the paper reports (DESIGN.md section 5) beside this "
+        "run's numbers; the verdict is computed from them.",
+        "",
+    ]
+    for n, f in enumerate(comparison(ps), start=1):
+        lines += [
+            f"{n}. **{f.topic}: {f.verdict}.**",
+            f"   - paper: {f.paper}",
+            f"   - this run: {f.run}",
+        ]
+        if f.why:
+            lines.append(f"   - why: {f.why}")
+    lines += [""]
+    return lines
+
+
+def _md_timings(ps: PaperStudy) -> list[str]:
+    """Lines of one section of ``report.md``."""
+    lines: list[str] = []
+    lines += ["## Timings (wall clock)", ""]
+    rows = [
+        [ps.variant(k).label, f"{t['sweep']:.2f}", f"{t['optimize']:.2f}"]
+        for k, t in ps.timings.items()
+    ]
+    lines += [_md_table(["model", "sweep s", "optimum s"], rows), ""]
+    return lines
 
 
 def report_markdown(ps: PaperStudy) -> str:
@@ -189,103 +311,11 @@ def report_markdown(ps: PaperStudy) -> str:
     ]
     lines += [f"- **assumed** `{k}`: {ASSUMED[k]}" for k in assumed_in_use(ps.params)]
     lines += [""]
-
-    eqs = _c1_equations(ps)
-    lines += ["## Optimum damping, eq. 16-17 (linear model)", ""]
-    if eqs:
-        for n, e in enumerate(eqs, start=16):
-            lines.append(
-                f"- eq. {n}, {_set_name(ps, tuple(e['weights']))}: c1 = {e['gamma']:.3f} c1kr "
-                f"= {e['gamma']:.3f} x {ps.c1kr:.1f} = **{e['c1']:.0f} N s/m** "
-                f"(median NLP gamma over {e['cases']} cases the travel limit does not decide; "
-                f"range {_fmt_range([e['gamma_min'], e['gamma_max']])})"
-            )
-    else:
-        lines.append("- linear optima not computed in this run")
-    lines += [""]
-
-    lines += ["## Optima", ""]
-    lines += [
-        "gamma_grid: best feasible grid point; gamma_NLP: Ipopt optimum over the continuous "
-        "gamma domain (for an infeasible case, the gamma closest to meeting 6 sigma_uz <= r_zg). "
-        "'binding': the travel limit decides the optimum.",
-        "",
-    ]
-    for var in ps.variants:
-        entries = _entries(ps, var.key)
-        if not entries:
-            continue
-        n_agree = sum(e["agrees_with_grid"] for e in entries)
-        lines += [
-            f"### {var.label}",
-            "",
-            f"NLP within one grid step of the grid optimum (and not below its Qz) in "
-            f"{n_agree} of {len(entries)} cases.",
-            "",
-        ]
-        rows = [
-            [
-                e["road"],
-                f"{e['speed_kmh']:g}",
-                f"{e['weights'][0]:g}/{e['weights'][1]:g}",
-                f"{e['gamma_grid']:.2f}",
-                f"{e['gamma_nlp']:.3f}",
-                f"{e['c1']:.0f}",
-                f"{e['Qz']:.2f}",
-                ("binding" if e["travel_binding"] else "yes") if e["feasible"] else "**NO**",
-            ]
-            for e in entries
-        ]
-        lines += [
-            _md_table(
-                [
-                    "road",
-                    "V km/h",
-                    "w_k/w_b",
-                    "gamma_grid",
-                    "gamma_NLP",
-                    "c1 N s/m",
-                    "Qz %",
-                    "feasible",
-                ],
-                rows,
-            ),
-            "",
-        ]
-
-    lines += ["## Feasibility of 6 sigma_uz <= r_zg on the gamma grid", ""]
-    for var in ps.variants:
-        pat = feasibility_pattern(ps.sweeps[var.key], ps.study.travel_limit)
-        rows = [[r] + [pat[(r, v)] for v in ps.study.speeds_kmh] for r in ps.roads]
-        lines += [
-            f"### {var.label}",
-            "",
-            _md_table(["road"] + [f"{v:g} km/h" for v in ps.study.speeds_kmh], rows),
-            "",
-        ]
-
-    lines += ["## Comparison with the paper", ""]
-    lines += [
-        "Each point sets a finding the paper reports (DESIGN.md section 5) beside this "
-        "run's numbers; the verdict is computed from them.",
-        "",
-    ]
-    for n, f in enumerate(comparison(ps), start=1):
-        lines += [
-            f"{n}. **{f.topic}: {f.verdict}.**",
-            f"   - paper: {f.paper}",
-            f"   - this run: {f.run}",
-        ]
-        if f.why:
-            lines.append(f"   - why: {f.why}")
-    lines += [""]
-
-    lines += ["## Timings (wall clock)", ""]
-    rows = [
-        [ps.variant(k).label, f"{t['sweep']:.2f}", f"{t['optimize']:.2f}"]
-        for k, t in ps.timings.items()
-    ]
-    lines += [_md_table(["model", "sweep s", "optimum s"], rows), ""]
+    lines += _md_equations(ps)
+    lines += _md_optima(ps)
+    lines += _md_feasibility(ps)
+    lines += _md_comparison(ps)
+    lines += _md_timings(ps)
     return "\n".join(lines)
 
 
@@ -356,12 +386,12 @@ def run(
 ) -> tuple[PaperStudy, list[Path]]:
     """Run the study for ``outputs`` and write them into ``out_dir``.
 
-    SIGTERM is turned into KeyboardInterrupt for the whole run; the progress
+    The signal policy (:func:`quartercar.io.signal_policy`) holds for the whole run; the progress
     line (if any) is closed before returning or raising.
     """
     keys, with_optima = _needs(outputs)
     try:
-        with sigterm_as_interrupt():
+        with signal_policy():
             ps = run_study(
                 params,
                 quick=quick,

@@ -79,6 +79,11 @@ class Variant:
     label: str
 
     @property
+    def friction_n(self) -> float:
+        """Dry friction F_T [N] of the variant (0 when off, and for the linear model)."""
+        return float(self.friction or 0.0)
+
+    @property
     def has_friction(self) -> bool:
         """Whether the variant includes dry friction (``F_T > 0``)."""
         return self.friction is not None and self.friction > 0
