@@ -21,6 +21,8 @@ UNITS: dict[str, str] = {
     "lift_off_fraction": "-",
     "min_tyre_force": "N",
     "dsigma_dgamma": "m/s^2, N, m",
+    "gradient": "m/s^2, N, m (per unit gamma)",
+    "feasible": "-",
     # damping and the optimum
     "gamma": "-",
     "gammas": "-",

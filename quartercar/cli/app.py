@@ -38,6 +38,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     Exit status: 0 on success, 2 for bad input or a reported failure, 1 for
     an internal error, 130 on Ctrl-C and 143 on SIGTERM (the one signal
     policy, :func:`quartercar.io.signal_policy`).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default: the command line).
     """
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -421,6 +421,8 @@ def optimize_asymmetric(
     settings : IpoptSettings
     grid : AsymmetricGrid, optional
         A grid already computed with these arguments.
+    **changes
+        Single simulation options on top of ``options`` (e.g. ``friction=0.0``).
 
     Raises
     ------

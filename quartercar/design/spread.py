@@ -78,6 +78,20 @@ def optimum_spread(
         Road lengths [m].
     n_realisations : int
         Independent seeds ``first_seed ... first_seed + N - 1`` (>= 2).
+    params : Params
+        The vehicle and road settings.
+    road : Road
+        The random road (class and band; its seed is replaced).
+    speed_kmh : float
+        Speed [km/h].
+    weights : (float, float)
+        ``(w_k, w_b)``, summing to 1.
+    study : Study, optional
+        The gamma grid (default ``params.study``).
+    executor : concurrent.futures.Executor, optional
+        Runs the realisations in parallel (results do not depend on it).
+    first_seed : int
+        Seed of the first realisation.
     """
     from scipy.stats import t as student_t
 

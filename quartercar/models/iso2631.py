@@ -68,7 +68,13 @@ def wk_gain2(omega: Any) -> Any:
 
 
 def wk_gain(frequency_hz: Any) -> Any:
-    """``|W_k|`` at frequency [Hz] (numpy), for tables and plots."""
+    """``|W_k|`` at frequency [Hz] (numpy), for tables and plots.
+
+    Parameters
+    ----------
+    frequency_hz : array_like
+        Frequency [Hz].
+    """
     f = np.asarray(frequency_hz, dtype=float)
     return np.sqrt(wk_gain2(2 * math.pi * f))
 

@@ -45,6 +45,13 @@ def natural_frequencies(m1: Any, m2: Any, k1: Any, k2: Any) -> tuple[Any, Any]:
     The roots of ``det(K - omega^2 M) = 0``:
     ``m1 m2 l^2 - (m1 (k1 + k2) + m2 k1) l + k1 k2 = 0``, ``l = omega^2``.
     Accepts floats or CasADi symbols (so it can be differentiated).
+
+    Parameters
+    ----------
+    m1, m2 : float or casadi symbol
+        Sprung and unsprung mass [kg].
+    k1, k2 : float or casadi symbol
+        Suspension and tyre stiffness [N/m].
     """
     b = m1 * (k1 + k2) + m2 * k1
     disc = (b**2 - 4.0 * m1 * m2 * k1 * k2) ** 0.5
@@ -56,7 +63,15 @@ def natural_frequencies(m1: Any, m2: Any, k1: Any, k2: Any) -> tuple[Any, Any]:
 
 
 def critical_damping(m1: Any, m2: Any, k1: Any, k2: Any) -> Any:
-    """``c1kr = 2 m1 omega01`` [N s/m] (paper eq. 14)."""
+    """``c1kr = 2 m1 omega01`` [N s/m] (paper eq. 14).
+
+    Parameters
+    ----------
+    m1, m2 : float or casadi symbol
+        Sprung and unsprung mass [kg].
+    k1, k2 : float or casadi symbol
+        Suspension and tyre stiffness [N/m].
+    """
     return 2.0 * m1 * natural_frequencies(m1, m2, k1, k2)[0]
 
 

@@ -507,6 +507,11 @@ def comparison(ps: PaperStudy) -> list[Finding]:
     """The paper's findings, point by point, with verdicts computed from the run.
 
     Computed once per study (the report, results.json and the summaries share it).
+
+    Parameters
+    ----------
+    ps : PaperStudy
+        The study run.
     """
     cached = ps.__dict__.get("_findings")
     if cached is not None:

@@ -371,6 +371,15 @@ def write_outputs(
     Returns the paths written. Nothing is written if rendering fails or is
     interrupted; an interrupt during the writing is held until every file is
     written.
+
+    Parameters
+    ----------
+    ps : PaperStudy
+        The study run.
+    out_dir : str or Path
+        Folder of the outputs.
+    outputs : sequence of str
+        Which of :data:`OUTPUTS` to write.
     """
     return write_files(out_dir, render_outputs(ps, outputs))
 
@@ -388,6 +397,21 @@ def run(
 
     The signal policy (:func:`quartercar.io.signal_policy`) holds for the whole run; the progress
     line (if any) is closed before returning or raising.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        Folder of the outputs (created if missing).
+    params : Params, optional
+        Default: the paper case.
+    quick : bool
+        The reduced study (tests, notebooks); every output says so.
+    outputs : sequence of str
+        Which of :data:`OUTPUTS` to write.
+    progress : Progress, optional
+        Progress line on stderr.
+    executor : concurrent.futures.Executor, optional
+        Runs the simulations in parallel.
     """
     keys, with_optima = _needs(outputs)
     try:

@@ -41,7 +41,13 @@ def paper_case() -> Params:
 
 
 def assumed_in_use(params: Params) -> list[str]:
-    """The assumed paper-case values (DESIGN.md section 5) that ``params`` uses."""
+    """The assumed paper-case values (DESIGN.md section 5) that ``params`` uses.
+
+    Parameters
+    ----------
+    params : Params
+        The parameters of a run.
+    """
     base = paper_case()
     used = []
     for key in ASSUMED:

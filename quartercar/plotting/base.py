@@ -37,6 +37,11 @@ def new_figure(**kwargs: Any) -> tuple[Any, Any]:
 
     ``nrows``, ``ncols``, ``sharex``, ``sharey`` and ``squeeze`` go to
     ``Figure.subplots``; everything else to ``Figure``.
+
+    Parameters
+    ----------
+    **kwargs
+        Figure and subplot options (``figsize``, ``ncols``, ...).
     """
     from matplotlib.figure import Figure
 
@@ -69,7 +74,15 @@ def _tex(label: str) -> str:
 
 
 def figure_bytes(fig: Figure, fmt: str) -> bytes:
-    """The figure rendered as ``fmt`` ("png" at 200 dpi, or "pdf")."""
+    """The figure rendered as ``fmt`` ("png" at 200 dpi, or "pdf").
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    fmt : str
+        ``"png"``, ``"pdf"`` or ``"svg"``.
+    """
     buf = io.BytesIO()
     if fmt == "png":
         fig.savefig(buf, format="png", dpi=200, metadata={"Software": f"quartercar {__version__}"})

@@ -17,7 +17,15 @@ if TYPE_CHECKING:  # pragma: no cover
 
 
 def plot_pareto(fronts: Sequence[ParetoFront], ax: Any = None) -> Any:
-    """sigma_F against sigma_a for each front, optima marked and labelled by w_k."""
+    """sigma_F against sigma_a for each front, optima marked and labelled by w_k.
+
+    Parameters
+    ----------
+    fronts : sequence of ParetoFront
+        The fronts to draw.
+    ax : matplotlib.axes.Axes, optional
+        Default: a new figure.
+    """
     if ax is None:
         from quartercar.plotting.base import new_figure
 
@@ -60,7 +68,15 @@ def plot_pareto(fronts: Sequence[ParetoFront], ax: Any = None) -> Any:
 
 
 def plot_friction_sweep(fs: FrictionSweep, axes: Any = None) -> Any:
-    """gamma* against F_T, one panel per road, one line per speed."""
+    """gamma* against F_T, one panel per road, one line per speed.
+
+    Parameters
+    ----------
+    fs : FrictionSweep
+        The sweep.
+    axes : sequence of matplotlib.axes.Axes, optional
+        One per road; default: a new figure.
+    """
     if axes is None:
         from quartercar.plotting.base import new_figure
 
@@ -81,7 +97,15 @@ def plot_friction_sweep(fs: FrictionSweep, axes: Any = None) -> Any:
 
 
 def plot_spread(spread: OptimumSpread, ax: Any = None) -> Any:
-    """gamma* per realisation, mean and 95 % intervals against road length."""
+    """gamma* per realisation, mean and 95 % intervals against road length.
+
+    Parameters
+    ----------
+    spread : OptimumSpread
+        The spread.
+    ax : matplotlib.axes.Axes, optional
+        Default: a new figure.
+    """
     if ax is None:
         from quartercar.plotting.base import new_figure
 
@@ -115,7 +139,15 @@ def plot_spread(spread: OptimumSpread, ax: Any = None) -> Any:
 
 
 def plot_tornado(sens: Sensitivity, ax: Any = None) -> Any:
-    """Horizontal bar chart of the elasticities of gamma*, largest on top."""
+    """Horizontal bar chart of the elasticities of gamma*, largest on top.
+
+    Parameters
+    ----------
+    sens : Sensitivity
+        The sensitivity of the optimum.
+    ax : matplotlib.axes.Axes, optional
+        Default: a new figure.
+    """
     if ax is None:
         from quartercar.plotting.base import new_figure
 
@@ -139,7 +171,17 @@ def plot_tornado(sens: Sensitivity, ax: Any = None) -> Any:
 def plot_asymmetric(
     grid: AsymmetricGrid, optimum: AsymmetricOptimum | None = None, ax: Any = None
 ) -> Any:
-    """Qz over ``(gamma, r)`` (log r axis), the infeasible region hatched, the optima marked."""
+    """Qz over ``(gamma, r)`` (log r axis), the infeasible region hatched, the optima marked.
+
+    Parameters
+    ----------
+    grid : AsymmetricGrid
+        The 2-D grid.
+    optimum : AsymmetricOptimum, optional
+        Marked with the grid optimum.
+    ax : matplotlib.axes.Axes, optional
+        Default: a new figure.
+    """
     if ax is None:
         from quartercar.plotting.base import new_figure
 

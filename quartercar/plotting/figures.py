@@ -94,7 +94,13 @@ def _legend(fig: Figure, ps: PaperStudy, title: str, row1: list[Any], row2: list
 
 
 def fig2_travel(ps: PaperStudy) -> Figure:
-    """Fig. 2: sigma_uz vs gamma for each road, linear solid, non-linear dashed."""
+    """Fig. 2: sigma_uz vs gamma for each road, linear solid, non-linear dashed.
+
+    Parameters
+    ----------
+    ps : PaperStudy
+        The study run.
+    """
     roads = ps.roads
     fig = _new_figure(3.6 * len(roads) + 0.6, 4.6, ps.quick)
     axes = fig.subplots(1, len(roads), squeeze=False)[0]
@@ -131,7 +137,13 @@ def _middle_road(ps: PaperStudy) -> int:
 
 
 def fig3_sigmas(ps: PaperStudy) -> Figure:
-    """Fig. 3: sigma_a and sigma_F vs gamma on road C, linear solid, non-linear dashed."""
+    """Fig. 3: sigma_a and sigma_F vs gamma on road C, linear solid, non-linear dashed.
+
+    Parameters
+    ----------
+    ps : PaperStudy
+        The study run.
+    """
     i = _middle_road(ps)
     road = ps.roads[i]
     fig = _new_figure(10.0, 4.8, ps.quick)
@@ -201,12 +213,24 @@ def _qz_figure(ps: PaperStudy, key: str, number: int) -> Figure:
 
 
 def fig4_qz(ps: PaperStudy) -> Figure:
-    """Fig. 4: Qz vs gamma, linear left, non-linear with friction right."""
+    """Fig. 4: Qz vs gamma, linear left, non-linear with friction right.
+
+    Parameters
+    ----------
+    ps : PaperStudy
+        The study run.
+    """
     return _qz_figure(ps, "nonlinear", 4)
 
 
 def fig5_qz_no_friction(ps: PaperStudy) -> Figure:
-    """Fig. 5: as Fig. 4, with the non-linear model's friction off."""
+    """Fig. 5: as Fig. 4, with the non-linear model's friction off.
+
+    Parameters
+    ----------
+    ps : PaperStudy
+        The study run.
+    """
     return _qz_figure(ps, "nonlinear_no_friction", 5)
 
 

@@ -27,7 +27,25 @@ def plot_sigma(
     mark_minimum: bool = False,
     filled: bool = True,
 ) -> None:
-    """Plot one sigma (0: sigma_a, 1: sigma_F, 2: sigma_uz in mm) vs gamma, per speed."""
+    """Plot one sigma (0: sigma_a, 1: sigma_F, 2: sigma_uz in mm) vs gamma, per speed.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    result : SweepResult
+        The sweep.
+    road_index : int
+        Index of the road in ``result.roads``.
+    column : int
+        0: sigma_a, 1: sigma_F, 2: sigma_uz (drawn in mm).
+    linestyle : str
+        Line style.
+    mark_minimum : bool
+        Mark each curve's interior minimum.
+    filled : bool
+        Filled (True) or open minimum markers.
+    """
     label, scale = _SIGMA[column]
     g = result.gammas
     for j, _v in enumerate(result.speeds_kmh):
@@ -63,6 +81,21 @@ def plot_qz(
 
     Stretches with ``6 sigma_uz > r_zg`` are faded; the feasible optima in
     ``optima`` (for this road) are marked with dots.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    result : SweepResult
+        The sweep.
+    road_index : int
+        Index of the road in ``result.roads``.
+    weights : sequence of (float, float)
+        The weight sets.
+    travel_limit : float
+        ``r_zg`` [m].
+    optima : sequence of Optimum
+        Optima to mark (those of this road).
     """
     from quartercar.criteria import qz_grid
 
@@ -92,6 +125,15 @@ def plot_sweep(result: SweepResult, road: str | None = None, axes: Any = None) -
 
     ``road`` is the road's name (default: the sweep's first); ``axes`` three
     axes to draw on (default: a new figure). Returns the figure.
+
+    Parameters
+    ----------
+    result : SweepResult
+        The sweep.
+    road : str, optional
+        The road's name (default: the first).
+    axes : sequence of three matplotlib.axes.Axes, optional
+        Default: a new figure.
     """
     from quartercar.plotting.base import new_figure
 

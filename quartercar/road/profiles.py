@@ -229,6 +229,15 @@ def random_profile(road: Road, speed: float, contact_length: float) -> RoadProfi
     """The seeded random profile of ``road`` at ``speed`` [m/s] (cached).
 
     ``contact_length`` [m] is the tyre's ``2 l_op`` (0: no enveloping filter).
+
+    Parameters
+    ----------
+    road : Road
+        Class or S_d(Omega0), waviness, band, length and seed.
+    speed : float
+        Vehicle speed [m/s] (sets the temporal band limit).
+    contact_length : float
+        Tyre contact length ``2 l_op`` [m] (0: no enveloping filter).
     """
     if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
         raise ParameterError(f"speed must be a positive finite number [m/s], got {speed!r}")

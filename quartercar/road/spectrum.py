@@ -60,6 +60,13 @@ def tyre_filter(big_omega: Any, contact_length: Any) -> Any:
 
     ``H_f = sin(Omega l_op) / (Omega l_op)`` with ``l_op = contact_length / 2``;
     ``contact_length = 0`` gives 1 (point contact).
+
+    Parameters
+    ----------
+    big_omega : array_like or casadi symbol
+        Spatial angular frequency Omega [rad/m].
+    contact_length : float or casadi symbol
+        Tyre contact length ``2 l_op`` [m].
     """
     if _is_symbolic(big_omega, contact_length):
         x = 0.5 * big_omega * contact_length
@@ -97,6 +104,13 @@ def spatial_band(road: Road, speed: float) -> tuple[float, float]:
     """Band ``(Omega_lo, Omega_hi)`` [rad/m] kept at ``speed`` [m/s].
 
     Both the wavelength limits and the frequency limit ``band_hz`` apply.
+
+    Parameters
+    ----------
+    road : Road
+        The road (wavelength limits, band).
+    speed : float
+        Vehicle speed [m/s].
     """
     lo = 2.0 * math.pi / road.wavelength_max if math.isfinite(road.wavelength_max) else 0.0
     hi = 2.0 * math.pi / road.wavelength_min if road.wavelength_min > 0 else math.inf
@@ -105,7 +119,15 @@ def spatial_band(road: Road, speed: float) -> tuple[float, float]:
 
 
 def temporal_band(road: Road, speed: float) -> tuple[float, float]:
-    """Band ``(omega_lo, omega_hi)`` [rad/s] kept at ``speed`` [m/s]."""
+    """Band ``(omega_lo, omega_hi)`` [rad/s] kept at ``speed`` [m/s].
+
+    Parameters
+    ----------
+    road : Road
+        The road (wavelength limits, band).
+    speed : float
+        Vehicle speed [m/s].
+    """
     lo, hi = spatial_band(road, speed)
     return speed * lo, speed * hi
 
@@ -115,6 +137,15 @@ def height_variance(road: Road, speed: float, contact_length: float = 0.0) -> fl
 
     The integral of the spatial PSD over :func:`spatial_band`, by adaptive
     quadrature in ``log Omega``. Used to check road realisations.
+
+    Parameters
+    ----------
+    road : Road
+        The road.
+    speed : float
+        Vehicle speed [m/s].
+    contact_length : float
+        Tyre contact length ``2 l_op`` [m] (0: no filter).
     """
     from scipy.integrate import quad
 

@@ -13,7 +13,7 @@ from _standin import fake_make_model
 
 from quartercar.paper import study as paper
 
-STUDIES = Path(__file__).resolve().parent.parent / "studies"
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
 EXPECTED = {
     "fig2_travel.py": {"fig2.png", "fig2.pdf"},
     "fig3_sigmas.py": {"fig3.png", "fig3.pdf"},
