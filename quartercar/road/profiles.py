@@ -28,9 +28,11 @@ approximated by a periodic cubic spline (computed by FFT, see
 
 Measured profile
 ----------------
-:meth:`RoadProfile.from_csv` reads ``distance, height`` [m] rows (an optional
-header line, then numbers; distance strictly increasing). The heights are
-taken relative to their mean and interpolated by a not-a-knot cubic spline;
+:meth:`RoadProfile.from_csv` reads ``distance, height`` rows and
+:meth:`RoadProfile.from_file` also OpenCRG files, through
+:mod:`quartercar.road.readers` (checks, units, and resampling of a
+non-uniform grid onto a uniform one). The heights are taken relative to their
+mean and interpolated by a not-a-knot cubic spline;
 the profile is not periodic, so a simulation must fit within it. It is used
 as given: no tyre filter is applied (a measured profile is taken to be the
 road under the tyre).
@@ -44,7 +46,6 @@ produced once per road and speed and shared by every damping value.
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 from functools import lru_cache
@@ -54,7 +55,7 @@ from typing import Any
 import numpy as np
 from numpy.fft import irfft
 
-from quartercar.errors import InputFileError, ParameterError
+from quartercar.errors import ParameterError
 from quartercar.parameters.core import Road
 from quartercar.road.spectrum import spatial_band, spatial_psd, tyre_filter
 
@@ -142,8 +143,18 @@ class RoadProfile:
         return out
 
     @classmethod
-    def from_csv(cls, path: str | Path) -> RoadProfile:
-        """Read a measured profile from a CSV file of ``distance, height`` [m].
+    def from_csv(cls, path: str | Path, height_unit: str = "m") -> RoadProfile:
+        """Read a measured profile from a CSV file of ``distance [m], height`` rows.
+
+        Parsing, checks and resampling are those of
+        :func:`quartercar.road.readers.read_csv`.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file.
+        height_unit : {"m", "mm"}
+            Unit of the height column.
 
         Raises
         ------
@@ -152,48 +163,34 @@ class RoadProfile:
             finite numbers, the distance is not strictly increasing, or there
             are fewer than 4 points. The message names the file and line.
         """
-        path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InputFileError(f"{path}: cannot read the road profile: {exc}") from exc
-        xs: list[float] = []
-        hs: list[float] = []
-        for lineno, row in enumerate(csv.reader(text.splitlines()), start=1):
-            if not row or all(not c.strip() for c in row) or row[0].lstrip().startswith("#"):
-                continue
-            if len(row) != 2:
-                raise InputFileError(
-                    f"{path}:{lineno}: expected 2 columns 'distance, height' [m], got {len(row)}"
-                )
-            try:
-                x, h = float(row[0]), float(row[1])
-            except ValueError as exc:
-                if not xs and not hs:  # a header line
-                    continue
-                raise InputFileError(
-                    f"{path}:{lineno}: expected two numbers 'distance, height' [m], got {row!r}"
-                ) from exc
-            if not (math.isfinite(x) and math.isfinite(h)):
-                raise InputFileError(
-                    f"{path}:{lineno}: distance and height must be finite numbers, got {row!r}"
-                )
-            if xs and not x > xs[-1]:
-                raise InputFileError(
-                    f"{path}:{lineno}: distance must increase strictly, got {x!r} after {xs[-1]!r}"
-                )
-            xs.append(x)
-            hs.append(h)
-        if len(xs) < 4:
-            raise InputFileError(
-                f"{path}: a road profile needs at least 4 points 'distance, height', got {len(xs)}"
-            )
-        xa = np.array(xs)
-        ha = np.array(hs)
-        ha -= ha.mean()
+        from quartercar.road.readers import read_csv
+
+        return cls.from_data(read_csv(path, height_unit))
+
+    @classmethod
+    def from_file(cls, path: str | Path, height_unit: str = "m") -> RoadProfile:
+        """Read a measured profile: OpenCRG for a ``.crg`` file, else CSV.
+
+        See :func:`quartercar.road.readers.read_profile_data`; ``height_unit``
+        (``"m"`` or ``"mm"``) applies to CSV heights.
+        """
+        from quartercar.road.readers import read_profile_data
+
+        return cls.from_data(read_profile_data(path, height_unit))
+
+    @classmethod
+    def from_data(cls, data: Any) -> RoadProfile:
+        """A measured profile from a :class:`quartercar.road.readers.ProfileData`.
+
+        The heights [m] are taken relative to their mean and interpolated by a
+        not-a-knot cubic spline on the data's uniform grid [m].
+        """
         from scipy.interpolate import CubicSpline  # only measured profiles need scipy
 
-        return cls(CubicSpline(xa, ha), float(xa[0]), float(xa[-1] - xa[0]), False, str(path))
+        x = np.asarray(data.distance, dtype=float)
+        h = np.asarray(data.height, dtype=float)
+        h = h - h.mean()
+        return cls(CubicSpline(x, h), float(x[0]), float(x[-1] - x[0]), False, str(data.source))
 
 
 def harmonics(road: Road, speed: float, contact_length: float) -> tuple[np.ndarray, np.ndarray]:
