@@ -9,6 +9,7 @@ import sys
 from collections.abc import Sequence
 
 from quartercar.cli.args import build_parser
+from quartercar.cli.classify_command import cmd_classify
 from quartercar.cli.commands import cmd_optimize, cmd_paper, cmd_simulate, cmd_sweep
 from quartercar.cli.design_commands import (
     cmd_asymmetric,
@@ -30,6 +31,7 @@ _COMMANDS = {
     "confidence": cmd_confidence,
     "asymmetric": cmd_asymmetric,
     "paper": cmd_paper,
+    "classify": cmd_classify,
 }
 
 

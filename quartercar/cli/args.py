@@ -16,6 +16,7 @@ import math
 from typing import NoReturn
 
 from quartercar import __version__
+from quartercar.cli.classify_command import add_classify
 from quartercar.parameters.core import ISO_CLASSES
 
 
@@ -371,4 +372,6 @@ def build_parser() -> argparse.ArgumentParser:
         help="parallel processes for the simulations (default: the cores; 1 runs serially)",
     )
     _common(pp)
+
+    add_classify(sub)
     return parser
