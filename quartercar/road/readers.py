@@ -171,7 +171,7 @@ def uniform_grid(
     if bad.size:
         i = bad[0]
         raise InputFileError(
-            f"{where(i)}: distance and height must be finite numbers, got {x[i]!r}, {h[i]!r} "
+            f"{where(i)}: distance and height must be finite numbers, got {x[i]:.10g}, {h[i]:.10g} "
             "(a gap in the data: fill or cut it)"
         )
     step = np.diff(x)
@@ -179,14 +179,14 @@ def uniform_grid(
     if bad.size:
         i = bad[0] + 1
         raise InputFileError(
-            f"{where(i)}: distance must increase strictly, got {x[i]!r} after {x[i - 1]!r}"
+            f"{where(i)}: distance must increase strictly, got {x[i]:.10g} after {x[i - 1]:.10g}"
         )
     dx = float(np.median(step))
     bad = np.flatnonzero(step > MAX_GAP_FACTOR * dx)
     if bad.size:
         i = bad[0] + 1
         raise InputFileError(
-            f"{where(i)}: distance jumps from {x[i - 1]!r} to {x[i]!r} m, more than "
+            f"{where(i)}: distance jumps from {x[i - 1]:.10g} to {x[i]:.10g} m, more than "
             f"{MAX_GAP_FACTOR:g} times the median step {dx:.6g} m (a gap in the data)"
         )
     if np.max(np.abs(step - dx)) <= UNIFORM_RTOL * dx:

@@ -1,0 +1,174 @@
+"""Profile readers: CSV units, resampling, clear errors, and an OpenCRG file
+written here that reads back."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from quartercar.errors import InputFileError, ParameterError
+from quartercar.road.profiles import RoadProfile
+from quartercar.road.readers import read_crg, read_csv, read_profile_data
+
+
+def _write(path, rows, header="distance,height"):
+    lines = ([header] if header else []) + [f"{a!r},{b!r}" for a, b in rows]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_mm_and_m_agree(tmp_path):
+    x = 0.1 * np.arange(200)
+    h = 0.004 * np.sin(x)
+    m = read_csv(_write(tmp_path / "m.csv", zip(x.tolist(), h.tolist(), strict=True)))
+    mm = read_csv(
+        _write(tmp_path / "mm.csv", zip(x.tolist(), (1000 * h).tolist(), strict=True)), "mm"
+    )
+    assert np.allclose(m.height, h, rtol=0, atol=1e-15)
+    assert np.allclose(mm.height, h, rtol=1e-12, atol=1e-15)
+    assert m.spacing == pytest.approx(0.1) and not m.resampled
+    with pytest.raises(ParameterError, match="height_unit"):
+        read_csv(tmp_path / "m.csv", "cm")
+
+
+def test_non_uniform_spacing_is_resampled_linearly(tmp_path):
+    rng = np.random.default_rng(1)
+    x = np.cumsum(rng.uniform(0.05, 0.15, 400))
+    h = 0.01 + 0.002 * x  # linear: linear interpolation reproduces it exactly
+    d = read_csv(_write(tmp_path / "nu.csv", zip(x.tolist(), h.tolist(), strict=True)))
+    assert d.resampled
+    step = np.diff(d.distance)
+    assert np.allclose(step, np.median(np.diff(x)), rtol=1e-12)
+    assert d.distance[0] == x[0] and d.distance[-1] <= x[-1] + 1e-12
+    assert x[-1] - d.distance[-1] < d.spacing
+    assert np.allclose(d.height, 0.01 + 0.002 * d.distance, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("distance,height\n0,0\n1,0\n2,nan\n3,0\n", r"bad\.csv:4: .*finite.*gap"),
+        ("distance,height\n0,0\n1,\n2,0\n3,0\n", r"bad\.csv:3: empty cell"),
+        ("0,0\n1,0\n0.5,0\n3,0\n", r"bad\.csv:3: distance must increase"),
+        ("0,0\n1,0\n2,0\n", r"bad\.csv: a road profile needs at least 4 points"),
+        ("0,0\n1,0,5\n2,0\n3,0\n", r"bad\.csv:2: expected 2 columns"),
+        ("0,0\n1,abc\n2,0\n3,0\n", r"bad\.csv:2: expected two numbers 'distance, height'"),
+        ("0,0\n1,0\n2,0\n30,0\n31,0\n", r"bad\.csv:4: distance jumps from 2 to 30 m.*gap"),
+        ("", r"at least 4 points"),
+    ],
+)
+def test_csv_errors_name_file_line_and_form(tmp_path, text, match):
+    f = tmp_path / "bad.csv"
+    f.write_text(text)
+    with pytest.raises(InputFileError, match=match):
+        read_csv(f)
+
+
+def test_comments_blank_lines_and_crlf(tmp_path):
+    f = tmp_path / "c.csv"
+    f.write_bytes(
+        b"# profilometer run 3\r\ndistance,height\r\n0,1\r\n\r\n0.5,2\r\n1,3\r\n1.5,4\r\n"
+    )
+    d = read_csv(f)
+    assert np.allclose(d.height, [1, 2, 3, 4]) and d.spacing == 0.5
+    with pytest.raises(InputFileError, match="cannot read"):
+        read_csv(tmp_path / "none.csv")
+
+
+def test_from_csv_uses_the_reader(tmp_path):
+    x = 0.2 * np.arange(100)
+    f = _write(tmp_path / "p.csv", zip(x.tolist(), (5 + 0 * x).tolist(), strict=True))
+    prof = RoadProfile.from_csv(f, height_unit="mm")
+    assert prof.length == pytest.approx(19.8) and np.allclose(prof.height(x), 0.0)
+
+
+def _crg_text(u0, du, columns, values, fmt="LRFI", missing=()):
+    width = 20 if fmt == "LDFI" else 10
+    per = 80 // width
+    head = [
+        "$CT",
+        "written by the quartercar tests",
+        "$",
+        "$ROAD_CRG",
+        f"REFERENCE_LINE_START_U = {u0}",
+        f"REFERENCE_LINE_INCREMENT = {du}   ! step along u",
+        "$",
+        "$KD_Definition",
+        f"#:{fmt}",
+        *[f"D:long section at v = {v:.3f},m" for v in columns],
+        "$",
+        "$$$$",
+    ]
+    rows = []
+    for i, row in enumerate(values):
+        cells = [
+            "*missing*".rjust(width) if (i, j) in missing else f"{val:{width}.{width - 3}f}"
+            for j, val in enumerate(row)
+        ]
+        for s in range(0, len(cells), per):
+            rows.append("".join(cells[s : s + per]))
+    return "\n".join(head + rows) + "\n"
+
+
+def test_opencrg_round_trip(tmp_path):
+    u0, du, n = 5.0, 0.25, 120
+    u = u0 + du * np.arange(n)
+    centre = 0.003 * np.sin(u) - 0.0123
+    cols = [-1.0, -0.5, 0.0, 0.5, 1.0]
+    values = np.column_stack([centre + 0.01 * v for v in cols])
+    values[np.arange(n) % 7 == 0, 2] *= -1  # negative numbers run into the previous field
+    f = tmp_path / "road.crg"
+    f.write_text(_crg_text(u0, du, cols, values, missing={(3, 0), (4, 4)}))
+    d = read_crg(f)
+    assert np.allclose(d.distance, u) and d.spacing == du
+    assert np.allclose(d.height, values[:, 2], rtol=0, atol=1e-7)
+    prof = RoadProfile.from_file(f)
+    assert prof.start == u0 and prof.length == pytest.approx(du * (n - 1))
+
+
+def test_opencrg_wrapped_rows_and_double_format(tmp_path):
+    n = 40
+    cols = [-2.0 + 0.5 * j for j in range(9)]  # 9 channels: rows wrap after 8 fields
+    vals = np.random.default_rng(2).normal(size=(n, 9)) * 1e-3
+    f = tmp_path / "wrap.crg"
+    f.write_text(_crg_text(0.0, 0.1, cols, vals))
+    assert np.allclose(read_crg(f).height, vals[:, 4], atol=1e-7)
+    g = tmp_path / "double.crg"
+    g.write_text(_crg_text(0.0, 0.1, cols, vals, fmt="LDFI"))
+    assert np.allclose(read_profile_data(g).height, vals[:, 4], atol=1e-15)
+
+
+def test_opencrg_errors(tmp_path):
+    vals = np.zeros((20, 3))
+    f = tmp_path / "gap.crg"
+    f.write_text(_crg_text(0.0, 0.5, [-1.0, 0.0, 1.0], vals, missing={(6, 1)}))
+    with pytest.raises(InputFileError, match=r"gap\.crg:\d+: .*finite.*gap"):
+        read_crg(f)
+    b = tmp_path / "bin.crg"
+    b.write_text(_crg_text(0.0, 0.5, [0.0], vals[:, :1]).replace("#:LRFI", "#:KRBI"))
+    with pytest.raises(InputFileError, match="binary OpenCRG"):
+        read_crg(b)
+    h = tmp_path / "nohead.crg"
+    h.write_text("$CT\nno sections\n$\n 0.0000000\n")
+    with pytest.raises(InputFileError, match=r"\$\$\$\$"):
+        read_crg(h)
+    with pytest.raises(ParameterError, match="OpenCRG heights are in m"):
+        read_profile_data(f, "mm")
+
+
+@pytest.mark.slow
+def test_csv_reader_speed_on_a_million_rows(tmp_path):
+    n = 1_000_000
+    x = 0.01 * np.arange(n)
+    h = 1e-3 * np.sin(0.7 * x)
+    f = tmp_path / "big.csv"
+    np.savetxt(f, np.column_stack([x, h]), delimiter=",", fmt="%.6f", header="distance,height")
+    t0 = time.perf_counter()
+    d = read_csv(f)
+    elapsed = time.perf_counter() - t0
+    assert d.height.size == n and not d.resampled
+    assert math.isclose(d.spacing, 0.01, rel_tol=1e-9)
+    assert elapsed < 1.0, f"read 1e6 rows in {elapsed:.2f} s"
