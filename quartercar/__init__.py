@@ -51,6 +51,7 @@ from quartercar.parameters import (
     paper_case,
 )
 from quartercar.response import make_model, simulate
+from quartercar.road import classify
 
 __all__ = [
     "ISO_CLASSES",
@@ -67,6 +68,7 @@ __all__ = [
     "Study",
     "Vehicle",
     "__version__",
+    "classify",
     "load_params",
     "make_model",
     "optimize",

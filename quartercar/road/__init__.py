@@ -1,7 +1,11 @@
-"""Road excitation: ISO 8608 spectra with the tyre's enveloping filter, and road
-profiles (random realisations and measured ones)."""
+"""Road excitation: ISO 8608 spectra with the tyre's enveloping filter, road
+profiles (random realisations and measured ones), their readers, and the ISO 8608
+classification and IRI of a measured profile."""
 
+from quartercar.road.classify import Classification, classify, iso_class, profile_psd
+from quartercar.road.iri import iri
 from quartercar.road.profiles import RoadProfile, random_profile
+from quartercar.road.readers import ProfileData, read_profile_data
 from quartercar.road.spectrum import (
     OMEGA0,
     height_variance,
@@ -14,9 +18,16 @@ from quartercar.road.spectrum import (
 
 __all__ = [
     "OMEGA0",
+    "Classification",
+    "ProfileData",
     "RoadProfile",
+    "classify",
     "height_variance",
+    "iri",
+    "iso_class",
+    "profile_psd",
     "random_profile",
+    "read_profile_data",
     "spatial_band",
     "spatial_psd",
     "temporal_band",
