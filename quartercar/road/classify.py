@@ -32,6 +32,21 @@ chi-square variable); each band's log is corrected by ``log(nu/2) - psi(nu/2)``
 with ``nu`` the band's equivalent degrees of freedom (two per segment and bin,
 times 0.9 for the half overlap of Hann windows).
 
+Accuracy
+--------
+On Gaussian profiles generated with a known ``(S_d(Omega0), w)``, 1 km long
+and sampled every 0.1 m, the free fit's ``log S_d(Omega0)`` has an rms error
+of 0.06 (about 6 %) and ``w`` one of 0.04, for ``w`` from 1.5 to 2.5 (40
+realisations each; largest errors 0.16 and 0.11). The stated error of the
+estimator for such a profile is three rms errors: ``S_d(Omega0)`` within a
+factor ``exp(0.2)`` and ``w`` within 0.15. The error shrinks roughly as the
+inverse square root of the length (4 km: 0.03 and 0.024; 300 m: 0.12 and
+0.07). The 95 % intervals are those of an ordinary regression, which treats
+the band values as independent; they held the true value in about 80-90 % of
+the trials, so read them as somewhat optimistic. The ``w = 2`` level equals the
+free fit's only when ``w = 2``; otherwise it is the ISO convention's value,
+which depends on the fit band.
+
 Segments
 --------
 The profile is also cut into consecutive segments of ``segment_length``
