@@ -275,10 +275,16 @@ def _bands(psd: ProfilePSD) -> tuple[np.ndarray, np.ndarray]:
         count = int(np.count_nonzero(sel))
         if count == 0:
             continue
+        mean = float(np.mean(psd.s[sel]))
+        if not mean > 0:
+            raise ParameterError(
+                f"the profile has no roughness between {a:.3g} and {b:.3g} cycles/m "
+                "(a zero spectrum); expected a measured, non-flat profile"
+            )
         nu = psd.dof * count
         log_om.append(math.log(2 * math.pi) + float(np.mean(np.log(psd.n[sel]))))
         bias = float(digamma(nu / 2) - math.log(nu / 2))
-        log_s.append(math.log(float(np.mean(psd.s[sel]))) - bias)
+        log_s.append(math.log(mean) - bias)
     if len(log_om) < MIN_BANDS:
         raise ParameterError(
             f"the profile resolves only {len(log_om)} third-octave band(s) between "

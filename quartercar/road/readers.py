@@ -25,7 +25,8 @@ reference line, in fields 10 (LRFI) or 20 (LDFI) characters wide, a row
 wrapped after 80 characters, a missing value written as a word starting with
 ``*``. The profile is the long section nearest to the reference line
 (``D:long section at v = X,m`` with the smallest ``|X|``, else the middle one
-of the ``D:long section N,m`` columns). If a ``D:reference line u,m`` column
+of the ``D:long section N,m`` columns). Lines starting with ``*`` are comments
+and ``!`` starts an inline comment (in the header sections). If a ``D:reference line u,m`` column
 is present, it gives the distance of each row; else the rows are
 ``REFERENCE_LINE_INCREMENT`` apart. Curvature, slope and banking of the
 reference line are ignored (a quarter car sees only the height along its
@@ -372,9 +373,11 @@ def _crg_header(lines: list[str], path: Path) -> tuple[dict[str, float], list[st
     fmt = "KRBI"
     section = None
     for i, raw in enumerate(lines):
-        line = raw.split("!", 1)[0].rstrip() if not raw.startswith("$CT") else raw
         if raw.startswith("$$$$"):
             return params, channels, fmt, i + 1
+        if raw.startswith("*"):  # a block comment
+            continue
+        line = raw.split("!", 1)[0].rstrip()  # an inline comment
         m = _SECTION.match(line)
         if m:
             section = m.group(1).upper()
@@ -407,7 +410,7 @@ def _crg_data(
     """The data block as a (rows, channels) array (NaN for missing values)."""
     per_record = 80 // width
     records = -(-n_channels // per_record)
-    body = [ln for ln in lines[start:]]
+    body = list(lines[start:])
     while body and not body[-1].strip():
         body.pop()
     if len(body) % records:

@@ -158,9 +158,25 @@ def test_result_dict_and_units():
         res.sd0 = 1.0  # frozen
 
 
-def test_too_short_profile_is_refused():
+def test_too_short_or_flat_profile_is_refused():
     with pytest.raises(ParameterError, match="third-octave"):
         classify(gaussian_profile(16e-6, 2.0, 6.0, 0.5, seed=0))
+    flat = ProfileData(0.1 * np.arange(2000), np.zeros(2000), 0.1, "flat")
+    with pytest.raises(ParameterError, match="no roughness"):
+        classify(flat)
+
+
+def test_segments_follow_a_change_of_road():
+    good = gaussian_profile(4e-6, 2.0, 600.0, 0.1, seed=21)  # class B
+    bad = gaussian_profile(256e-6, 2.0, 600.0, 0.1, seed=22)  # class E
+    h = np.concatenate([good.height, bad.height + good.height[-1] - bad.height[0]])
+    res = classify(ProfileData(0.1 * np.arange(h.size), h, 0.1, "B then E"))
+    classes = [s.iso_class for s in res.segments]
+    assert len(classes) == 11  # 1199.9 m: the last segment is 1000-1199.9 m
+    assert classes[:6] == ["B"] * 6 and classes[6:] == ["E"] * 5
+    # the IRI scales with the amplitude: sqrt(256 / 4) = 8 times rougher
+    ratio = np.mean([s.iri for s in res.segments[7:]]) / np.mean([s.iri for s in res.segments[:5]])
+    assert ratio == pytest.approx(8.0, rel=0.2)
 
 
 def test_plot():

@@ -127,6 +127,11 @@ def test_opencrg_round_trip(tmp_path):
     assert np.allclose(d.height, values[:, 2], rtol=0, atol=1e-7)
     prof = RoadProfile.from_file(f)
     assert prof.start == u0 and prof.length == pytest.approx(du * (n - 1))
+    # comments: '*' starts a comment line, '!' an inline comment
+    text = f.read_text().replace("$ROAD_CRG", "* a block comment\n$ROAD_CRG ! road parameters")
+    g = tmp_path / "commented.crg"
+    g.write_text(text.replace("#:LRFI", "* REFERENCE_LINE_INCREMENT = 9\n#:LRFI ! plain text"))
+    assert np.array_equal(read_crg(g).height, d.height)
 
 
 def test_opencrg_wrapped_rows_and_double_format(tmp_path):
@@ -155,6 +160,10 @@ def test_opencrg_errors(tmp_path):
     h.write_text("$CT\nno sections\n$\n 0.0000000\n")
     with pytest.raises(InputFileError, match=r"\$\$\$\$"):
         read_crg(h)
+    no_inc = tmp_path / "noinc.crg"
+    no_inc.write_text(f.read_text().replace("REFERENCE_LINE_INCREMENT", "X"))
+    with pytest.raises(InputFileError, match="REFERENCE_LINE_INCREMENT"):
+        read_crg(no_inc)
     with pytest.raises(ParameterError, match="OpenCRG heights are in m"):
         read_profile_data(f, "mm")
 
