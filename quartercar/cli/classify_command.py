@@ -68,10 +68,9 @@ def _segments_csv(result: Any) -> bytes:
 def cmd_classify(args: argparse.Namespace) -> int:
     """``quartercar classify``: read, classify, print, and optionally write files."""
     from quartercar.road.classify import classify
-    from quartercar.road.profiles import RoadProfile
+    from quartercar.road.readers import read_profile_data
 
-    profile = RoadProfile.from_file(args.profile, args.height_unit)
-    result = classify(profile)
+    result = classify(read_profile_data(args.profile, args.height_unit))
     data = {**result.to_dict(), "units": result.units()}
     written: list[str] = []
     if args.out:

@@ -504,11 +504,10 @@ def classify(profile: Any, segment_length: float = 100.0, level: float = 0.95) -
     edges = _segment_edges(float(x[0]), length, segment_length)
     segments = []
     for a, b in itertools.pairwise(edges):
-        sel = (x >= a - 1e-9 * dx) & (x <= b + 1e-9 * dx)
-        seg_h = h[sel]
-        seg_sd0, _ = fit_psd(_welch(seg_h, dx), level)
-        in_seg = (centre >= a) & (centre < b) if b < edges[-1] else centre >= a
-        seg_iri = 1000.0 * float(np.mean(stroke[in_seg])) if np.any(in_seg) else math.nan
+        i0, i1 = np.searchsorted(x, [a - 1e-9 * dx, b + 1e-9 * dx])  # x sorted
+        seg_sd0, _ = fit_psd(_welch(h[i0:i1], dx), level)
+        j0, j1 = np.searchsorted(centre, [a, b if b < edges[-1] else math.inf])
+        seg_iri = 1000.0 * float(np.mean(stroke[j0:j1])) if j1 > j0 else math.nan
         segments.append(Segment(a, b, seg_sd0, iso_class(seg_sd0), seg_iri))
     return Classification(
         sd0=sd0,
