@@ -454,8 +454,11 @@ class Classification:
         return dict(_UNITS)
 
     def plot(self) -> Any:
-        """Figure: the PSD over the ISO class bands with both fits, and the
-        class and IRI along the distance (:func:`quartercar.plotting.road.plot_classification`)."""
+        """The figure of the classification (matplotlib ``Figure``).
+
+        The PSD over the ISO class bands with both fits, and the class and IRI
+        along the distance: :func:`quartercar.plotting.road.plot_classification`.
+        """
         from quartercar.plotting.road import plot_classification
 
         return plot_classification(self)
