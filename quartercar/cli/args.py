@@ -16,6 +16,7 @@ import math
 from typing import Any, NoReturn
 
 from quartercar import __version__
+from quartercar.cli.classify_command import add_classify
 from quartercar.parameters.core import ISO_CLASSES
 
 
@@ -407,4 +408,5 @@ def build_parser() -> argparse.ArgumentParser:
     _add_confidence(sub)
     _add_asymmetric(sub)
     _add_paper(sub)
+    add_classify(sub)
     return parser
