@@ -50,7 +50,7 @@ from quartercar.parameters import (
     load_params,
     paper_case,
 )
-from quartercar.response import make_model, simulate
+from quartercar.response import SimulationOptions, make_model, simulate
 from quartercar.road import classify
 
 __all__ = [
@@ -64,6 +64,7 @@ __all__ = [
     "QuartercarError",
     "Road",
     "SimulationDivergedError",
+    "SimulationOptions",
     "SolverError",
     "Study",
     "Vehicle",

@@ -31,7 +31,7 @@ Solution
 --------
 Ipopt (``casadi.nlpsol``) over ``(gamma, s)`` with exact gradients:
 ``d sigma / d gamma`` and ``d sigma / d s`` from one forward-AD run of the
-compiled simulation (:class:`quartercar.simulate.SigmaJet`), memoised per
+compiled simulation (:class:`quartercar.response.timedomain.SigmaJet`), memoised per
 point; limited-memory Hessian. It starts from the 2-D grid optimum and is
 checked against it: within one grid cell and Qz not below the best grid Qz.
 """

@@ -15,7 +15,7 @@
 with gain 1. The weighted acceleration's std is the option
 ``weighting="iso2631"`` of the spectral statistics (the integrand of
 ``sigma_a`` is multiplied by ``|W_k(i omega)|^2``) and of the time-domain
-simulation (:mod:`quartercar.simulate`), where the filter is a state
+simulation (:mod:`quartercar.response.timedomain`), where the filter is a state
 extension: :func:`wk_state_space` realises ``W_k`` as a cascade of the four
 second-order sections ``H_h -> H_t -> H_s -> H_l``, each in controllable
 canonical form, 8 states, strictly proper (``D = 0``, because ``H_l`` is).
@@ -122,5 +122,5 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     return a, b, c, float(d)
 
 
-#: Comfort weightings of sigma_a: none, or ISO 2631-1 W_k (:mod:`quartercar.comfort`).
+#: Comfort weightings of sigma_a: none, or ISO 2631-1 W_k (:mod:`quartercar.models.iso2631`).
 WEIGHTINGS = ("none", "iso2631")

@@ -2,7 +2,7 @@
 
 The sweep evaluates sigma_a, sigma_F and sigma_uz on the gamma grid for every
 road and speed of a study (for the linear model by
-:mod:`quartercar.spectral`, for the non-linear one by simulation). The
+:mod:`quartercar.response.spectral`, for the non-linear one by simulation). The
 criteria of :mod:`quartercar.criteria` then give Qz on the grid; the best
 feasible grid point is the *grid optimum*.
 

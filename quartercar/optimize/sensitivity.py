@@ -111,7 +111,7 @@ def optimum_sensitivity(
         the expansion of sigma about ``(gamma0, theta0)`` with its exact
         (AD) first derivatives and ``d^2 sigma / d gamma d(gamma, theta)``,
         which is all the optimality condition needs
-        (:meth:`quartercar.simulated.SimulatedModel.sensitivity_function`).
+        (:meth:`quartercar.response.timedomain.model.SimulatedModel.sensitivity_function`).
     road : Road
     speed_kmh : float
         [km/h]

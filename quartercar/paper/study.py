@@ -2,8 +2,8 @@
 
 :func:`run_study` runs the grid sweep (3 roads x 4 speeds x 26 gamma for the
 paper case) and the optimum (grid and Ipopt NLP, both weight sets) for three
-model variants, all through the one :class:`~quartercar.optimize.SigmaModel`
-interface of :func:`~quartercar.optimize.make_model`:
+model variants, all through the one :class:`~quartercar.response.base.ResponseModel`
+interface of :func:`~quartercar.make_model`:
 
 * ``linear``: ``make_model("linear", params)``;
 * ``nonlinear``: ``make_model("nonlinear", params, friction=F_T, **options)``

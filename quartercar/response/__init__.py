@@ -5,13 +5,19 @@ behind one :class:`~quartercar.response.base.ResponseModel` interface."""
 from quartercar.response.base import SENSITIVITY_PARAMS, ResponseModel
 from quartercar.response.factory import make_model
 from quartercar.response.spectral import LinearSpectral, SpectralSettings
-from quartercar.response.timedomain import SimulatedModel, SimulationResult, simulate
+from quartercar.response.timedomain import (
+    SimulatedModel,
+    SimulationOptions,
+    SimulationResult,
+    simulate,
+)
 
 __all__ = [
     "SENSITIVITY_PARAMS",
     "LinearSpectral",
     "ResponseModel",
     "SimulatedModel",
+    "SimulationOptions",
     "SimulationResult",
     "SpectralSettings",
     "make_model",

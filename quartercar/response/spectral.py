@@ -9,7 +9,7 @@ deflection),
                  |H_y(i\omega)|^2 \, d\omega ,
 
 with the one-sided, tyre-filtered temporal road PSD ``S_zeta``
-(:func:`quartercar.roads.temporal_psd`) and the band
+(:func:`quartercar.road.spectrum.temporal_psd`) and the band
 ``omega_lo = v Omega_min``, ``omega_hi = min(v Omega_max, 2 pi band_hz)``.
 
 Quadrature: composite Gauss-Legendre in ``log omega`` over the band, with

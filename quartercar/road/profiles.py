@@ -11,9 +11,9 @@ A profile periodic over its length ``L`` is the sum of harmonics at
     A_k = \sqrt{2\, |H_f(\Omega_k)|^2 S_d(\Omega_k)\, \Delta\Omega_k},
 
 with the one-sided spatial PSD ``S_d``, the tyre's fixed-footprint filter
-``|H_f|^2`` (:func:`quartercar.roads.tyre_filter`), and ``dOmega_k`` the part
+``|H_f|^2`` (:func:`quartercar.road.spectrum.tyre_filter`), and ``dOmega_k`` the part
 of the bin ``[Omega_k - dOmega/2, Omega_k + dOmega/2]`` inside the band
-:func:`quartercar.roads.spatial_band` (wavelength and frequency limits, so the
+:func:`quartercar.road.spectrum.spatial_band` (wavelength and frequency limits, so the
 band depends on the speed when ``band_hz`` is the tighter limit). The phases
 ``phi_k`` are uniform on ``[0, 2 pi)`` from ``numpy.random.default_rng(seed)``,
 drawn for ``k = 1, 2, ...`` in order, so a seed gives the same road at every

@@ -15,8 +15,8 @@ Conventions (DESIGN.md section 3). All spectra are **one-sided**:
   frequencies up to ``band_hz``, both limits together.
 
 The functions here accept numpy arrays or CasADi symbols, so the spectral
-statistics (:mod:`quartercar.spectral`) and the road realisations
-(:mod:`quartercar.realisation`) use one set of equations.
+statistics (:mod:`quartercar.response.spectral`) and the road realisations
+(:mod:`quartercar.road.profiles`) use one set of equations.
 """
 
 from __future__ import annotations

@@ -3,12 +3,14 @@ chunk after chunk over a sampled road, with forward-mode derivatives."""
 
 from quartercar.response.timedomain.graph import DEFAULT_DT, DEFAULT_SETTLE
 from quartercar.response.timedomain.model import SimulatedModel
+from quartercar.response.timedomain.options import SimulationOptions
 from quartercar.response.timedomain.run import SimulationResult, simulate, simulate_sweep
 
 __all__ = [
     "DEFAULT_DT",
     "DEFAULT_SETTLE",
     "SimulatedModel",
+    "SimulationOptions",
     "SimulationResult",
     "simulate",
     "simulate_sweep",

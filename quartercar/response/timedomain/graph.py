@@ -3,14 +3,14 @@
 Method
 ------
 Fixed-step classical RK4. The road input ``[zeta, zeta']`` is sampled from
-the road's cubic spline (:mod:`quartercar.realisation`) at the start, middle
+the road's cubic spline (:mod:`quartercar.road.profiles`) at the start, middle
 and end of every step, once per road and speed, and shared by every damping
 value of a sweep (common random numbers).
 
 The step is a CasADi SX expression; :data:`STEPS_PER_BLOCK` steps are
 inlined into one SX block, and :data:`BLOCKS_PER_CHUNK` blocks are chained by
 ``mapaccum`` into a *chunk* of :data:`CHUNK_STEPS` steps, which is generated
-as C and compiled at ``-O3`` (:mod:`quartercar.compile`, cached on disk per
+as C and compiled at ``-O3`` (:mod:`quartercar.response.timedomain.compile`, cached on disk per
 model structure and CasADi version). A run of any length is a ``mapaccum``
 of the compiled chunk over ``ceil(n / CHUNK_STEPS)`` chunks (the last padded
 with steps that are not counted), evaluated once with the numpy arrays handed
@@ -71,7 +71,7 @@ plain run). It inlines
 Comfort weighting
 -----------------
 With ``weighting="iso2631"`` the ISO 2631-1 ``W_k`` filter
-(:func:`quartercar.comfort.wk_state_space`, 8 states) is a state extension
+(:func:`quartercar.models.iso2631.wk_state_space`, 8 states) is a state extension
 driven by ``z1''`` and integrated by the same RK4 steps; its output, the
 weighted acceleration, replaces ``z1''`` in the sums, so ``sigma_a`` is the
 weighted one (sigma_F and sigma_uz are unchanged). Its fastest poles (the

@@ -2,7 +2,7 @@
 
 :class:`SimulatedModel` gives :mod:`quartercar.optimize` what it needs from
 the non-linear model (or from the linear one simulated, as a check): the
-sigma's on the gamma grid, from :func:`quartercar.simulate.simulate_sweep`
+sigma's on the gamma grid, from :func:`quartercar.response.timedomain.simulate_sweep`
 (one road realisation per road and speed, shared by every gamma: common
 random numbers), and a CasADi Function ``(gamma, p) -> sigma's`` for Ipopt
 whose gradient is forward/reverse AD through the compiled simulation (Ipopt
@@ -13,7 +13,7 @@ when one is given; results do not depend on it.
 
 Sensitivities (:meth:`SimulatedModel.sensitivity_function`)
 ------------------------------------------------------------
-For :func:`quartercar.sensitivity.optimum_sensitivity`, every derivative is
+For :func:`quartercar.optimize.sensitivity.optimum_sensitivity`, every derivative is
 forward-mode AD through the compiled simulation (:class:`SigmaJet`: a
 second-order, forward-over-forward chunk; one run per parameter direction
 gives ``d sigma/d theta_j`` and ``d^2 sigma/d gamma d theta_j``), no
@@ -29,7 +29,7 @@ re-solving and no finite differences. How each parameter enters the run:
   samples move by ``U / (2 sd0)``;
 * ``contact_length``: the tyre filter changes the harmonic amplitudes; the
   profile is linear in them, so its derivative is the spline of their
-  analytic derivatives (:func:`quartercar.realisation.profile_derivative`);
+  analytic derivatives (:func:`quartercar.road.profiles.profile_derivative`);
 * ``speed_kmh``: differentiated at a fixed *spatial* step
   ``dx = v dt`` and a fixed number of steps (``dt = dx / v``, the settling
   distance fixed): the road samples stay at the same places, the step moves
@@ -158,12 +158,12 @@ class SimulatedModel:
     def sensitivity_function(
         self, road: Road, speed_kmh: float
     ) -> tuple[SimulatedSensitivity, np.ndarray, dict[str, tuple[int | None, float]]]:
-        """What :func:`~quartercar.sensitivity.optimum_sensitivity` needs.
+        """What :func:`~quartercar.optimize.sensitivity.optimum_sensitivity` needs.
 
         Returns ``(jets, theta0, names)``: a :class:`SimulatedSensitivity`
         (sigma's derivatives by forward AD through the simulation), the
         parameter values ``theta0`` in the order of
-        :data:`~quartercar.sensitivity.SENSITIVITY_PARAMS` (speed in km/h)
+        :data:`~quartercar.optimize.sensitivity.SENSITIVITY_PARAMS` (speed in km/h)
         and where each sits (scale 1). Friction maps to None for the linear
         model.
         """
