@@ -1,0 +1,162 @@
+"""The command-line and parameter-file reference, generated from the code.
+
+``python -m quartercar.cli.reference > docs/cli.md`` writes it; a test checks
+that ``docs/cli.md`` is what this module generates, so the reference cannot
+fall behind the parser or the parameter dataclasses.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import inspect
+import re
+import sys
+from typing import Any
+
+from quartercar.cli.args import build_parser
+from quartercar.parameters.core import NonlinearParams, Road, Study, Vehicle
+
+__all__ = ["cli_reference", "field_docs"]
+
+_HEADER = """# Command-line and parameter-file reference
+
+Generated from the code by `python -m quartercar.cli.reference`; do not edit
+by hand. Speeds are in km/h, everything else in SI units. Every command exits
+0 on success, 2 for bad input (one line on stderr naming the flag or key and
+what it expects), 1 for an internal error (`--debug` shows the traceback),
+130 on Ctrl-C and 143 on SIGTERM; files are written all or nothing.
+"""
+
+
+def _default(action: argparse.Action) -> str:
+    d = action.default
+    if d is None or d is argparse.SUPPRESS or (action.nargs == 0 and d is False):
+        return ""
+    if isinstance(d, (list, tuple)):
+        return " ".join(str(v) for v in d)
+    return str(d)
+
+
+def _flag_rows(parser: argparse.ArgumentParser) -> list[str]:
+    rows = []
+    for action in parser._actions:
+        if isinstance(action, argparse._HelpAction):
+            continue
+        names = ", ".join(f"`{s}`" for s in action.option_strings) or f"`{action.dest}`"
+        if action.choices is not None and not isinstance(action.choices, dict):
+            value = ", ".join(f"`{c}`" for c in action.choices)
+        elif action.nargs == 0:
+            value = ""
+        else:
+            value = str(action.metavar or action.dest.upper())
+            if isinstance(action.metavar, tuple):
+                value = " ".join(action.metavar)
+        help_text = (action.help or "").replace("|", "/").replace("\n", " ")
+        if help_text == argparse.SUPPRESS:
+            continue
+        rows.append(f"| {names} | {value} | {_default(action)} | {help_text} |")
+    return rows
+
+
+def _commands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return dict(action.choices)
+    return {}
+
+
+def field_docs(cls: type) -> list[tuple[str, str, str, str]]:
+    """``(name, type, default, description)`` of each field of a parameter dataclass.
+
+    The descriptions come from the numpydoc ``Parameters`` (or ``Attributes``)
+    section of the class docstring.
+
+    Parameters
+    ----------
+    cls : type
+        A frozen parameter dataclass (:class:`~quartercar.parameters.Vehicle`, ...).
+    """
+    doc = inspect.getdoc(cls) or ""
+    described: dict[str, tuple[str, str]] = {}
+    section = re.search(r"(Parameters|Attributes)\n-+\n(.*?)(\n\n[A-Z][a-z]+\n-+\n|\Z)", doc, re.S)
+    if section:
+        name = None
+        for line in section.group(2).splitlines():
+            head = re.match(r"(\w[\w, ]*?)\s*:\s*(.*)$", line)
+            if head and not line.startswith(" "):
+                names = [n.strip() for n in head.group(1).split(",")]
+                for n in names:
+                    described[n] = (head.group(2).strip(), "")
+                name = names
+            elif name and line.strip():
+                for n in name:
+                    t, d = described[n]
+                    described[n] = (t, (d + " " + line.strip()).strip())
+    out = []
+    for f in dataclasses.fields(cls):
+        if f.name.startswith("_") or not f.init:
+            continue
+        t, d = described.get(f.name, ("", ""))
+        if f.default is not dataclasses.MISSING:
+            default = repr(f.default)
+        elif f.default_factory is not dataclasses.MISSING:
+            default = repr(f.default_factory())
+        else:
+            default = "required"
+        out.append((f.name, t, default, d))
+    return out
+
+
+def _toml_section() -> list[str]:
+    lines = [
+        "## Parameter files (TOML)",
+        "",
+        "`--params FILE.toml` replaces the paper case table by table; an absent",
+        "table or key keeps the paper case's value. An unknown key (with a",
+        "suggestion), a missing required key, a wrong type or a value outside its",
+        "range is an error naming the key and its line.",
+        "",
+    ]
+    road_keys = {"class": ("str", "''", "ISO 8608 class A-H (sets sd0 to the class mean)")}
+    for table, cls in (
+        ("vehicle", Vehicle),
+        ("nonlinear", NonlinearParams),
+        ("road", Road),
+        ("study", Study),
+    ):
+        lines += [f"### [{table}]", "", "| key | type | default | meaning |", "|---|---|---|---|"]
+        rows = field_docs(cls)
+        if table == "road":
+            rows = [(k, *v) for k, v in road_keys.items()] + [r for r in rows if r[0] != "name"]
+        for name, t, default, d in rows:
+            lines.append(
+                f"| `{name}` | {t.replace('|', '/')} | {default} | {d.replace('|', '/')} |"
+            )
+        lines.append("")
+    return lines
+
+
+def cli_reference() -> str:
+    """The reference as Markdown: every sub-command and flag, every TOML key."""
+    parser = build_parser()
+    lines = [_HEADER]
+    for name, sub in _commands(parser).items():
+        lines += [f"## quartercar {name}", ""]
+        if sub.description:
+            lines += [sub.description.strip(), ""]
+        lines += ["| flag | value | default | meaning |", "|---|---|---|---|"]
+        lines += _flag_rows(sub)
+        lines.append("")
+    lines += _toml_section()
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def main(argv: Any = None) -> int:
+    """Print the reference (``python -m quartercar.cli.reference``)."""
+    sys.stdout.write(cli_reference())
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
