@@ -161,11 +161,25 @@ def feasibility_pattern(result: SweepResult, travel_limit: float) -> dict[tuple[
     for i, road in enumerate(result.roads):
         for j, v in enumerate(result.speeds_kmh):
             ok = TRAVEL_FACTOR * result.sigma[i, j, :, 2] <= travel_limit
-            out[(road.name, float(v))] = _pattern(ok, g)
+            out[(road.name, float(v))] = feasible_range(ok, g)
     return out
 
 
-def _pattern(ok: np.ndarray, g: np.ndarray) -> str:
+def feasible_range(ok: np.ndarray, g: np.ndarray) -> str:
+    """Where ``ok`` holds on the grid ``g``, in words.
+
+    Parameters
+    ----------
+    ok : numpy.ndarray of bool
+        Whether the travel constraint holds at each grid point.
+    g : numpy.ndarray
+        The gamma grid [-].
+
+    Returns
+    -------
+    str
+        ``"all"``, ``"none"``, ``"gamma >= g"``, ``"gamma <= g"`` or ``"mixed"``.
+    """
     if ok.all():
         return "all"
     if not ok.any():

@@ -213,11 +213,11 @@ def test_full_study_settings() -> None:
 
 def test_feasibility_pattern_words() -> None:
     g = np.array([0.1, 0.2, 0.3])
-    assert criteria._pattern(np.array([True, True, True]), g) == "all"
-    assert criteria._pattern(np.array([False, False, False]), g) == "none"
-    assert criteria._pattern(np.array([False, True, True]), g) == "gamma >= 0.20"
-    assert criteria._pattern(np.array([True, False, False]), g) == "gamma <= 0.10"
-    assert criteria._pattern(np.array([True, False, True]), g) == "mixed"
+    assert criteria.feasible_range(np.array([True, True, True]), g) == "all"
+    assert criteria.feasible_range(np.array([False, False, False]), g) == "none"
+    assert criteria.feasible_range(np.array([False, True, True]), g) == "gamma >= 0.20"
+    assert criteria.feasible_range(np.array([True, False, False]), g) == "gamma <= 0.10"
+    assert criteria.feasible_range(np.array([True, False, True]), g) == "mixed"
 
 
 def test_comparison_is_computed_not_hard_coded(standin, monkeypatch) -> None:
@@ -340,6 +340,7 @@ def test_progress_only_on_a_terminal(capsys) -> None:
     assert qio.Progress(enabled=False, stream=tty).enabled is False
 
 
-def test_bad_output_name() -> None:
+def test_bad_output_name(tmp_path) -> None:
     with pytest.raises(ParameterError, match="outputs must be among"):
-        report._needs(["fig9"])
+        report.run(tmp_path, outputs=["fig9"])
+    assert list(tmp_path.iterdir()) == []
