@@ -1,0 +1,385 @@
+"""Usage profiles: one suspension design for a mix of roads, speeds and loads.
+
+A usage file (TOML) holds a ``[design]`` table (the design variables, the
+criteria weights, the travel limit and an optional lift-off probability),
+its ``[design.bounds]`` and one ``[[case]]`` table per use::
+
+    [design]
+    variables = ["c1", "k1"]      # c1 [N s/m] and numeric [vehicle]/[nonlinear] keys
+    weights = [0.5, 0.5]          # w_k, w_b, summing to 1
+    travel_limit = 0.12           # r_zg [m]
+    lift_off_probability = 1e-3   # optional, per case
+    [design.bounds]
+    k1 = [25000.0, 60000.0]       # c1 default: gamma 0.10-0.60 of the base c1kr
+    [[case]]
+    road = "C"                    # ISO class; or sd0 = 2e-5; or profile = "road.csv"
+    speed_kmh = 60
+    extra_mass = 200.0            # payload on m1 [kg], default 0
+    probability = 0.2
+
+Probabilities are normalised to sum 1. Errors name the file, the key, its
+line and, for an unknown key, the closest known one.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from quartercar.errors import InputFileError, ParameterError
+from quartercar.parameters.core import ISO_CLASSES, NonlinearParams, Vehicle, field_names
+from quartercar.parameters.loader import _line_of, _suggest
+
+#: Keys of [vehicle] and [nonlinear] that can be design variables (numbers).
+VEHICLE_VARIABLES: tuple[str, ...] = tuple(field_names(Vehicle))
+NONLINEAR_VARIABLES: tuple[str, ...] = tuple(
+    n for n in field_names(NonlinearParams) if n != "spring_coeffs"
+)
+#: Every admissible design variable, ``c1`` [N s/m] first.
+DESIGN_VARIABLES: tuple[str, ...] = ("c1",) + VEHICLE_VARIABLES + NONLINEAR_VARIABLES
+
+_DESIGN_KEYS = ("variables", "weights", "travel_limit", "lift_off_probability", "bounds")
+_CASE_KEYS = ("road", "sd0", "profile", "speed_kmh", "extra_mass", "probability")
+_TOP_KEYS = ("design", "case")
+_WEIGHT_TOL = 1e-9
+
+
+def _number(value: Any, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
+        raise ParameterError(f"{what} must be a number, got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class UsageCase:
+    """One use of the vehicle.
+
+    Parameters
+    ----------
+    road : str, float or Path
+        An ISO 8608 class letter ("A"-"H"), a roughness ``S_d(Omega0)``
+        [m^3/rad], or the path of a measured profile (CSV of distance,
+        height; time-domain models only).
+    speed_kmh : float
+        Speed [km/h].
+    extra_mass : float
+        Payload on the sprung mass [kg] (``m1 -> m1 + extra_mass``), >= 0.
+    probability : float
+        Share of the vehicle's use [-], >= 0 (normalised in the profile).
+    """
+
+    road: str | float | Path
+    speed_kmh: float
+    extra_mass: float = 0.0
+    probability: float = 1.0
+
+    def __post_init__(self) -> None:
+        road = self.road
+        if isinstance(road, str):
+            if road.upper() not in ISO_CLASSES:
+                raise ParameterError(
+                    f"case.road must be an ISO class {', '.join(ISO_CLASSES)}, got {road!r} "
+                    "(use sd0 = ... for a roughness, profile = ... for a measured road)"
+                )
+            object.__setattr__(self, "road", road.upper())
+        elif isinstance(road, Path):
+            pass
+        else:
+            sd0 = _number(road, "case.sd0")
+            if not (math.isfinite(sd0) and sd0 > 0):
+                raise ParameterError(
+                    f"case.sd0 must be positive and finite [m^3/rad], got {road!r}"
+                )
+            object.__setattr__(self, "road", sd0)
+        v = _number(self.speed_kmh, "case.speed_kmh")
+        if not (math.isfinite(v) and v > 0):
+            raise ParameterError(f"case.speed_kmh must be positive and finite [km/h], got {v!r}")
+        dm = _number(self.extra_mass, "case.extra_mass")
+        if not (math.isfinite(dm) and dm >= 0):
+            raise ParameterError(f"case.extra_mass must be >= 0 and finite [kg], got {dm!r}")
+        p = _number(self.probability, "case.probability")
+        if not (math.isfinite(p) and p >= 0):
+            raise ParameterError(f"case.probability must be >= 0 and finite, got {p!r}")
+        object.__setattr__(self, "speed_kmh", v)
+        object.__setattr__(self, "extra_mass", dm)
+        object.__setattr__(self, "probability", p)
+
+    @property
+    def road_label(self) -> str:
+        """A short name of the road: the class, ``sd0=...`` or the file name."""
+        if isinstance(self.road, str):
+            return self.road
+        if isinstance(self.road, Path):
+            return self.road.name
+        return f"sd0={self.road:.3g}"
+
+
+@dataclass(frozen=True)
+class UsageProfile:
+    """A usage profile and what to design for it.
+
+    Parameters
+    ----------
+    cases : sequence of UsageCase
+        At least one; probabilities are normalised to sum 1 (their sum must
+        be positive).
+    variables : sequence of str
+        Design variables: ``"c1"`` [N s/m] and numeric keys of
+        ``[vehicle]`` / ``[nonlinear]`` (:data:`DESIGN_VARIABLES`), each once.
+    bounds : mapping of str to (float, float)
+        ``name -> (lo, hi)`` with ``lo < hi``, in the variable's SI unit.
+        Required for every variable but ``c1``, whose default is gamma
+        0.10-0.60 of the base vehicle's ``c1kr``.
+    weights : (float, float)
+        ``(w_k, w_b)`` in [0, 1], summing to 1.
+    travel_limit : float or None
+        ``r_zg`` [m]; None takes the parameters' study value.
+    lift_off_probability : float or None
+        ``p_max`` in (0, 0.5) of the per-case constraint
+        ``Phi(-F_static / sigma_F) <= p_max``; None: no such constraint.
+    """
+
+    cases: tuple[UsageCase, ...]
+    variables: tuple[str, ...] = ("c1",)
+    bounds: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    weights: tuple[float, float] = (0.5, 0.5)
+    travel_limit: float | None = None
+    lift_off_probability: float | None = None
+
+    def __post_init__(self) -> None:
+        cases = tuple(self.cases) if isinstance(self.cases, Sequence) else None
+        if not cases or not all(isinstance(c, UsageCase) for c in cases):
+            raise ParameterError("a usage profile needs at least one case (UsageCase)")
+        total = sum(c.probability for c in cases)
+        if not total > 0:
+            raise ParameterError("case.probability: the probabilities must not all be zero")
+        cases = tuple(
+            UsageCase(c.road, c.speed_kmh, c.extra_mass, c.probability / total) for c in cases
+        )
+        object.__setattr__(self, "cases", cases)
+        self._check_variables()
+        self._check_bounds()
+        w = self.weights
+        if not isinstance(w, Sequence) or isinstance(w, str) or len(w) != 2:
+            raise ParameterError(f"design.weights must be a pair [w_k, w_b], got {w!r}")
+        wk, wb = (_number(v, "design.weights") for v in w)
+        if not (0 <= wk <= 1 and 0 <= wb <= 1) or abs(wk + wb - 1) > _WEIGHT_TOL:
+            raise ParameterError(
+                f"design.weights must be two numbers in [0, 1] summing to 1, got {list(w)!r}"
+            )
+        object.__setattr__(self, "weights", (wk, wb))
+        if self.travel_limit is not None:
+            r = _number(self.travel_limit, "design.travel_limit")
+            if not (math.isfinite(r) and r > 0):
+                raise ParameterError(f"design.travel_limit must be positive [m], got {r!r}")
+            object.__setattr__(self, "travel_limit", r)
+        if self.lift_off_probability is not None:
+            p = _number(self.lift_off_probability, "design.lift_off_probability")
+            if not 0 < p < 0.5:
+                raise ParameterError(f"design.lift_off_probability must lie in (0, 0.5), got {p!r}")
+            object.__setattr__(self, "lift_off_probability", p)
+
+    def _check_variables(self) -> None:
+        names = self.variables
+        if isinstance(names, str) or not isinstance(names, Sequence) or not names:
+            raise ParameterError(
+                f"design.variables must be a non-empty list of names, got {names!r}"
+            )
+        for n in names:
+            if n not in DESIGN_VARIABLES:
+                hint = _suggest(str(n), list(DESIGN_VARIABLES))
+                raise ParameterError(
+                    f"design.variables: unknown variable {n!r}{hint}; expected c1 or a "
+                    "numeric [vehicle] / [nonlinear] key"
+                )
+        if len(set(names)) != len(names):
+            raise ParameterError(f"design.variables must not repeat a name, got {list(names)!r}")
+        object.__setattr__(self, "variables", tuple(names))
+
+    def _check_bounds(self) -> None:
+        checked: dict[str, tuple[float, float]] = {}
+        for name, pair in dict(self.bounds).items():
+            if name not in self.variables:
+                raise ParameterError(
+                    f"design.bounds.{name}: not a design variable"
+                    f"{_suggest(name, list(self.variables))}; the variables are "
+                    f"{', '.join(self.variables)}"
+                )
+            if isinstance(pair, str) or not isinstance(pair, Sequence) or len(pair) != 2:
+                raise ParameterError(f"design.bounds.{name} must be a pair [lo, hi], got {pair!r}")
+            lo, hi = (_number(v, f"design.bounds.{name}") for v in pair)
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                raise ParameterError(
+                    f"design.bounds.{name} must be finite with lo < hi, got {list(pair)!r}"
+                )
+            checked[name] = (lo, hi)
+        for name in self.variables:
+            if name != "c1" and name not in checked:
+                raise ParameterError(
+                    f"design.bounds.{name} is missing: every variable but c1 needs [lo, hi]"
+                )
+        object.__setattr__(self, "bounds", checked)
+
+    @property
+    def probabilities(self) -> tuple[float, ...]:
+        """The normalised probabilities ``p_i`` [-]."""
+        return tuple(c.probability for c in self.cases)
+
+
+def load_usage(path: str | Path) -> UsageProfile:
+    """Read a usage file (TOML); see the module docstring for its form.
+
+    A profile path of a case is taken relative to the usage file's folder.
+
+    Raises
+    ------
+    InputFileError
+        If the file is missing, unreadable or not valid TOML.
+    ParameterError
+        For an unknown or missing key, a wrong type or a bad value; the
+        message names the file, the key and its line.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputFileError(f"{p}: usage file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputFileError(f"{p}: cannot read usage file ({exc})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputFileError(f"{p}: invalid TOML: {exc}") from None
+    return usage_from_dict(data, source=str(p), text=text, folder=p.parent)
+
+
+def _case_line(text: str | None, index: int, key: str) -> str:
+    """' (line N)' of ``key`` in the ``index``-th ``[[case]]`` table, or ''."""
+    if not text:
+        return ""
+    seen = -1
+    inside = False
+    for n, line in enumerate(text.splitlines(), start=1):
+        s = line.strip()
+        if re.match(r"^\[\[\s*case\s*\]\]", s):
+            seen += 1
+            inside = seen == index
+            continue
+        if s.startswith("["):
+            inside = False
+            continue
+        if inside and re.match(rf"^{re.escape(key)}\s*=", s):
+            return f" (line {n})"
+    return ""
+
+
+def usage_from_dict(
+    data: Mapping[str, Any],
+    source: str = "<dict>",
+    text: str | None = None,
+    folder: Path | None = None,
+) -> UsageProfile:
+    """Build a :class:`UsageProfile` from a dictionary shaped like the file.
+
+    Parameters
+    ----------
+    data : mapping
+        ``{"design": {...}, "case": [{...}, ...]}``.
+    source : str
+        Name shown in the messages.
+    text : str, optional
+        The file's text, for line numbers.
+    folder : Path, optional
+        Folder that relative profile paths start from.
+    """
+    for key in data:
+        if key not in _TOP_KEYS:
+            raise ParameterError(
+                f"{source}: unknown table [{key}]{_line_of(text, key, key)}"
+                f"{_suggest(key, list(_TOP_KEYS))}; expected [design] and [[case]] tables"
+            )
+    design = data.get("design", {})
+    if not isinstance(design, dict):
+        raise ParameterError(f"{source}: design must be a table [design]")
+    for key in design:
+        if key not in _DESIGN_KEYS:
+            raise ParameterError(
+                f"{source}: unknown key design.{key}{_line_of(text, 'design', key)}"
+                f"{_suggest(key, list(_DESIGN_KEYS))}; expected one of {', '.join(_DESIGN_KEYS)}"
+            )
+    raw_cases = data.get("case")
+    if not isinstance(raw_cases, list) or not raw_cases:
+        raise ParameterError(f"{source}: expected at least one [[case]] table")
+    cases = [_case(c, i, source, text, folder) for i, c in enumerate(raw_cases)]
+    bounds = design.get("bounds", {})
+    if not isinstance(bounds, dict):
+        raise ParameterError(f"{source}: design.bounds must be a table [design.bounds]")
+    kwargs = {k: design[k] for k in _DESIGN_KEYS if k in design and k != "bounds"}
+    for k in ("variables", "weights"):
+        if k in kwargs:
+            if not isinstance(kwargs[k], list):
+                raise ParameterError(
+                    f"{source}: design.{k}{_line_of(text, 'design', k)} must be a list, "
+                    f"got {kwargs[k]!r}"
+                )
+            kwargs[k] = tuple(kwargs[k])
+    try:
+        return UsageProfile(cases=tuple(cases), bounds=bounds, **kwargs)
+    except ParameterError as exc:
+        msg = str(exc)
+        m = re.match(r"^(design|case)\.(\w+)(?:\.(\w+))?", msg)
+        line = ""
+        if m and m.group(1) == "design":
+            if m.group(2) == "bounds" and m.group(3):
+                line = _line_of(text, "design.bounds", m.group(3))
+            else:
+                line = _line_of(text, "design", m.group(2))
+        elif m:  # probabilities: name the first case's key
+            line = _case_line(text, 0, m.group(2))
+        raise ParameterError(f"{source}: {msg}{line}") from None
+
+
+def _case(tab: Any, index: int, source: str, text: str | None, folder: Path | None) -> UsageCase:
+    """One ``[[case]]`` table, checked, with errors naming it and its line."""
+    where = f"{source}: case {index + 1}"
+    if not isinstance(tab, dict):
+        raise ParameterError(f"{where}: expected a [[case]] table")
+    for key in tab:
+        if key not in _CASE_KEYS:
+            raise ParameterError(
+                f"{where}: unknown key case.{key}{_case_line(text, index, key)}"
+                f"{_suggest(key, list(_CASE_KEYS))}; expected one of {', '.join(_CASE_KEYS)}"
+            )
+    given = [k for k in ("road", "sd0", "profile") if k in tab]
+    if len(given) != 1:
+        raise ParameterError(
+            f"{where}: needs exactly one of road (an ISO class), sd0 [m^3/rad] and "
+            f"profile (a CSV file), got {', '.join(given) or 'none'}"
+        )
+    kind = given[0]
+    road: Any = tab[kind]
+    if kind == "profile":
+        if not isinstance(road, str):
+            raise ParameterError(
+                f"{where}: case.profile{_case_line(text, index, 'profile')} must be a file "
+                f"name, got {road!r}"
+            )
+        road = Path(road) if folder is None or Path(road).is_absolute() else folder / road
+    if "speed_kmh" not in tab:
+        raise ParameterError(f"{where}: missing required key case.speed_kmh [km/h]")
+    try:
+        return UsageCase(
+            road=road,
+            speed_kmh=tab["speed_kmh"],
+            extra_mass=tab.get("extra_mass", 0.0),
+            probability=tab.get("probability", 1.0),
+        )
+    except ParameterError as exc:
+        msg = str(exc)
+        key = msg.split(" ", 1)[0].split(".", 1)[-1]
+        raise ParameterError(f"{where}: {msg}{_case_line(text, index, key)}") from None
