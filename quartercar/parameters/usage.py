@@ -197,6 +197,10 @@ class UsageProfile:
                     f"design.variables: unknown variable {n!r}{hint}; expected c1 or a "
                     "numeric [vehicle] / [nonlinear] key"
                 )
+        if "c1" not in names:
+            raise ParameterError(
+                f"design.variables must include c1 (the damping), got {list(names)!r}"
+            )
         if len(set(names)) != len(names):
             raise ParameterError(f"design.variables must not repeat a name, got {list(names)!r}")
         object.__setattr__(self, "variables", tuple(names))

@@ -1,0 +1,510 @@
+"""One suspension design for a whole usage profile (:func:`design`).
+
+The problem (objective, constraints, frozen normalisation) is
+:class:`~quartercar.design.usage_problem.UsageProblem`. :func:`design`
+solves it with Ipopt (``casadi.nlpsol``, exact derivatives), started from the
+best feasible point of a cross-check:
+
+* one variable: the base design's gamma grid;
+* two variables: a full grid (``grid_points`` x ``grid_points``, at least
+  11 x 11) over the bounds;
+* more: a multistart over a scrambled Sobol sample of the bounds, Ipopt run
+  from the best few feasible points.
+
+The NLP's J must not fall below the best cross-check point's
+(:attr:`DesignResult.agrees_with_grid`); both are reported. For every case
+the result also gives the case's own optimum (the same variables, that
+case's Qz and constraints alone): what the compromise costs it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from quartercar.criteria import TRAVEL_FACTOR, qz
+from quartercar.design.usage_problem import ModelSpec, UsageProblem, lift_off_probability
+from quartercar.errors import ParameterError, SolverError
+from quartercar.optimize.nlp import IpoptSettings, run_ipopt
+from quartercar.parameters.core import Params
+from quartercar.parameters.usage import UsageProfile
+
+#: Tolerance [% of J] of "the NLP's J is not below the best grid point's".
+J_TOLERANCE = 1e-6
+#: Starts of the multistart (three or more variables) that Ipopt refines.
+N_REFINED_STARTS = 3
+
+
+@dataclass(frozen=True)
+class CaseDesign:
+    """How one case fares with the design, beside its own optimum.
+
+    Attributes
+    ----------
+    road : str
+        ISO class, ``sd0=...`` or the profile's file name.
+    speed_kmh, extra_mass, probability : float
+        [km/h], [kg], [-] (normalised).
+    sigma_a, sigma_F, sigma_uz : float
+        At the design [m/s^2], [N], [m].
+    Qz : float
+        The case's Qz at the design [%] (frozen normalisation).
+    travel_ok : bool
+        ``6 sigma_uz <= r_zg`` at the design.
+    lift_off_probability : float
+        ``Phi(-F_static / sigma_F)`` [-] at the design.
+    own_gamma : float or None
+        The case's single-case optimum ``c1 / c1kr`` (base vehicle) [-];
+        None if no design meets its constraints.
+    own_Qz : float or None
+        The Qz that optimum reaches [%].
+    own_design : dict
+        Its design ``{name: value}`` (SI units).
+    """
+
+    road: str
+    speed_kmh: float
+    extra_mass: float
+    probability: float
+    sigma_a: float
+    sigma_F: float
+    sigma_uz: float
+    Qz: float
+    travel_ok: bool
+    lift_off_probability: float
+    own_gamma: float | None
+    own_Qz: float | None
+    own_design: dict[str, float] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready fields (SI units, speed in km/h)."""
+        return {
+            "road": self.road,
+            "speed_kmh": self.speed_kmh,
+            "extra_mass": self.extra_mass,
+            "probability": self.probability,
+            "sigma_a": self.sigma_a,
+            "sigma_F": self.sigma_F,
+            "sigma_uz": self.sigma_uz,
+            "Qz": self.Qz,
+            "travel_ok": self.travel_ok,
+            "lift_off_probability": self.lift_off_probability,
+            "own_gamma": self.own_gamma,
+            "own_Qz": self.own_Qz,
+            "own_design": dict(self.own_design),
+        }
+
+
+_UNITS = {
+    "c1": "N s/m",
+    "m1": "kg",
+    "m2": "kg",
+    "k1": "N/m",
+    "k2": "N/m",
+    "c2": "N s/m",
+    "contact_length": "m",
+    "gamma": "-",
+    "objective": "%",
+    "Qz": "%",
+    "own_Qz": "%",
+    "own_gamma": "-",
+    "sigma_a": "m/s^2",
+    "sigma_F": "N",
+    "sigma_uz": "m",
+    "speed_kmh": "km/h",
+    "extra_mass": "kg",
+    "probability": "-",
+    "lift_off_probability": "-",
+    "travel_limit": "m",
+    "dJ_per_mm": "% per mm of r_zg",
+}
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """The design for a usage profile.
+
+    Attributes
+    ----------
+    model : str
+        ``"linear"`` or ``"nonlinear"``.
+    design : dict
+        ``{name: value}`` of the design variables (SI units).
+    gamma : float
+        ``c1 / c1kr`` of the base vehicle [-].
+    c1kr : float
+        ``c1kr`` of the base vehicle [N s/m].
+    objective : float
+        ``J = sum p_i Qz_i`` [%].
+    cases : tuple of CaseDesign
+    multipliers : dict
+        Active constraints with their multipliers: ``"travel"`` per case,
+        ``dJ_per_mm`` (J gained per mm more of ``r_zg``), their sum
+        ``travel_dJ_per_mm``, ``"lift_off"`` (J per unit relative increase of
+        a case's sigma_F limit) and ``"bounds"`` (J per unit increase of an
+        active bound, SI units).
+    grid : dict
+        The cross-check: ``kind``, ``points``, the best feasible point's
+        ``design`` and ``objective``.
+    travel_limit : float
+        ``r_zg`` [m].
+    lift_off_limit : float or None
+        ``p_max`` of the lift-off constraint.
+    solver_status : str
+    agrees_with_grid : bool
+        The NLP's J is not below the best grid point's (tolerance
+        :data:`J_TOLERANCE`).
+    sections : dict
+        ``{name: {"values", "J", "feasible"}}``: J along each variable
+        through the design (the others at the design), for the plot.
+    wall_s : float
+        Wall time of :func:`design` [s].
+    """
+
+    model: str
+    design: dict[str, float]
+    gamma: float
+    c1kr: float
+    objective: float
+    cases: tuple[CaseDesign, ...]
+    multipliers: dict[str, Any]
+    grid: dict[str, Any]
+    travel_limit: float
+    lift_off_limit: float | None
+    solver_status: str
+    agrees_with_grid: bool
+    sections: dict[str, dict[str, list]] = field(default_factory=dict, repr=False)
+    wall_s: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object (keys ``design, gamma, objective, cases, multipliers, grid``)."""
+        return {
+            "model": self.model,
+            "design": dict(self.design),
+            "gamma": self.gamma,
+            "c1kr": self.c1kr,
+            "objective": self.objective,
+            "cases": [c.to_dict() for c in self.cases],
+            "multipliers": self.multipliers,
+            "grid": self.grid,
+            "travel_limit": self.travel_limit,
+            "lift_off_limit": self.lift_off_limit,
+            "solver_status": self.solver_status,
+            "agrees_with_grid": self.agrees_with_grid,
+            "wall_s": self.wall_s,
+        }
+
+    def units(self) -> dict[str, str]:
+        """Units of the fields of :meth:`to_dict` and of the design variables."""
+        return dict(_UNITS)
+
+    def plot(self, axes: Any = None) -> Any:
+        """J along each variable and each case's Qz beside its own optimum.
+
+        See :func:`quartercar.plotting.usage.plot_design`; returns the figure.
+        """
+        from quartercar.plotting.usage import plot_design
+
+        return plot_design(self, axes)
+
+
+def _options(settings: IpoptSettings, hessian: str) -> dict[str, Any]:
+    opts = settings.options(hessian)
+    opts.pop("calc_lam_p", None)
+    return opts
+
+
+def _cross_check(
+    problem: UsageProblem, grid_points: int, seed: int
+) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(kind, points (n, n_x), J (n,), Qz (n_cases, n), g (n_g, n))`` of the cross-check."""
+    n_x = len(problem.names)
+    lo, hi = problem.lower, problem.upper
+    if n_x == 1:
+        c1 = problem.gammas * problem.c1kr
+        inside = (c1 >= lo[0] * (1 - 1e-12)) & (c1 <= hi[0] * (1 + 1e-12))
+        if inside.sum() >= 3:
+            return ("gamma grid",) + _from_sweep(problem, inside)
+        points = np.linspace(lo[0], hi[0], len(problem.gammas))[:, None]
+        kind = "grid"
+    elif n_x == 2:
+        if grid_points < 11:
+            raise ParameterError(f"grid_points must be at least 11, got {grid_points!r}")
+        axes = [np.linspace(lo[k], hi[k], grid_points) for k in range(2)]
+        a, b = np.meshgrid(*axes, indexing="ij")
+        points = np.column_stack([a.ravel(), b.ravel()])
+        kind = f"{grid_points}x{grid_points} grid"
+    else:
+        from scipy.stats import qmc
+
+        m = int(np.ceil(np.log2(16 * n_x)))
+        sample = qmc.Sobol(n_x, scramble=True, seed=seed).random_base2(m)
+        points = lo + sample * (hi - lo)
+        kind = "multistart"
+    out = problem.function.map(points.shape[0])(
+        (points / problem.scale).T,
+        np.repeat(problem.probabilities[:, None], points.shape[0], axis=1),
+    )
+    return kind, points, np.asarray(out[0]).ravel(), np.asarray(out[1]), np.asarray(out[2])
+
+
+def _from_sweep(problem: UsageProblem, inside: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The 1-D cross-check from the normalisation sweep itself (no new runs)."""
+    s = problem.grid_sigma[:, inside]
+    q = np.array(
+        [qz(s[i, :, 0], s[i, :, 1], problem.norms[i], problem.usage.weights) for i in range(len(s))]
+    )
+    j = problem.probabilities @ q
+    g = [1000.0 * TRAVEL_FACTOR * s[:, :, 2]]
+    if problem.z is not None:
+        fstat = np.array(
+            [
+                (c.params.vehicle.m1 + c.params.vehicle.m2) * c.params.vehicle.g
+                for c in problem.cases
+            ]
+        )
+        g.append(s[:, :, 1] * problem.z / fstat[:, None])
+    points = (problem.gammas[inside] * problem.c1kr)[:, None]
+    return points, j, q, np.concatenate(g, axis=0)
+
+
+def _case_g(problem: UsageProblem, g: np.ndarray, i: int) -> np.ndarray:
+    """Rows of the constraint values ``g`` that belong to case ``i``."""
+    n = len(problem.cases)
+    rows = [i] + ([n + i] if problem.z is not None else [])
+    return g[rows]
+
+
+def _best(j: np.ndarray, ok: np.ndarray, violation: np.ndarray) -> int:
+    if ok.any():
+        return int(np.argmax(np.where(ok, j, -np.inf)))
+    return int(np.argmin(violation))
+
+
+def _solve(
+    problem: UsageProblem,
+    case: int | None,
+    x0: np.ndarray,
+    settings: IpoptSettings,
+) -> tuple[np.ndarray, dict[str, Any], str]:
+    """Ipopt from ``x0`` (SI) for the profile (``case`` None) or one case."""
+    solver = problem.solver(case, _options(settings, problem.hessian()))
+    if case is None:
+        p = problem.probabilities
+        ubg = problem.bounds_g(p)
+    else:
+        p = np.zeros(0)
+        ubg = np.array([1000.0 * problem.travel_limit] + ([1.0] if problem.z is not None else []))
+    sol, status = run_ipopt(
+        solver,
+        x0=problem.to_scaled(x0),
+        lbx=problem.lower / problem.scale,
+        ubx=problem.upper / problem.scale,
+        p=p,
+        ubg=ubg,
+    )
+    return np.asarray(sol["x"]).ravel() * problem.scale, sol, status
+
+
+def design(
+    model: ModelSpec,
+    params: Params,
+    usage: UsageProfile,
+    *,
+    grid_points: int = 11,
+    settings: IpoptSettings = IpoptSettings(),
+    seed: int = 0,
+) -> DesignResult:
+    """The one design that maximises ``J = sum p_i Qz_i`` over a usage profile.
+
+    Parameters
+    ----------
+    model : str or callable
+        ``"linear"``, ``"nonlinear"`` or a factory ``params -> ResponseModel``
+        (called once per payload).
+    params : Params
+        The base (empty) vehicle; its study's gamma grid is the normalisation
+        grid.
+    usage : UsageProfile
+    grid_points : int
+        Points per axis of the 2-D cross-check grid (>= 11).
+    settings : IpoptSettings
+    seed : int
+        Seed of the multistart sample (three or more variables).
+
+    Raises
+    ------
+    ParameterError
+        For a bad argument or a variable the model cannot design.
+    SolverError
+        If Ipopt fails, or no design meets every case's constraints.
+    """
+    t0 = time.perf_counter()
+    problem = UsageProblem(model, params, usage)
+    kind, points, j, q, g = _cross_check(problem, grid_points, seed)
+    ok = problem.feasible(g)
+    viol = np.max(g / problem.bounds_g(problem.probabilities)[:, None], axis=0)
+    k = _best(j, ok, viol)
+    starts = [k]
+    if kind == "multistart" and ok.any():
+        order = np.argsort(np.where(ok, -j, np.inf))
+        starts = [int(i) for i in order[:N_REFINED_STARTS] if ok[i]]
+    best: tuple[float, np.ndarray, dict[str, Any], str] | None = None
+    for s in starts:
+        try:
+            x, sol, status = _solve(problem, None, points[s], settings)
+        except SolverError as exc:
+            if not ok.any():
+                raise SolverError(
+                    f"no design meets every case's constraints ({exc}); the closest grid "
+                    f"point is {_named(problem, points[k])}"
+                ) from None
+            raise
+        jx = float(-sol["f"])
+        if best is None or jx > best[0]:
+            best = (jx, x, sol, status)
+    assert best is not None
+    jx, x, sol, status = best
+    ev = problem.evaluate(x)
+    cases = _cases(problem, ev, points, q, g, settings)
+    grid = {
+        "kind": kind,
+        "points": int(points.shape[0]),
+        "design": _named(problem, points[k]),
+        "objective": float(j[k]),
+        "feasible": bool(ok[k]),
+    }
+    return DesignResult(
+        model=problem.model_name,
+        design=_named(problem, x),
+        gamma=float(_named(problem, x)["c1"] / problem.c1kr),
+        c1kr=problem.c1kr,
+        objective=float(np.ravel(ev["J"])[0]),
+        cases=cases,
+        multipliers=_multipliers(problem, sol, x),
+        grid=grid,
+        travel_limit=problem.travel_limit,
+        lift_off_limit=usage.lift_off_probability,
+        solver_status=status,
+        agrees_with_grid=bool(not ok[k] or jx >= j[k] - J_TOLERANCE),
+        sections=_sections(problem, x, kind, points, j, ok),
+        wall_s=time.perf_counter() - t0,
+    )
+
+
+def _named(problem: UsageProblem, x: np.ndarray) -> dict[str, float]:
+    return {n: float(v) for n, v in zip(problem.names, np.ravel(x), strict=True)}
+
+
+def _cases(
+    problem: UsageProblem,
+    ev: dict[str, np.ndarray],
+    points: np.ndarray,
+    q: np.ndarray,
+    g: np.ndarray,
+    settings: IpoptSettings,
+) -> tuple[CaseDesign, ...]:
+    """Each case at the design, and its own single-case optimum."""
+    out = []
+    sig, fstat = ev["sigma"], np.ravel(ev["F_static"])
+    for i, cs in enumerate(problem.cases):
+        gi = _case_g(problem, g, i)
+        ub = np.array([1000.0 * problem.travel_limit] + ([1.0] if problem.z is not None else []))
+        ok = np.all(gi <= ub[:, None] * (1 + 1e-9), axis=0)
+        own_gamma = own_q = None
+        own: dict[str, float] = {}
+        if ok.any():
+            k = int(np.argmax(np.where(ok, q[i], -np.inf)))
+            xo, sol, _ = _solve(problem, i, points[k], settings)
+            own = _named(problem, xo)
+            own_gamma = own["c1"] / problem.c1kr
+            own_q = float(-sol["f"])
+        c = cs.case
+        out.append(
+            CaseDesign(
+                road=c.road_label,
+                speed_kmh=c.speed_kmh,
+                extra_mass=c.extra_mass,
+                probability=c.probability,
+                sigma_a=float(sig[0, i]),
+                sigma_F=float(sig[1, i]),
+                sigma_uz=float(sig[2, i]),
+                Qz=float(np.ravel(ev["Qz"])[i]),
+                travel_ok=bool(TRAVEL_FACTOR * sig[2, i] <= problem.travel_limit * (1 + 1e-9)),
+                lift_off_probability=lift_off_probability(float(sig[1, i]), float(fstat[i])),
+                own_gamma=own_gamma,
+                own_Qz=own_q,
+                own_design=own,
+            )
+        )
+    return tuple(out)
+
+
+def _multipliers(problem: UsageProblem, sol: dict[str, Any], x: np.ndarray) -> dict[str, Any]:
+    """Active constraints and bounds with what relaxing them gains in J."""
+    lam_g = np.asarray(sol["lam_g"]).ravel()
+    lam_x = np.asarray(sol["lam_x"]).ravel()
+    n = len(problem.cases)
+    travel, lift = [], []
+    for i, cs in enumerate(problem.cases):
+        label = {
+            "case": i,
+            "road": cs.case.road_label,
+            "speed_kmh": cs.case.speed_kmh,
+            "extra_mass": cs.case.extra_mass,
+        }
+        if lam_g[i] > 1e-9:
+            travel.append({**label, "dJ_per_mm": float(lam_g[i])})
+        if problem.z is not None and lam_g[n + i] > 1e-9:
+            lift.append({**label, "dJ_per_relative_sigma_F_limit": float(lam_g[n + i])})
+    bounds = []
+    xv = np.ravel(x)
+    for k, name in enumerate(problem.names):
+        width = problem.upper[k] - problem.lower[k]
+        at_bound = min(abs(xv[k] - problem.lower[k]), abs(xv[k] - problem.upper[k])) <= 1e-7 * width
+        if at_bound and abs(lam_x[k]) > 1e-9:
+            side = "upper" if lam_x[k] > 0 else "lower"
+            bounds.append(
+                {"variable": name, "side": side, "dJ_per_unit": float(lam_x[k] / problem.scale[k])}
+            )
+    return {
+        "travel": travel,
+        "travel_dJ_per_mm": float(sum(t["dJ_per_mm"] for t in travel)),
+        "lift_off": lift,
+        "bounds": bounds,
+    }
+
+
+def _sections(
+    problem: UsageProblem,
+    x: np.ndarray,
+    kind: str,
+    points: np.ndarray,
+    j: np.ndarray,
+    ok: np.ndarray,
+    n: int = 41,
+) -> dict[str, dict[str, list]]:
+    """J along each variable through the design; the sweep itself for 1-D simulation."""
+    if not problem.spectral:
+        order = np.argsort(points[:, 0])
+        return {
+            problem.names[0]: {
+                "values": points[order, 0].tolist(),
+                "J": j[order].tolist(),
+                "feasible": ok[order].tolist(),
+            }
+        }
+    out = {}
+    for k, name in enumerate(problem.names):
+        pts = np.repeat(np.ravel(x)[None, :], n, axis=0)
+        pts[:, k] = np.linspace(problem.lower[k], problem.upper[k], n)
+        jj, gg = problem.evaluate_many(pts)
+        out[name] = {
+            "values": pts[:, k].tolist(),
+            "J": jj.tolist(),
+            "feasible": problem.feasible(gg).tolist(),
+        }
+    return out

@@ -1,0 +1,362 @@
+r"""The design problem of a usage profile as CasADi expressions.
+
+For a profile of cases ``i`` (road, speed ``V_i``, payload ``dm_i``,
+probability ``p_i``) and design variables ``x`` (``c1`` and numeric
+vehicle parameters):
+
+.. math::
+
+    \max_x\; J(x) = \sum_i p_i\, Qz_i(x) \quad\text{s.t.}\quad
+    6\,\sigma_{uz,i}(x) \le r_{zg}, \quad
+    \sigma_{F,i}(x) \le F_{static,i} / z \;(\text{optional}),\quad
+    x_{lo} \le x \le x_{hi},
+
+per case with ``p_i > 0``; ``F_static,i = (m1 + dm_i + m2) g`` and
+``z = Phi^-1(1 - p_max)`` (a Gaussian dynamic load lifts the wheel off with
+probability ``Phi(-F_static / sigma_F)``).
+
+``Qz_i`` is the paper's Qz with its normalisation **frozen**: computed once
+on the base design's gamma grid (every other variable at its base value):
+per case the maxima of sigma_a and sigma_F over the grid, and the WP offsets
+the grid minima of the normalised sigma_a and sigma_F over all cases of the
+same road and payload. Each ``Qz_i`` is then a fixed affine function of
+``sigma_a,i`` and ``sigma_F,i`` and J is smooth.
+
+Derivatives are exact: for the spectral (linear) model the design variables
+enter the parameter vector of the spectral sigma Function and CasADi
+differentiates the whole expression (exact Hessian); for the simulated
+(time-domain) models ``c1`` enters each case's memoised sigma callback, whose
+Jacobian is forward AD through the compiled simulation (Ipopt then uses a
+limited-memory Hessian). ``gamma`` is always ``c1 / c1kr`` of the *base*
+vehicle; each laden case turns ``c1`` into its own model's gamma.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from statistics import NormalDist
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
+from quartercar.errors import ParameterError
+from quartercar.models.linear import critical_damping
+from quartercar.optimize.nlp import resolve_travel_limit
+from quartercar.parameters.core import Params, Road
+from quartercar.parameters.laden import laden
+from quartercar.parameters.usage import UsageCase, UsageProfile
+from quartercar.response.base import ResponseModel
+from quartercar.response.factory import make_model
+from quartercar.response.spectral import SPECTRAL_PARAMS, LinearSpectral
+from quartercar.road.profiles import RoadProfile
+
+#: A model by name ("linear", "nonlinear") or a factory ``params -> model``.
+ModelSpec = str | Callable[[Params], ResponseModel]
+
+
+@dataclass(frozen=True, eq=False)
+class CaseSetup:
+    """One case, ready to evaluate.
+
+    Attributes
+    ----------
+    case : UsageCase
+    params : Params
+        The vehicle with this case's payload.
+    road : Road or RoadProfile
+    model : ResponseModel
+        The response model of ``params``.
+    c1kr : float
+        ``c1kr`` [N s/m] of the laden vehicle (the model's own gamma unit).
+    """
+
+    case: UsageCase
+    params: Params
+    road: Road | RoadProfile
+    model: ResponseModel
+    c1kr: float
+
+
+def _factory(model: ModelSpec) -> Callable[[Params], ResponseModel]:
+    if isinstance(model, str):
+        name = model
+        return lambda params: make_model(name, params)
+    if callable(model):
+        return model
+    raise ParameterError(f"model must be 'linear', 'nonlinear' or a factory, got {model!r}")
+
+
+def _road(case: UsageCase, params: Params, spectral: bool) -> Road | RoadProfile:
+    road = case.road
+    if isinstance(road, str):
+        return params.road.with_class(road)
+    if isinstance(road, float):
+        return replace(params.road, sd0=road, name=case.road_label)
+    if spectral:
+        raise ParameterError(
+            f"case road {case.road_label!r}: a measured profile needs a time-domain model "
+            "(--model nonlinear)"
+        )
+    return RoadProfile.from_csv(road)
+
+
+def _crit(vehicle: Any) -> float:
+    return float(critical_damping(vehicle.m1, vehicle.m2, vehicle.k1, vehicle.k2))
+
+
+class UsageProblem:
+    """The objective and constraints of a usage profile, frozen normalisation.
+
+    Parameters
+    ----------
+    model : str or callable
+        ``"linear"`` (spectral), ``"nonlinear"`` (simulation), or a factory
+        ``params -> ResponseModel`` (e.g. ``functools.partial(make_model,
+        "nonlinear", length=500.0)``), called once per payload.
+    params : Params
+        The base (empty) vehicle; ``params.study.gammas`` is the gamma grid
+        of the normalisation.
+    usage : UsageProfile
+
+    Attributes
+    ----------
+    names : tuple of str
+        Design variables.
+    lower, upper, base : numpy.ndarray
+        Bounds and base values of the variables (SI units); the base of
+        ``c1`` is the middle of its bounds.
+    c1kr : float
+        ``c1kr`` [N s/m] of the base vehicle.
+    gammas : numpy.ndarray
+        The base design's gamma grid [-].
+    grid_sigma : numpy.ndarray
+        ``(n_cases, n_gamma, 3)``: sigma's on that grid (the normalisation sweep).
+    norms : list of Normalisation
+        Per case.
+    travel_limit : float
+        ``r_zg`` [m].
+    z : float or None
+        ``Phi^-1(1 - p_max)`` of the lift-off constraint.
+    """
+
+    def __init__(self, model: ModelSpec, params: Params, usage: UsageProfile) -> None:
+        if not isinstance(usage, UsageProfile):
+            raise ParameterError("usage must be a UsageProfile (see load_usage)")
+        factory = _factory(model)
+        base_model = factory(params)
+        self.model_name = str(getattr(base_model, "name", "model"))
+        self.spectral = isinstance(base_model, LinearSpectral)
+        self.usage = usage
+        self.params = params
+        self.names = usage.variables
+        self._check_variables()
+        self.c1kr = _crit(params.vehicle)
+        self.travel_limit = resolve_travel_limit(params.study, usage.travel_limit)
+        p_max = usage.lift_off_probability
+        self.z = None if p_max is None else NormalDist().inv_cdf(1.0 - p_max)
+        nonlinear = self.model_name == "nonlinear"
+        models: dict[float, tuple[Params, ResponseModel]] = {0.0: (params, base_model)}
+        self.cases: list[CaseSetup] = []
+        for c in usage.cases:
+            if c.extra_mass not in models:
+                lp = laden(params, c.extra_mass, nonlinear=nonlinear)
+                models[c.extra_mass] = (lp, factory(lp))
+            lp, m = models[c.extra_mass]
+            self.cases.append(
+                CaseSetup(c, lp, _road(c, params, self.spectral), m, _crit(lp.vehicle))
+            )
+        self._bounds()
+        self.gammas = np.asarray(params.study.gammas, dtype=float)
+        self.grid_sigma = self._normalisation_sweep()
+        self.norms = self._normalisations()
+        self._build()
+
+    def _check_variables(self) -> None:
+        for name in self.names:
+            if name == "c1":
+                continue
+            if not self.spectral:
+                raise ParameterError(
+                    f"design variable {name!r}: the time-domain model designs c1 only "
+                    "(use --model linear for vehicle parameters)"
+                )
+            if name not in SPECTRAL_PARAMS:
+                raise ParameterError(
+                    f"design variable {name!r} does not enter the linear model; expected one "
+                    "of c1, m1, m2, k1, k2, c2, contact_length"
+                )
+
+    def _bounds(self) -> None:
+        veh = self.params.vehicle
+        lo, hi, base = [], [], []
+        g = self.params.study
+        for name in self.names:
+            if name == "c1":
+                b = self.usage.bounds.get("c1", (g.gamma_min * self.c1kr, g.gamma_max * self.c1kr))
+                base.append(0.5 * (b[0] + b[1]))
+            else:
+                b = self.usage.bounds[name]
+                base.append(float(getattr(veh, name)))
+            if b[0] <= 0:
+                raise ParameterError(f"design.bounds.{name} must be positive, got {list(b)!r}")
+            lo.append(b[0])
+            hi.append(b[1])
+        self.lower, self.upper = np.array(lo), np.array(hi)
+        self.base = np.array(base)
+        self.scale = np.maximum(np.abs(self.base), 0.5 * (self.lower + self.upper))
+
+    def _normalisation_sweep(self) -> np.ndarray:
+        """Sigma's of every case on the base design's gamma grid."""
+        out = np.empty((len(self.cases), len(self.gammas), 3))
+        for i, cs in enumerate(self.cases):
+            g_case = self.gammas * self.c1kr / cs.c1kr
+            out[i] = cs.model.grid([cs.road], [cs.case.speed_kmh], g_case)[0, 0]
+        if not np.all(np.isfinite(out)):
+            raise ParameterError("the normalisation sweep gave non-finite sigma's")
+        return out
+
+    def _normalisations(self) -> list[Normalisation]:
+        norms: list[Normalisation | None] = [None] * len(self.cases)
+        groups: dict[tuple[Any, float], list[int]] = {}
+        for i, cs in enumerate(self.cases):
+            groups.setdefault((cs.case.road, cs.case.extra_mass), []).append(i)
+        for idx in groups.values():
+            s = self.grid_sigma[idx]
+            for i, n in zip(idx, normalisation(s[:, :, 0], s[:, :, 1]), strict=True):
+                norms[i] = n
+        return [n for n in norms if n is not None]
+
+    def _case_sigma(self, cs: CaseSetup, x: dict[str, Any]) -> tuple[Any, Any]:
+        """``(sigma's (3x1), F_static)`` of one case as expressions of ``x``."""
+        fn, p_num, _ = cs.model.function(cs.road, cs.case.speed_kmh)
+        veh = cs.params.vehicle
+        if not self.spectral:
+            p0 = ca.DM(np.asarray(p_num, dtype=float).reshape(-1, 1))
+            return fn(x["c1"] / cs.c1kr, p0), (veh.m1 + veh.m2) * veh.g
+        entries = [ca.MX(float(v)) for v in np.asarray(p_num, dtype=float)]
+        for name, value in x.items():
+            if name == "c1":
+                continue
+            k = SPECTRAL_PARAMS.index(name)
+            entries[k] = value + cs.case.extra_mass if name == "m1" else value
+        p = ca.vertcat(*entries)
+        gamma = x["c1"] / critical_damping(p[0], p[1], p[2], p[3])
+        m1 = x.get("m1", self.params.vehicle.m1) + cs.case.extra_mass
+        m2 = x.get("m2", veh.m2)
+        return fn(gamma, p), (m1 + m2) * veh.g
+
+    def _build(self) -> None:
+        n_x, n_c = len(self.names), len(self.cases)
+        xs = ca.MX.sym("x", n_x)
+        w = ca.MX.sym("w", n_c)
+        x = {n: xs[k] * self.scale[k] for k, n in enumerate(self.names)}
+        sig, qzs, travel, lift, fstat = [], [], [], [], []
+        for i, cs in enumerate(self.cases):
+            s, f_static = self._case_sigma(cs, x)
+            sig.append(s)
+            qzs.append(qz(s[0], s[1], self.norms[i], self.usage.weights))
+            travel.append(1000.0 * TRAVEL_FACTOR * s[2])  # mm
+            lift.append(s[1] * (self.z or 1.0) / f_static)  # <= 1
+            fstat.append(f_static)
+        q = ca.vertcat(*qzs)
+        g = ca.vertcat(*travel, *lift) if self.z is not None else ca.vertcat(*travel)
+        self._xs, self._w = xs, w
+        self._J = ca.dot(w, q)
+        self._g = g
+        self.function = ca.Function(
+            "usage",
+            [xs, w],
+            [self._J, q, g, ca.horzcat(*sig), ca.vertcat(*fstat)],
+            ["x", "w"],
+            ["J", "Qz", "g", "sigma", "F_static"],
+        )
+        self._solvers: dict[tuple, ca.Function] = {}
+
+    # --- evaluation ----------------------------------------------------
+
+    @property
+    def probabilities(self) -> np.ndarray:
+        """``p_i`` [-]."""
+        return np.array(self.usage.probabilities)
+
+    def to_scaled(self, x: Any) -> np.ndarray:
+        """Design values (SI) to the solver's scaled variables."""
+        return np.asarray(x, dtype=float).reshape(-1) / self.scale
+
+    def evaluate(self, x: Any, w: Any = None) -> dict[str, np.ndarray]:
+        """J [%], Qz per case [%], constraints, sigma's (3, n) and F_static at ``x`` (SI)."""
+        w = self.probabilities if w is None else np.asarray(w, dtype=float)
+        out = self.function(self.to_scaled(x), w)
+        return {
+            k: np.asarray(v)
+            for k, v in zip(("J", "Qz", "g", "sigma", "F_static"), out, strict=True)
+        }
+
+    def evaluate_many(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """J (n,) and the constraint values (n_g, n) at ``points`` (n, n_x), SI units."""
+        pts = np.atleast_2d(np.asarray(points, dtype=float))
+        xs = (pts / self.scale).T
+        fmap = self.function.map(pts.shape[0])
+        out = fmap(xs, np.repeat(self.probabilities[:, None], pts.shape[0], axis=1))
+        return np.asarray(out[0]).ravel(), np.asarray(out[2])
+
+    def gradient(self, x: Any) -> np.ndarray:
+        """The exact gradient dJ/dx at ``x`` (SI units, per unit of each variable)."""
+        if not hasattr(self, "_grad"):
+            self._grad = ca.Function(
+                "usage_grad", [self._xs, self._w], [ca.gradient(self._J, self._xs)]
+            )
+        gs = np.asarray(self._grad(self.to_scaled(x), self.probabilities)).ravel()
+        return gs / self.scale
+
+    def bounds_g(self, w: np.ndarray) -> np.ndarray:
+        """Upper bounds of the constraints; cases with zero weight are unconstrained."""
+        active = np.asarray(w) > 0
+        ub = np.where(active, 1000.0 * self.travel_limit, np.inf)
+        if self.z is not None:
+            ub = np.concatenate([ub, np.where(active, 1.0, np.inf)])
+        return ub
+
+    def feasible(self, g: np.ndarray, w: np.ndarray | None = None, tol: float = 1e-9) -> np.ndarray:
+        """Whether constraint values ``g`` (n_g, ...) meet their bounds."""
+        w = self.probabilities if w is None else w
+        ub = self.bounds_g(w).reshape((-1,) + (1,) * (np.ndim(g) - 1))
+        return np.all(np.asarray(g) <= ub * (1 + tol) + tol, axis=0)
+
+    def solver(self, case: int | None, options: dict[str, Any]) -> ca.Function:
+        """Ipopt over the scaled variables; ``case`` None: the whole profile."""
+        key = (case, tuple(sorted(options.items())))
+        if key not in self._solvers:
+            if case is None:
+                f, g = -self._J, self._g
+                p = self._w
+            else:
+                f, g, p = self._case_problem(case)
+            nlp = {"x": self._xs, "f": f, "g": g, "p": p}
+            self._solvers[key] = ca.nlpsol(f"usage_nlp_{case}", "ipopt", nlp, options)
+        return self._solvers[key]
+
+    def _case_problem(self, i: int) -> tuple[Any, Any, Any]:
+        """``(-Qz_i, its constraints, no parameter)``: the case's own graph only."""
+        x = {n: self._xs[k] * self.scale[k] for k, n in enumerate(self.names)}
+        s, f_static = self._case_sigma(self.cases[i], x)
+        g = [1000.0 * TRAVEL_FACTOR * s[2]]
+        if self.z is not None:
+            g.append(s[1] * self.z / f_static)
+        f = -qz(s[0], s[1], self.norms[i], self.usage.weights)
+        return f, ca.vertcat(*g), ca.MX.sym("p", 0)
+
+    def hessian(self) -> str:
+        """Ipopt's Hessian mode: exact (spectral) or limited-memory (simulation)."""
+        return "exact" if self.spectral else "limited-memory"
+
+
+def lift_off_probability(sigma_F: float, f_static: float) -> float:
+    """``Phi(-F_static / sigma_F)`` [-], the Gaussian probability that ``Fz < 0``."""
+    if not sigma_F > 0:
+        return 0.0
+    return 0.5 * math.erfc(f_static / (sigma_F * math.sqrt(2.0)))
