@@ -10,6 +10,7 @@ from collections.abc import Sequence
 
 from quartercar.cli.args import build_parser
 from quartercar.cli.commands import cmd_optimize, cmd_paper, cmd_simulate, cmd_sweep
+from quartercar.cli.design_command import cmd_design
 from quartercar.cli.design_commands import (
     cmd_asymmetric,
     cmd_confidence,
@@ -29,6 +30,7 @@ _COMMANDS = {
     "pareto": cmd_pareto,
     "confidence": cmd_confidence,
     "asymmetric": cmd_asymmetric,
+    "design": cmd_design,
     "paper": cmd_paper,
 }
 

@@ -357,6 +357,10 @@ def build_parser() -> argparse.ArgumentParser:
     _study_output(asy)
     _common(asy)
 
+    from quartercar.cli.design_command import add_design
+
+    add_design(sub)
+
     pp = sub.add_parser("paper", help="reproduce the paper's study: figures 2-5, tables, report")
     pp.add_argument(
         "--out", metavar="DIR", default="results", help="output folder (default ./results)"
