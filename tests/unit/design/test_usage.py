@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import replace
+from statistics import NormalDist
 
 import numpy as np
 import pytest
@@ -87,6 +88,7 @@ def reference(params, cases, weights=W):
     def travel(c1, k1=base.k1):
         return np.array([6 * sig(c, c1, k1)[:, 2] for c in cases])
 
+    J.sigma = sig
     return J, travel
 
 
@@ -295,3 +297,28 @@ def test_laden_model_stays_at_rest_on_a_flat_road(paper) -> None:
     flat = RoadProfile(CubicSpline(x, np.zeros_like(x), bc_type="periodic"), 0.0, 400.0, True)
     res = simulate(laden(paper, 250.0), flat, 60.0, 0.3, model="nonlinear")
     assert max(res.sigma_a, res.sigma_F / 1e3, res.sigma_uz) < 1e-10
+
+
+def test_lift_off_constraint_decides(paper) -> None:
+    cases = [("C", 90.0, 0.0, 1.0)]
+    J, _ = reference(paper, cases)
+    c1kr = _crit(paper.vehicle)
+    c1 = np.linspace(0.1 * c1kr, 0.6 * c1kr, 2001)
+    v = paper.vehicle
+    f_static = (v.m1 + v.m2) * v.g
+    sig_f = J.sigma(cases[0], c1, v.k1)[:, 1]
+    free = design("linear", paper, _profile(cases))
+    # a limit between the smallest lift-off probability and the free optimum's
+    p_free = free.cases[0].lift_off_probability
+    p_best = NormalDist().cdf(-f_static / sig_f.min())
+    p_max = float(np.sqrt(p_free * p_best))
+    res = design("linear", paper, _profile(cases, lift_off_probability=p_max))
+    (case,) = res.cases
+    assert case.lift_off_probability == pytest.approx(p_max, rel=1e-5)
+    assert res.multipliers["lift_off"] and res.objective < free.objective
+    # reference: the best point of a fine gamma grid with sigma_F <= F_static / z
+    ok = sig_f <= f_static / NormalDist().inv_cdf(1 - p_max)
+    j = J(c1)
+    k = int(np.argmax(np.where(ok, j, -np.inf)))
+    assert res.objective >= j[k] - 1e-9
+    assert abs(res.design["c1"] - c1[k]) <= c1[1] - c1[0]
