@@ -10,6 +10,8 @@ nothing. Rows:
 * that sweep as a whole command run twice (process start included, the
   second run compile-free) against a plain C pipeline doing the same
   (``benchmarks/baseline.c``, built here with ``cc -O3``);
+* a usage-profile design (non-linear, 2 cases x c1) against the 26-gamma
+  sweep of its cases, and a linear one with 4 cases x 2 variables;
 * ``quartercar paper`` wall time (compiled code cached);
 * compile times of the plain, tangent and jet chunks in an empty cache, and
   the cost of a tangent and a jet run against a plain one;
@@ -299,6 +301,52 @@ def dt_convergence() -> None:
     )
 
 
+def usage_design() -> None:
+    """Usage-profile design: non-linear, 2 cases x c1, against the plain 26-gamma
+    sweep of the same cases (which the design contains: its normalisation); and
+    the linear model with 4 cases x (c1, k1)."""
+    from quartercar.design.usage import design
+    from quartercar.parameters import paper_case
+    from quartercar.parameters.laden import laden
+    from quartercar.parameters.usage import UsageCase, UsageProfile
+    from quartercar.response import make_model
+
+    params = paper_case()
+    two = UsageProfile(cases=(UsageCase("C", 60.0, 0.0, 0.5), UsageCase("C", 90.0, 200.0, 0.5)))
+    design("nonlinear", params, two)  # compile outside the timing
+    road = params.road.with_class("C")
+    t0 = time.perf_counter()
+    make_model("nonlinear", params).grid([road], [60.0], params.study.gammas)
+    make_model("nonlinear", laden(params, 200.0)).grid([road], [90.0], params.study.gammas)
+    plain = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    res = design("nonlinear", params, two)
+    wall = time.perf_counter() - t0
+    row(
+        "usage design, non-linear, 2 cases x c1",
+        f"{wall:.3f} s",
+        f"({wall / plain:.2f}x the 26-gamma sweep of its cases, {plain:.3f} s; target <= 3x; "
+        f"gamma {res.gamma:.4f})",
+    )
+    four = UsageProfile(
+        cases=(
+            UsageCase("B", 90.0, 0.0, 0.3),
+            UsageCase("C", 60.0, 0.0, 0.3),
+            UsageCase("C", 60.0, 200.0, 0.2),
+            UsageCase("D", 30.0, 200.0, 0.2),
+        ),
+        variables=("c1", "k1"),
+        bounds={"k1": (30000.0, 55000.0)},
+    )
+    t0 = time.perf_counter()
+    design("linear", params, four)
+    row(
+        "usage design, linear, 4 cases x (c1, k1)",
+        f"{time.perf_counter() - t0:.3f} s",
+        "(11 x 11 grid check; the time-domain model designs c1 only)",
+    )
+
+
 def main() -> None:
     print("running benchmarks ...", file=sys.stderr)
     for bench in (
@@ -307,6 +355,7 @@ def main() -> None:
         nonlinear_sweep,
         whole_command,
         solve_ivp_baseline,
+        usage_design,
         paper,
     ):
         bench()
