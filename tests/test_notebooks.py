@@ -11,7 +11,12 @@ import nbformat
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
-NAMES = ["01_linear_quickstart", "02_nonlinear_and_friction", "03_design_studies"]
+NAMES = [
+    "01_linear_quickstart",
+    "02_nonlinear_and_friction",
+    "03_design_studies",
+    "04_usage_profile",
+]
 
 
 def _execute(name: str, tmp_path: Path, monkeypatch) -> nbformat.NotebookNode:
