@@ -488,7 +488,7 @@ def _sections(
     n: int = 41,
 ) -> dict[str, dict[str, list]]:
     """J along each variable through the design; the sweep itself for 1-D simulation."""
-    if not problem.spectral:
+    if not problem.spectral and len(problem.names) == 1:
         order = np.argsort(points[:, 0])
         return {
             problem.names[0]: {
@@ -498,6 +498,7 @@ def _sections(
             }
         }
     out = {}
+    n = n if problem.spectral else 11  # each simulated point costs runs
     for k, name in enumerate(problem.names):
         pts = np.repeat(np.ravel(x)[None, :], n, axis=0)
         pts[:, k] = np.linspace(problem.lower[k], problem.upper[k], n)

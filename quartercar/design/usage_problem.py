@@ -26,9 +26,12 @@ Derivatives are exact: for the spectral (linear) model the design variables
 enter the parameter vector of the spectral sigma Function and CasADi
 differentiates the whole expression (exact Hessian); for the simulated
 (time-domain) models ``c1`` enters each case's memoised sigma callback, whose
-Jacobian is forward AD through the compiled simulation (Ipopt then uses a
-limited-memory Hessian). ``gamma`` is always ``c1 / c1kr`` of the *base*
-vehicle; each laden case turns ``c1`` into its own model's gamma.
+Jacobian is forward AD through the compiled simulation, and further
+non-linear parameters (:data:`~quartercar.design.usage_jets.JET_VARIABLES`)
+enter through :class:`~quartercar.design.usage_jets.JetSigma` (forward AD
+along each parameter direction); Ipopt then uses a limited-memory Hessian.
+``gamma`` is always ``c1 / c1kr`` of the *base* vehicle; each laden case
+turns ``c1`` into its own model's gamma.
 """
 
 from __future__ import annotations
@@ -43,6 +46,7 @@ import casadi as ca
 import numpy as np
 
 from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
+from quartercar.design.usage_jets import JET_VARIABLES, JetSigma
 from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping
 from quartercar.optimize.nlp import resolve_travel_limit
@@ -149,6 +153,8 @@ class UsageProblem:
         factory = _factory(model)
         base_model = factory(params)
         self.model_name = str(getattr(base_model, "name", "model"))
+        self._friction = getattr(base_model, "friction", None)
+        self._callbacks: list[JetSigma] = []  # must outlive the Functions using them
         self.spectral = isinstance(base_model, LinearSpectral)
         self.usage = usage
         self.params = params
@@ -180,9 +186,11 @@ class UsageProblem:
             if name == "c1":
                 continue
             if not self.spectral:
+                if self.model_name == "nonlinear" and name in JET_VARIABLES:
+                    continue
                 raise ParameterError(
-                    f"design variable {name!r}: the time-domain model designs c1 only "
-                    "(use --model linear for vehicle parameters)"
+                    f"design variable {name!r}: the time-domain model designs c1 and "
+                    f"{', '.join(JET_VARIABLES)} (use --model linear for vehicle parameters)"
                 )
             if name not in SPECTRAL_PARAMS:
                 raise ParameterError(
@@ -200,7 +208,12 @@ class UsageProblem:
                 base.append(0.5 * (b[0] + b[1]))
             else:
                 b = self.usage.bounds[name]
-                base.append(float(getattr(veh, name)))
+                if name == "friction" and self._friction is not None:
+                    base.append(self._friction)
+                elif hasattr(veh, name):
+                    base.append(float(getattr(veh, name)))
+                else:
+                    base.append(float(getattr(self.params.nonlinear, name)))
             if b[0] <= 0:
                 raise ParameterError(f"design.bounds.{name} must be positive, got {list(b)!r}")
             lo.append(b[0])
@@ -235,8 +248,14 @@ class UsageProblem:
         fn, p_num, _ = cs.model.function(cs.road, cs.case.speed_kmh)
         veh = cs.params.vehicle
         if not self.spectral:
+            f_static = (veh.m1 + veh.m2) * veh.g
+            others = tuple(n for n in self.names if n != "c1")
+            if others:
+                cb = JetSigma(cs.model, cs.road, cs.case.speed_kmh, others, cs.c1kr)
+                self._callbacks.append(cb)
+                return cb(ca.vertcat(x["c1"], *[x[n] for n in others])), f_static
             p0 = ca.DM(np.asarray(p_num, dtype=float).reshape(-1, 1))
-            return fn(x["c1"] / cs.c1kr, p0), (veh.m1 + veh.m2) * veh.g
+            return fn(x["c1"] / cs.c1kr, p0), f_static
         entries = [ca.MX(float(v)) for v in np.asarray(p_num, dtype=float)]
         for name, value in x.items():
             if name == "c1":

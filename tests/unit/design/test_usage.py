@@ -322,3 +322,35 @@ def test_lift_off_constraint_decides(paper) -> None:
     k = int(np.argmax(np.where(ok, j, -np.inf)))
     assert res.objective >= j[k] - 1e-9
     assert abs(res.design["c1"] - c1[k]) <= c1[1] - c1[0]
+
+
+def _asymmetric(paper):
+    params = _short(paper, length=120.0)
+    factory = functools.partial(make_model, "nonlinear", settle=4.0)
+    usage = _profile(
+        [("C", 60.0, 0.0, 0.5), ("D", 30.0, 150.0, 0.5)],
+        variables=("c1", "rebound_factor"),
+        bounds={"rebound_factor": (0.6, 2.0)},
+    )
+    return factory, params, usage
+
+
+def test_simulated_jet_gradient_matches_finite_differences(paper) -> None:
+    factory, params, usage = _asymmetric(paper)
+    prob = UsageProblem(factory, params, usage)
+    x = np.array([2600.0, 1.3])
+    grad = prob.gradient(x)
+    for k, h in enumerate((1e-2, 1e-5)):
+        e = np.zeros(2)
+        e[k] = h
+        fd = (prob.evaluate(x + e)["J"] - prob.evaluate(x - e)["J"]).item() / (2 * h)
+        assert grad[k] == pytest.approx(fd, rel=1e-5)
+
+
+def test_nonlinear_2d_damper_design_against_11x11_grid(paper) -> None:
+    factory, params, usage = _asymmetric(paper)
+    res = design(factory, params, usage)
+    assert res.grid["kind"] == "11x11 grid" and res.grid["points"] == 121
+    assert res.objective >= res.grid["objective"] - 1e-6 and res.agrees_with_grid
+    step_c1 = 0.05 * res.c1kr
+    assert abs(res.grid["design"]["c1"] - res.design["c1"]) <= step_c1
