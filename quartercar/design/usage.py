@@ -418,10 +418,14 @@ def _cases(
         own: dict[str, float] = {}
         if ok.any():
             k = int(np.argmax(np.where(ok, q[i], -np.inf)))
-            xo, sol, _ = _solve(problem, i, points[k], settings)
-            own = _named(problem, xo)
-            own_gamma = own["c1"] / problem.c1kr
-            own_q = float(-sol["f"])
+            try:
+                xo, sol, _ = _solve(problem, i, points[k], settings)
+            except SolverError:  # reported as "no own optimum" rather than failing the design
+                xo, sol = None, None
+            if xo is not None:
+                own = _named(problem, xo)
+                own_gamma = own["c1"] / problem.c1kr
+                own_q = float(-sol["f"])
         c = cs.case
         out.append(
             CaseDesign(

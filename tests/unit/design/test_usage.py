@@ -18,6 +18,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from quartercar.design.usage import design
 from quartercar.design.usage_problem import UsageProblem
+from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping
 from quartercar.models.nonlinear import NonlinearQuarterCar, nonlinear_model
 from quartercar.optimize import optimize, sweep
@@ -354,3 +355,20 @@ def test_nonlinear_2d_damper_design_against_11x11_grid(paper) -> None:
     assert res.objective >= res.grid["objective"] - 1e-6 and res.agrees_with_grid
     step_c1 = 0.05 * res.c1kr
     assert abs(res.grid["design"]["c1"] - res.design["c1"]) <= step_c1
+
+
+def test_measured_profile_case(paper, tmp_path) -> None:
+    rng = np.random.default_rng(3)
+    x = np.arange(0.0, 400.0, 0.05)
+    # a rough random profile: integrated white noise, detrended
+    h = np.cumsum(rng.normal(0.0, 1.5e-3, x.size))
+    h -= np.polyval(np.polyfit(x, h, 1), x)
+    path = tmp_path / "measured.csv"
+    path.write_text("distance,height\n" + "\n".join(f"{a},{b}" for a, b in zip(x, h, strict=True)))
+    usage = _profile([(path, 30.0, 0.0, 0.5), ("C", 30.0, 0.0, 0.5)])
+    params = _short(paper)
+    res = design("nonlinear", params, usage)
+    assert res.cases[0].road == "measured.csv" and res.cases[0].sigma_a > 0
+    assert res.objective >= res.grid["objective"] - 1e-6 and res.agrees_with_grid
+    with pytest.raises(ParameterError, match="measured profile needs a time-domain model"):
+        design("linear", params, usage)
