@@ -154,7 +154,9 @@ class UsageProblem:
         base_model = factory(params)
         self.model_name = str(getattr(base_model, "name", "model"))
         self._friction = getattr(base_model, "friction", None)
-        self._callbacks: list[JetSigma] = []  # must outlive the Functions using them
+        # one callback per case, shared by the profile's and the case's own
+        # problem (and its memo); it must outlive the Functions that call it
+        self._callbacks: dict[int, JetSigma] = {}
         self.spectral = isinstance(base_model, LinearSpectral)
         self.usage = usage
         self.params = params
@@ -251,8 +253,12 @@ class UsageProblem:
             f_static = (veh.m1 + veh.m2) * veh.g
             others = tuple(n for n in self.names if n != "c1")
             if others:
-                cb = JetSigma(cs.model, cs.road, cs.case.speed_kmh, others, cs.c1kr)
-                self._callbacks.append(cb)
+                key = id(cs)
+                if key not in self._callbacks:
+                    self._callbacks[key] = JetSigma(
+                        cs.model, cs.road, cs.case.speed_kmh, others, cs.c1kr
+                    )
+                cb = self._callbacks[key]
                 return cb(ca.vertcat(x["c1"], *[x[n] for n in others])), f_static
             p0 = ca.DM(np.asarray(p_num, dtype=float).reshape(-1, 1))
             return fn(x["c1"] / cs.c1kr, p0), f_static
