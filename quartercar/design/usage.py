@@ -244,6 +244,8 @@ def _cross_check(
         sample = qmc.Sobol(n_x, scramble=True, seed=seed).random_base2(m)
         points = lo + sample * (hi - lo)
         kind = "multistart"
+    if problem.can_sweep():
+        return (kind, points) + _criteria(problem, problem.sweep_points(points))
     out = problem.function.map(points.shape[0])(
         (points / problem.scale).T,
         np.repeat(problem.probabilities[:, None], points.shape[0], axis=1),
@@ -253,7 +255,12 @@ def _cross_check(
 
 def _from_sweep(problem: UsageProblem, inside: np.ndarray) -> tuple[np.ndarray, ...]:
     """The 1-D cross-check from the normalisation sweep itself (no new runs)."""
-    s = problem.grid_sigma[:, inside]
+    points = (problem.gammas[inside] * problem.c1kr)[:, None]
+    return (points,) + _criteria(problem, problem.grid_sigma[:, inside])
+
+
+def _criteria(problem: UsageProblem, s: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``(J (n,), Qz (n_cases, n), g (n_g, n))`` from sigma's ``(n_cases, n, 3)``."""
     q = np.array(
         [qz(s[i, :, 0], s[i, :, 1], problem.norms[i], problem.usage.weights) for i in range(len(s))]
     )
@@ -267,8 +274,7 @@ def _from_sweep(problem: UsageProblem, inside: np.ndarray) -> tuple[np.ndarray, 
             ]
         )
         g.append(s[:, :, 1] * problem.z / fstat[:, None])
-    points = (problem.gammas[inside] * problem.c1kr)[:, None]
-    return points, j, q, np.concatenate(g, axis=0)
+    return j, q, np.concatenate(g, axis=0)
 
 
 def _case_g(problem: UsageProblem, g: np.ndarray, i: int) -> np.ndarray:
@@ -502,11 +508,14 @@ def _sections(
             }
         }
     out = {}
-    n = n if problem.spectral else 11  # each simulated point costs runs
+    n = n if problem.spectral else 21  # each simulated point costs a run
     for k, name in enumerate(problem.names):
         pts = np.repeat(np.ravel(x)[None, :], n, axis=0)
         pts[:, k] = np.linspace(problem.lower[k], problem.upper[k], n)
-        jj, gg = problem.evaluate_many(pts)
+        if problem.can_sweep():
+            jj, _, gg = _criteria(problem, problem.sweep_points(pts))
+        else:
+            jj, gg = problem.evaluate_many(pts)
         out[name] = {
             "values": pts[:, k].tolist(),
             "J": jj.tolist(),

@@ -151,6 +151,7 @@ class UsageProblem:
         if not isinstance(usage, UsageProfile):
             raise ParameterError("usage must be a UsageProfile (see load_usage)")
         factory = _factory(model)
+        self._factory = factory
         base_model = factory(params)
         self.model_name = str(getattr(base_model, "name", "model"))
         self._friction = getattr(base_model, "friction", None)
@@ -378,6 +379,44 @@ class UsageProblem:
     def hessian(self) -> str:
         """Ipopt's Hessian mode: exact (spectral) or limited-memory (simulation)."""
         return "exact" if self.spectral else "limited-memory"
+
+    def can_sweep(self) -> bool:
+        """Whether :meth:`sweep_points` applies (time domain, variables set through
+        the parameters; an explicit friction override of the model would win
+        over a friction variable, so friction goes through the callbacks)."""
+        return not self.spectral and "friction" not in self.names
+
+    def sweep_points(self, points: np.ndarray) -> np.ndarray:
+        """Sigma's ``(n_cases, n, 3)`` at design points ``(n, n_x)`` by plain sweeps.
+
+        Points that share the values of every variable but ``c1`` are one
+        sweep over ``c1`` of a model built for those values: the same runs as
+        the callbacks', without derivatives.
+        """
+        pts = np.atleast_2d(np.asarray(points, dtype=float))
+        k_c1 = self.names.index("c1")
+        others = [(k, n) for k, n in enumerate(self.names) if n != "c1"]
+        keys = [tuple(row) for row in pts[:, [k for k, _ in others]]]
+        out = np.empty((len(self.cases), pts.shape[0], 3))
+        for key in dict.fromkeys(keys):
+            sel = np.array([k == key for k in keys])
+            for i, cs in enumerate(self.cases):
+                changes = {n: v for (_, n), v in zip(others, key, strict=True)}
+                model = self._factory(_with_values(cs.params, changes))
+                g = pts[sel, k_c1] / cs.c1kr
+                out[i, sel] = model.grid([cs.road], [cs.case.speed_kmh], g)[0, 0]
+        return out
+
+
+def _with_values(params: Params, values: dict[str, float]) -> Params:
+    """``params`` with vehicle / non-linear fields set to ``values``."""
+    veh = {k: v for k, v in values.items() if hasattr(params.vehicle, k)}
+    nl = {k: v for k, v in values.items() if k not in veh}
+    return replace(
+        params,
+        vehicle=replace(params.vehicle, **veh),
+        nonlinear=replace(params.nonlinear, **nl),
+    )
 
 
 def lift_off_probability(sigma_F: float, f_static: float) -> float:
