@@ -120,7 +120,9 @@ class UsageProblem:
     model : str or callable
         ``"linear"`` (spectral), ``"nonlinear"`` (simulation), or a factory
         ``params -> ResponseModel`` (e.g. ``functools.partial(make_model,
-        "nonlinear", length=500.0)``), called once per payload.
+        "nonlinear", length=500.0)``), called once per payload (and, for
+        the time-domain grid checks, once per value of the variables other
+        than ``c1``).
     params : Params
         The base (empty) vehicle; ``params.study.gammas`` is the gamma grid
         of the normalisation.
