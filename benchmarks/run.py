@@ -11,7 +11,7 @@ nothing. Rows:
   second run compile-free) against a plain C pipeline doing the same
   (``benchmarks/baseline.c``, built here with ``cc -O3``);
 * a usage-profile design (non-linear, 2 cases x c1) against the 26-gamma
-  sweep of its cases, and a linear one with 4 cases x 2 variables;
+  sweep of its cases, and 4 cases x 2 variables (non-linear and linear);
 * ``quartercar paper`` wall time (compiled code cached);
 * compile times of the plain, tangent and jet chunks in an empty cache, and
   the cost of a tangent and a jet run against a plain one;
@@ -311,6 +311,14 @@ def usage_design() -> None:
     from quartercar.parameters.usage import UsageCase, UsageProfile
     from quartercar.response import make_model
 
+    def replace_usage(usage: UsageProfile) -> UsageProfile:
+        """The same cases with the damper's rebound factor as second variable."""
+        return UsageProfile(
+            cases=usage.cases,
+            variables=("c1", "rebound_factor"),
+            bounds={"rebound_factor": (0.6, 2.0)},
+        )
+
     params = paper_case()
     two = UsageProfile(cases=(UsageCase("C", 60.0, 0.0, 0.5), UsageCase("C", 90.0, 200.0, 0.5)))
     design("nonlinear", params, two)  # compile outside the timing
@@ -337,6 +345,15 @@ def usage_design() -> None:
         ),
         variables=("c1", "k1"),
         bounds={"k1": (30000.0, 55000.0)},
+    )
+    t0 = time.perf_counter()
+    res = design("nonlinear", params, replace_usage(four))
+    wall = time.perf_counter() - t0
+    row(
+        "usage design, non-linear, 4 cases x (c1, rebound_factor)",
+        f"{wall:.3f} s",
+        f"(11 x 11 grid check by plain sweeps, Ipopt through forward-AD jets; J "
+        f"{res.objective:.3f} % vs grid {res.grid['objective']:.3f} %)",
     )
     t0 = time.perf_counter()
     design("linear", params, four)
