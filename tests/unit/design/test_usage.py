@@ -372,3 +372,15 @@ def test_measured_profile_case(paper, tmp_path) -> None:
     assert res.objective >= res.grid["objective"] - 1e-6 and res.agrees_with_grid
     with pytest.raises(ParameterError, match="measured profile needs a time-domain model"):
         design("linear", params, usage)
+
+
+def test_laden_linear_limit_is_the_linear_load_case(paper) -> None:
+    # with the non-linearities off, the moved equilibrium changes m1 only
+    base = replace(paper, nonlinear=type(paper.nonlinear).linear_limit(paper.vehicle))
+    nl, lin = laden(base, 180.0), laden(base, 180.0, nonlinear=False)
+    assert nl.vehicle.m1 == lin.vehicle.m1
+    assert nl.vehicle.k1 == pytest.approx(lin.vehicle.k1, rel=1e-12)
+    assert nl.vehicle.k2 == pytest.approx(lin.vehicle.k2, rel=1e-9)
+    assert np.allclose(nl.nonlinear.spring_coeffs, 0.0, atol=1e-6)
+    v = lin.vehicle
+    assert nl.nonlinear.tyre_static_deflection == pytest.approx((v.m1 + v.m2) * v.g / v.k2)
