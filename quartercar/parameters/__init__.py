@@ -12,7 +12,9 @@ from quartercar.parameters.core import (
     Vehicle,
 )
 from quartercar.parameters.fitting import PolynomialFit, TyreFit, fit_spring, fit_tyre
+from quartercar.parameters.laden import laden, laden_equilibrium
 from quartercar.parameters.loader import load_params, params_from_dict
+from quartercar.parameters.usage import UsageCase, UsageProfile, load_usage
 
 __all__ = [
     "ASSUMED",
@@ -23,11 +25,16 @@ __all__ = [
     "Road",
     "Study",
     "TyreFit",
+    "UsageCase",
+    "UsageProfile",
     "Vehicle",
     "assumed_in_use",
     "fit_spring",
     "fit_tyre",
+    "laden",
+    "laden_equilibrium",
     "load_params",
+    "load_usage",
     "paper_case",
     "params_from_dict",
 ]
