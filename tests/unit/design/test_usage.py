@@ -384,3 +384,11 @@ def test_laden_linear_limit_is_the_linear_load_case(paper) -> None:
     assert np.allclose(nl.nonlinear.spring_coeffs, 0.0, atol=1e-6)
     v = lin.vehicle
     assert nl.nonlinear.tyre_static_deflection == pytest.approx((v.m1 + v.m2) * v.g / v.k2)
+
+
+def test_no_feasible_design_is_an_error(paper) -> None:
+    from quartercar.errors import SolverError
+
+    usage = _profile([("D", 90.0, 200.0, 1.0)], travel_limit=0.01)
+    with pytest.raises(SolverError, match="no design meets every case's constraints"):
+        design("linear", paper, usage)
