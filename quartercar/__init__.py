@@ -31,6 +31,7 @@ Typical use::
 
 __version__ = "0.1.0"
 
+from quartercar import design
 from quartercar.errors import (
     InputFileError,
     NumericsError,
@@ -70,6 +71,7 @@ __all__ = [
     "Vehicle",
     "__version__",
     "classify",
+    "design",
     "load_params",
     "make_model",
     "optimize",

@@ -371,6 +371,18 @@ def _add_asymmetric(sub: Any) -> None:
     _common(asy)
 
 
+def _add_design(sub: Any) -> None:
+    """The ``design`` sub-command's flags."""
+    p = sub.add_parser(
+        "design", help="one design (c1 and more) for a usage profile of roads, speeds, loads"
+    )
+    p.add_argument("--usage", required=True, metavar="FILE", help="usage profile (TOML)")
+    p.add_argument("--model", choices=["linear", "nonlinear"], default="linear")
+    p.add_argument("--out", metavar="DIR", help="write design.json, design.csv and the figure")
+    _simulation_flags(p, jobs=False)
+    _common(p)
+
+
 def _add_paper(sub: Any) -> None:
     """The ``paper`` sub-command's flags."""
     pp = sub.add_parser("paper", help="reproduce the paper's study: figures 2-5, tables, report")
@@ -408,5 +420,6 @@ def build_parser() -> argparse.ArgumentParser:
     _add_confidence(sub)
     _add_asymmetric(sub)
     _add_paper(sub)
+    _add_design(sub)
     add_classify(sub)
     return parser

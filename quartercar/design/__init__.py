@@ -1,19 +1,42 @@
 """Design studies beyond the paper: Pareto fronts, friction sweeps, the spread of
-the optimum over road realisations, and the asymmetric damper."""
+the optimum over road realisations, the asymmetric damper, and one design for a
+whole usage profile (:func:`design`).
+
+The package itself is callable as that function, so ``quartercar.design(model,
+usage)`` designs while ``quartercar.design.pareto_front`` stays a plain
+attribute."""
+
+import sys
+import types
+from typing import Any
 
 from quartercar.design.asymmetric import AsymmetricGrid, AsymmetricOptimum, optimize_asymmetric
 from quartercar.design.friction import FrictionSweep, friction_sweep
 from quartercar.design.pareto import ParetoFront, pareto_front
 from quartercar.design.spread import OptimumSpread, optimum_spread
+from quartercar.design.usage import CaseDesign, DesignResult, design
 
 __all__ = [
     "AsymmetricGrid",
     "AsymmetricOptimum",
+    "CaseDesign",
+    "DesignResult",
     "FrictionSweep",
     "OptimumSpread",
     "ParetoFront",
+    "design",
     "friction_sweep",
     "optimize_asymmetric",
     "optimum_spread",
     "pareto_front",
 ]
+
+
+class _DesignPackage(types.ModuleType):
+    """This package, callable as :func:`design` (``quartercar.design(model, usage)``)."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> DesignResult:
+        return design(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _DesignPackage

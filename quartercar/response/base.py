@@ -50,6 +50,10 @@ class ResponseModel(Protocol):
         should use (``"exact"`` or ``"limited-memory"``)."""
         ...
 
+    def with_params(self, params: Params) -> ResponseModel:
+        """The same kind of model, with the same settings, for other parameters."""
+        ...
+
     def jet_function(self) -> ca.Function | None:
         """``(gamma, p) -> (sigma, sigma', sigma'')`` for exact NLP derivatives,
         or None when the model has none (Ipopt then differentiates ``function``)."""

@@ -280,6 +280,16 @@ class LinearSpectral:
         self.weighting = weighting
         self._fn = spectral_sigma_function(settings, weighting)
 
+    def with_params(self, params: Params) -> LinearSpectral:
+        """The same model (quadrature, weighting) for other parameters.
+
+        Parameters
+        ----------
+        params : Params
+            E.g. the vehicle with a payload.
+        """
+        return LinearSpectral(params, self.settings, self.weighting)
+
     def _p(self, road: Road, speed_kmh: float) -> np.ndarray:
         return spectral_params(self.params.vehicle, road, speed_kmh / 3.6)
 

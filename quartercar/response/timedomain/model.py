@@ -120,6 +120,16 @@ class SimulatedModel:
 
     time_domain = True
 
+    def with_params(self, params: Params) -> SimulatedModel:
+        """The same model (options, executor) for other parameters.
+
+        Parameters
+        ----------
+        params : Params
+            E.g. the vehicle with a payload.
+        """
+        return SimulatedModel(params, self.name, self.options, self.executor)
+
     def jet_function(self) -> None:
         """None: Ipopt differentiates :meth:`function` (exact gradients by forward AD)."""
         return None
