@@ -45,6 +45,19 @@ Every numeric parameter, friction included, is a symbolic input (the vector
 ``p`` of :data:`NONLINEAR_PARAMS`), and so is ``c1``; one compiled artefact
 serves every parameter value, and derivatives with respect to any of them are
 available.
+
+Measured tables
+---------------
+With ``NonlinearParams.damper_table`` the damper force is
+``damper_scale * F_table(s')`` (no ``c1``, knee, ``rho`` or kappa); with
+``spring_table`` the suspension spring is ``m1 g + F_table(s)`` (no ``k1``
+or ``a2..a5``). Both tables share the model's sign convention (compression
+positive, see :mod:`quartercar.parameters.tables`) and are smooth monotone
+interpolants (:mod:`quartercar.models.tables`) whose coefficients follow
+:data:`NONLINEAR_PARAMS` in ``p``: first ``damper_scale`` and the damper
+table's, then the spring table's. Such a model is a different structure,
+named by :func:`structure_key` (e.g. ``"nonlinear_d16_s32"``: damper and
+spring tables of up to 16 and 32 knots), compiled once per structure.
 """
 
 from __future__ import annotations
@@ -54,6 +67,12 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from quartercar.models.tables import (
+    COEFFS_PER_KNOT,
+    table_capacity,
+    table_coefficients,
+    table_expression,
+)
 from quartercar.parameters.core import NonlinearParams, Vehicle
 
 __all__ = [
@@ -62,6 +81,7 @@ __all__ = [
     "nonlinear_model",
     "smooth_step",
     "smooth_relu",
+    "structure_key",
 ]
 
 #: Names, in order, of the parameter vector ``p`` of the non-linear model.
@@ -113,11 +133,19 @@ def smooth_relu(x: Any, eps: Any) -> Any:
 
 
 class NonlinearQuarterCar:
-    """The non-linear 2-DoF quarter-car, built once.
+    """The non-linear 2-DoF quarter-car, built once per structure.
 
     State ``x = [z1, z2, z1', z2']`` [m, m, m/s, m/s], input
     ``u = [zeta, zeta']`` [m, m/s], damping ``c1`` [N s/m] and parameters
-    ``p`` (:data:`NONLINEAR_PARAMS`) are symbolic arguments of every Function.
+    ``p`` (:data:`NONLINEAR_PARAMS`, then the tables' coefficients) are
+    symbolic arguments of every Function.
+
+    Parameters
+    ----------
+    damper_knots, spring_knots : int
+        Capacity (:func:`~quartercar.models.tables.table_capacity`) of a
+        measured damper or spring table; 0: the broken-line damper and the
+        polynomial spring.
 
     Attributes
     ----------
@@ -136,28 +164,31 @@ class NonlinearQuarterCar:
     n_inputs = 2
     param_names = NONLINEAR_PARAMS
 
-    def __init__(self) -> None:
+    def __init__(self, damper_knots: int = 0, spring_knots: int = 0) -> None:
+        self.damper_knots = damper_knots
+        self.spring_knots = spring_knots
+        n_base = len(NONLINEAR_PARAMS)
+        n_damper = 1 + COEFFS_PER_KNOT * damper_knots if damper_knots else 0
+        self.n_params = n_base + n_damper + COEFFS_PER_KNOT * spring_knots
         x = ca.SX.sym("x", 4)
         u = ca.SX.sym("u", 2)
         c1 = ca.SX.sym("c1")
-        p = ca.SX.sym("p", len(NONLINEAR_PARAMS))
+        p = ca.SX.sym("p", self.n_params)
         P = {name: p[i] for i, name in enumerate(NONLINEAR_PARAMS)}
         m1, m2, k1, k2, c2, g = (P[n] for n in ("m1", "m2", "k1", "k2", "c2", "g"))
 
         s = x[1] - x[0]
         v = x[3] - x[2]
-        # spring, without its static part m1 g (Horner form)
-        spring_dyn = s * (k1 + s * (P["a2"] + s * (P["a3"] + s * (P["a4"] + s * P["a5"]))))
-        # broken-line damper
-        eps_d = P["damper_smoothing"]
-        vk = P["damper_knee"]
-        rho = P["damper_post_knee_ratio"]
-        clip = v - smooth_relu(v - vk, eps_d) + smooth_relu(-v - vk, eps_d)
-        gv = rho * v + (1 - rho) * clip
-        kappa = P["rebound_factor"] + (P["compression_factor"] - P["rebound_factor"]) * (
-            smooth_step(gv, eps_d)
-        )
-        damper = c1 * kappa * gv
+        if spring_knots:
+            spring_dyn = table_expression(s, p[n_base + n_damper :], spring_knots)
+        else:
+            # spring, without its static part m1 g (Horner form)
+            spring_dyn = s * (k1 + s * (P["a2"] + s * (P["a3"] + s * (P["a4"] + s * P["a5"]))))
+        if damper_knots:
+            coeffs = p[n_base + 1 : n_base + n_damper]
+            damper = p[n_base] * table_expression(v, coeffs, damper_knots)
+        else:
+            damper = _broken_line(v, c1, P)
         friction = P["friction"] * ca.tanh(v / P["friction_smoothing"])
         susp_dyn = spring_dyn + damper + friction  # Fs1 + Ft1 + Fts1 - m1 g
 
@@ -192,10 +223,22 @@ class NonlinearQuarterCar:
     def params(
         vehicle: Vehicle, nonlinear: NonlinearParams, friction: float | None = None
     ) -> np.ndarray:
-        """The parameter vector ``p`` (:data:`NONLINEAR_PARAMS`).
+        """The parameter vector ``p`` (:data:`NONLINEAR_PARAMS`, then the tables').
 
         ``friction`` [N], when given, overrides ``nonlinear.friction``.
         """
+        base = NonlinearQuarterCar._base_params(vehicle, nonlinear, friction)
+        extra = []
+        if nonlinear.damper_table is not None:
+            extra += [[float(nonlinear.damper_scale)], table_coefficients(nonlinear.damper_table)]
+        if nonlinear.spring_table is not None:
+            extra.append(table_coefficients(nonlinear.spring_table))
+        return np.concatenate([base, *extra]) if extra else base
+
+    @staticmethod
+    def _base_params(
+        vehicle: Vehicle, nonlinear: NonlinearParams, friction: float | None
+    ) -> np.ndarray:
         b1, b2, b3 = nonlinear.tyre_coeffs(vehicle)
         a2, a3, a4, a5 = nonlinear.spring_coeffs
         values = {
@@ -225,12 +268,46 @@ class NonlinearQuarterCar:
         return np.array([float(values[n]) for n in NONLINEAR_PARAMS], dtype=float)
 
 
-_MODEL: NonlinearQuarterCar | None = None
+def _broken_line(v: Any, c1: Any, P: dict[str, Any]) -> Any:
+    """The viscous broken-line damper force [N] at compression velocity ``v`` [m/s]."""
+    eps_d = P["damper_smoothing"]
+    vk = P["damper_knee"]
+    rho = P["damper_post_knee_ratio"]
+    clip = v - smooth_relu(v - vk, eps_d) + smooth_relu(-v - vk, eps_d)
+    gv = rho * v + (1 - rho) * clip
+    kappa = P["rebound_factor"] + (P["compression_factor"] - P["rebound_factor"]) * (
+        smooth_step(gv, eps_d)
+    )
+    return c1 * kappa * gv
 
 
-def nonlinear_model() -> NonlinearQuarterCar:
-    """The shared :class:`NonlinearQuarterCar` (its Functions are built once)."""
-    global _MODEL
-    if _MODEL is None:
-        _MODEL = NonlinearQuarterCar()
-    return _MODEL
+def _capacities(nonlinear: NonlinearParams) -> tuple[int, int]:
+    d, s = nonlinear.damper_table, nonlinear.spring_table
+    return (0 if d is None else table_capacity(len(d)), 0 if s is None else table_capacity(len(s)))
+
+
+def structure_key(nonlinear: NonlinearParams) -> str:
+    """Name of the model structure of ``nonlinear``: ``"nonlinear"``, or with
+    ``_d<n>`` / ``_s<n>`` for a damper / spring table of capacity ``n``."""
+    d, s = _capacities(nonlinear)
+    return "nonlinear" + (f"_d{d}" if d else "") + (f"_s{s}" if s else "")
+
+
+def parse_structure(key: str) -> tuple[int, int]:
+    """``(damper_knots, spring_knots)`` of a :func:`structure_key`."""
+    parts = key.split("_")
+    if parts[0] != "nonlinear":
+        raise ValueError(f"not a non-linear model structure: {key!r}")
+    caps = {part[0]: int(part[1:]) for part in parts[1:]}
+    return caps.get("d", 0), caps.get("s", 0)
+
+
+_MODELS: dict[tuple[int, int], NonlinearQuarterCar] = {}
+
+
+def nonlinear_model(structure: str = "nonlinear") -> NonlinearQuarterCar:
+    """The shared :class:`NonlinearQuarterCar` of a structure (built once each)."""
+    caps = parse_structure(structure)
+    if caps not in _MODELS:
+        _MODELS[caps] = NonlinearQuarterCar(*caps)
+    return _MODELS[caps]

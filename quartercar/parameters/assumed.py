@@ -55,8 +55,11 @@ def assumed_in_use(params: Params) -> list[str]:
             continue
         if table == "nonlinear" and name == "damper":
             nl = params.nonlinear
-            if nl.compression_factor == nl.rebound_factor == nl.damper_post_knee_ratio == 1.0:
+            linear = nl.compression_factor == nl.rebound_factor == nl.damper_post_knee_ratio == 1.0
+            if nl.damper_table is None and linear:
                 used.append(key)
+            continue
+        if name == "spring_coeffs" and params.nonlinear.spring_table is not None:
             continue
         if getattr(getattr(params, table), name) == getattr(getattr(base, table), name):
             used.append(key)

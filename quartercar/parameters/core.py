@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 from quartercar.errors import ParameterError
+from quartercar.parameters.tables import MeasuredTable
 
 #: ISO 8608 road classes: ``S_d(Omega0)`` in m^3/rad at ``Omega0 = 1 rad/m``
 #: (the geometric mean of each class). *Assumed*: the paper's values were lost
@@ -146,6 +147,17 @@ class NonlinearParams:
         switch (lift-off at ``delta = 0``); the ``Fz >= 0`` corner is rounded
         over ``k2 * eps_c`` [N]. Zero gives the hard switch. See
         :mod:`quartercar.models.nonlinear`.
+    damper_table : MeasuredTable or None
+        A measured damper curve (kind ``"damper"``); it replaces the viscous
+        broken-line damper, so ``c1`` (gamma), the knee, ``rho`` and the
+        kappa factors do not apply. See :mod:`quartercar.parameters.tables`.
+    damper_scale : float
+        Factor [-] on the damper table's force (the design variable of a
+        measured damper); ignored without a table.
+    spring_table : MeasuredTable or None
+        A measured spring curve about the static equilibrium (kind
+        ``"spring"``, stops included); it replaces ``k1`` and the polynomial
+        in the suspension force (``k1`` still sets ``c1kr``).
     """
 
     spring_coeffs: tuple[float, float, float, float] = (0.0, 1.0e6, 0.0, 4.0e8)
@@ -159,6 +171,9 @@ class NonlinearParams:
     rebound_factor: float = 1.0
     damper_smoothing: float = 0.01
     contact_smoothing: float = 1e-4
+    damper_table: MeasuredTable | None = None
+    damper_scale: float = 1.0
+    spring_table: MeasuredTable | None = None
     _section = "nonlinear"
 
     def __post_init__(self) -> None:
@@ -180,6 +195,14 @@ class NonlinearParams:
         _check_positive(self, "tyre_static_deflection", "friction_smoothing", "damper_knee")
         _check_positive(self, "damper_post_knee_ratio", "compression_factor", "rebound_factor")
         _check_nonnegative(self, "friction", "damper_smoothing", "contact_smoothing")
+        _check_positive(self, "damper_scale")
+        for name, kind in (("damper_table", "damper"), ("spring_table", "spring")):
+            table = getattr(self, name)
+            if table is not None and not (isinstance(table, MeasuredTable) and table.kind == kind):
+                raise ParameterError(
+                    f"nonlinear.{name} must be a {kind} MeasuredTable (or None), "
+                    f"got {type(table).__name__}"
+                )
 
     def tyre_coeffs(self, vehicle: Vehicle) -> tuple[float, float, float]:
         """Return ``(b1, b2, b3)`` of ``Fs2(delta) = b1 d + b2 d^2 + b3 d^3``.

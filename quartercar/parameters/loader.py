@@ -4,8 +4,11 @@ A file may hold the tables ``[vehicle]``, ``[nonlinear]``, ``[road]`` and
 ``[study]``. A table that is absent keeps the paper case. Within
 ``[vehicle]``, ``m1``, ``m2``, ``k1``, ``k2`` and ``c2`` are required; within
 ``[road]``, exactly one of ``class`` and ``sd0``. Every other key is optional
-and defaults to the paper case. Unknown keys, wrong types and non-physical
-values are errors that name the file, the key, its line, and what is expected.
+and defaults to the paper case. ``[nonlinear] damper_table`` and
+``spring_table`` name CSV files of measured characteristics (relative to the
+TOML file's folder), read by :func:`quartercar.parameters.tables.read_table`.
+Unknown keys, wrong types and non-physical values are errors that name the
+file, the key, its line, and what is expected.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from typing import Any
 from quartercar.errors import InputFileError, ParameterError
 from quartercar.parameters.assumed import paper_case
 from quartercar.parameters.core import NonlinearParams, Params, Road, Study, Vehicle, field_names
+from quartercar.parameters.tables import read_table
 
 _REQUIRED_VEHICLE = ("m1", "m2", "k1", "k2", "c2")
 
@@ -79,7 +83,7 @@ def load_params(path: str | Path) -> Params:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputFileError(f"{p}: invalid TOML: {exc}") from None
-    return params_from_dict(data, source=str(p), text=text)
+    return params_from_dict(data, source=str(p), text=text, base_dir=p.parent)
 
 
 def _line_of(text: str | None, table: str, key: str) -> str:
@@ -99,7 +103,10 @@ def _line_of(text: str | None, table: str, key: str) -> str:
 
 
 def params_from_dict(
-    data: dict[str, Any], source: str = "<dict>", text: str | None = None
+    data: dict[str, Any],
+    source: str = "<dict>",
+    text: str | None = None,
+    base_dir: str | Path | None = None,
 ) -> Params:
     """Build :class:`Params` from a dictionary shaped like the TOML file.
 
@@ -111,6 +118,9 @@ def params_from_dict(
         Name shown in error messages.
     text : str, optional
         The file's text, to give line numbers in error messages.
+    base_dir : str or Path, optional
+        Folder that relative table paths (``nonlinear.damper_table``,
+        ``nonlinear.spring_table``) start from (default: the working folder).
     """
     if not isinstance(data, dict):
         raise ParameterError(f"{source}: expected tables [vehicle], [nonlinear], [road], [study]")
@@ -156,9 +166,10 @@ def params_from_dict(
     nonlinear = base.nonlinear
     if "nonlinear" in data:
         tab = dict(data["nonlinear"])
+        tables = _tables(tab, source, text, base_dir)
         nonlinear = build(
             "nonlinear",
-            lambda: replace(base.nonlinear, **_numbers(tab, "nonlinear", source, text)),
+            lambda: replace(base.nonlinear, **_numbers(tab, "nonlinear", source, text), **tables),
         )
 
     road = base.road
@@ -193,6 +204,28 @@ def params_from_dict(
         return Params(vehicle=vehicle, nonlinear=nonlinear, road=road, study=study)
     except ParameterError as exc:
         raise ParameterError(f"{source}: {exc}") from None
+
+
+def _tables(
+    tab: dict[str, Any], source: str, text: str | None, base_dir: str | Path | None
+) -> dict[str, Any]:
+    """Pop ``damper_table`` and ``spring_table`` from ``tab`` and read their CSV files."""
+    out: dict[str, Any] = {}
+    for key, kind in (("damper_table", "damper"), ("spring_table", "spring")):
+        if key not in tab:
+            continue
+        value = tab.pop(key)
+        if not isinstance(value, str) or not value.strip():
+            raise ParameterError(
+                f"{source}: nonlinear.{key}{_line_of(text, 'nonlinear', key)} must be the "
+                f"path of a CSV file '{'velocity_m_s' if kind == 'damper' else 'deflection_m'}, "
+                f"force_N', got {value!r}"
+            )
+        path = Path(value).expanduser()
+        if not path.is_absolute() and base_dir is not None:
+            path = Path(base_dir) / path
+        out[key] = read_table(path, kind)
+    return out
 
 
 def _numbers(tab: dict[str, Any], table: str, source: str, text: str | None) -> dict:

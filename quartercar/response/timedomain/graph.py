@@ -152,14 +152,29 @@ _N_Q = 3  # dt, first counted step, end of counted steps
 _LIN_PARAMS = (*LINEAR_PARAMS, "g")
 
 
+#: The per-step outputs of the trace chunk, in order: road height ``zeta``
+#: [m], ``z1``, ``z2`` [m], travel ``u1 = z1 - z2`` [m], its rate
+#: ``z1' - z2'`` [m/s], body acceleration [m/s^2] (W_k-weighted with the
+#: comfort weighting) and total tyre force ``Fz`` [N].
+TRACE_ROWS = (
+    "zeta",
+    "z1",
+    "z2",
+    "travel",
+    "suspension_velocity",
+    "body_acceleration",
+    "tyre_force",
+)
+
+
 def _model_functions(model: str) -> tuple[ca.Function, int]:
     """``(step_outputs, n_p)``: ``f(x, u, c1, p) -> [xdot, a, F, u1, lift, Fz]``."""
     x = ca.SX.sym("x", 4)
     u = ca.SX.sym("u", 2)
     c1 = ca.SX.sym("c1")
-    if model == "nonlinear":
-        m = nonlinear_model()
-        p = ca.SX.sym("p", len(NONLINEAR_PARAMS))
+    if model.startswith("nonlinear"):  # a structure key (measured tables: "nonlinear_d16")
+        m = nonlinear_model(model)
+        p = ca.SX.sym("p", m.n_params)
         idx = {n: i for i, n in enumerate(NONLINEAR_PARAMS)}
         xdot = m.ode(x, u, c1, p)
         y = m.outputs(x, u, c1, p)
@@ -197,7 +212,10 @@ def _n_acc(weighting: str) -> int:
 
 
 def _block(
-    model: str, weighting: str = "none", steps: int = STEPS_PER_BLOCK
+    model: str,
+    weighting: str = "none",
+    steps: int = STEPS_PER_BLOCK,
+    rows: list[ca.SX] | None = None,
 ) -> tuple[ca.SX, list[ca.SX], int]:
     """SX expression of ``steps`` RK4 steps and its symbols.
 
@@ -205,7 +223,8 @@ def _block(
     ``weighting``, the filter's states follow the accumulator's first
     :data:`_N_ACC` entries, are integrated by the same RK4 steps (driven by
     the body acceleration), and the filter output replaces the body
-    acceleration in the sums.
+    acceleration in the sums. A list ``rows`` receives, per step, the
+    column :data:`TRACE_ROWS` at the step's start (for the trace chunk).
     """
     f, n_p = _model_functions(model)
     filt = _filter(weighting)
@@ -248,6 +267,8 @@ def _block(
             xn = xwn[:4]
             tail = [xwn[4:]]
             ya = ca.mtimes(fc, wf)  # weighted acceleration at the step start
+        if rows is not None:
+            rows.append(ca.vertcat(u0[0], x[0], x[1], yu, x[2] - x[3], ya, fz))
         w = ca.if_else(cnt >= n0, ca.if_else(cnt < n1, 1.0, 0.0), 0.0)
         sums = a[_SUMS] + w * ca.vertcat(ya, ya * ya, yf, yf * yf, yu, yu * yu, lift)
         minfz = ca.if_else(w > 0, ca.fmin(a[_MINFZ], fz), a[_MINFZ])

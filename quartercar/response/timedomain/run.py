@@ -17,8 +17,9 @@ import numpy as np
 
 from quartercar.errors import ParameterError, SimulationDivergedError
 from quartercar.models.linear import critical_damping
-from quartercar.models.nonlinear import NonlinearQuarterCar
+from quartercar.models.nonlinear import NonlinearQuarterCar, structure_key
 from quartercar.parameters.core import Params, Road
+from quartercar.response.shock import crest_factor_note, shock_metrics
 from quartercar.response.timedomain.graph import (
     _LIN_PARAMS,
     _MINFZ,
@@ -34,6 +35,7 @@ from quartercar.response.timedomain.graph import (
     _tangent_chunk,
 )
 from quartercar.response.timedomain.options import SimulationOptions, resolve_options
+from quartercar.response.timedomain.trace import Trace, make_trace, run_trace
 from quartercar.road.profiles import RoadProfile, random_profile
 from quartercar.units import Result
 
@@ -63,6 +65,16 @@ class SimulationResult(Result):
         Wall time [s] of the call, road sampling included.
     gradient : numpy.ndarray or None
         ``d[sigma_a, sigma_F, sigma_uz] / d gamma`` [m/s^2, N, m] if asked.
+    vdv, mtvv, crest_factor : float or None
+        Shock metrics of the body acceleration over the statistics window
+        (W_k-weighted with the comfort weighting; :mod:`quartercar.response.shock`):
+        vibration dose value [m/s^1.75], maximum 1 s running RMS [m/s^2] and
+        ``max |a| / RMS`` [-]. None with ``gradient`` (the tangent run keeps
+        no time history).
+    window_s : float
+        Duration of the statistics window [s] (settling excluded).
+    trace : Trace or None
+        The time histories, when asked for (``trace=True`` or ``decimate``).
     """
 
     sigma_a: float
@@ -74,6 +86,23 @@ class SimulationResult(Result):
     dt: float
     wall_s: float
     gradient: np.ndarray | None = None
+    vdv: float | None = None
+    mtvv: float | None = None
+    crest_factor: float | None = None
+    window_s: float = 0.0
+    trace: Trace | None = None
+
+    @property
+    def notes(self) -> list[str]:
+        """Remarks on the result (ISO 2631-1's crest-factor note when it exceeds 9)."""
+        note = None if self.crest_factor is None else crest_factor_note(self.crest_factor)
+        return [note] if note else []
+
+    def plot(self, ax: Any = None) -> Any:
+        """The first seconds of the trace (run with ``trace=True``)."""
+        if self.trace is None:
+            raise NotImplementedError("this SimulationResult has no trace: simulate(trace=True)")
+        return self.trace.plot()
 
     @property
     def sigmas(self) -> np.ndarray:
@@ -91,6 +120,11 @@ class SimulationResult(Result):
             "lift_off_fraction": self.lift_off_fraction,
             "min_tyre_force": self.min_tyre_force,
             "dt": self.dt,
+            "vdv": self.vdv,
+            "mtvv": self.mtvv,
+            "crest_factor": self.crest_factor,
+            "window_s": self.window_s,
+            "notes": self.notes,
         }
         if self.gradient is not None:
             out["dsigma_dgamma"] = [float(v) for v in self.gradient]
@@ -193,7 +227,7 @@ def _setup(
     q = np.array([dt, float(n_settle), float(steps)])
     U = samples[1:].reshape(-1, 4)
     return _Setup(
-        model,
+        model if model == "linear" else structure_key(params.nonlinear),
         p,
         c1kr,
         dt,
@@ -339,14 +373,16 @@ def simulate(
     params: Params,
     road: Road | RoadProfile | None = None,
     speed_kmh: float = 30.0,
-    gamma: float = 0.3,
+    gamma: float | None = None,
     *,
     model: str = "nonlinear",
     options: SimulationOptions | None = None,
     gradient: bool = False,
+    trace: bool = False,
+    decimate: int | None = None,
     **changes: Any,
 ) -> SimulationResult:
-    """Simulate one run and return its statistics.
+    """Simulate one run and return its statistics, shock metrics and, if asked, its trace.
 
     Parameters
     ----------
@@ -358,14 +394,24 @@ def simulate(
         (e.g. :meth:`RoadProfile.from_csv`).
     speed_kmh : float
         Vehicle speed [km/h].
-    gamma : float
-        Relative damping ``c1 / c1kr`` [-], ``c1kr`` of the linear model.
+    gamma : float, optional
+        Relative damping ``c1 / c1kr`` [-], ``c1kr`` of the linear model
+        (default 0.3). Must be left out with a damper table
+        (``params.nonlinear.damper_table``), which replaces the viscous
+        damper; its force is scaled by ``params.nonlinear.damper_scale``.
     model : {"nonlinear", "linear"}
     options : SimulationOptions, optional
         Friction, step, road length, settling time, seed and comfort
         weighting (default: :class:`SimulationOptions` defaults).
     gradient : bool
-        Also compute ``d sigma / d gamma`` by forward-mode AD.
+        Also compute ``d sigma / d gamma`` by forward-mode AD (then without
+        shock metrics).
+    trace : bool
+        Also return the time histories over the statistics window
+        (:class:`~quartercar.response.timedomain.trace.Trace`).
+    decimate : int, optional
+        Keep every ``decimate``-th step in the trace (implies ``trace``);
+        the shock metrics always use every step.
     **changes
         Single options changed on top of ``options`` (e.g. ``friction=0.0``,
         ``dt=1e-3``); a value of ``None`` keeps the option.
@@ -379,12 +425,20 @@ def simulate(
     """
     t_start = time.perf_counter()
     setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
-    c1 = _c1(setup, gamma)
+    c1 = _table_c1(params, model, gamma, gradient) if _has_damper_table(params, model) else None
+    c1 = _c1(setup, 0.3 if gamma is None else gamma) if c1 is None else c1
     _check_dt(setup, c1)
+    keep = trace or decimate is not None
+    step = 1 if decimate is None else decimate
+    shock, history = None, None
     if gradient:
+        if keep:
+            raise ParameterError("trace and decimate do not combine with gradient=True")
         acc, dacc = _run_forward(setup, c1)
     else:
-        acc = _run(setup, c1)
+        acc, a, rows = run_trace(setup, c1, keep, step)
+        shock = shock_metrics(a, setup.dt) if np.all(np.isfinite(a)) else None
+        history = None if rows is None else make_trace(setup, rows, step)
     sig, lift, minfz = _finish(setup, acc)
     grad = _sigma_derivative(setup, acc, dacc) * setup.c1kr if gradient else None
     return SimulationResult(
@@ -397,7 +451,34 @@ def simulate(
         dt=setup.dt,
         wall_s=time.perf_counter() - t_start,
         gradient=grad,
+        vdv=None if shock is None else shock.vdv,
+        mtvv=None if shock is None else shock.mtvv,
+        crest_factor=None if shock is None else shock.crest_factor,
+        window_s=setup.n_counted * setup.dt,
+        trace=history,
     )
+
+
+def _has_damper_table(params: Params, model: str) -> bool:
+    return (
+        model != "linear"
+        and isinstance(params, Params)
+        and (params.nonlinear.damper_table is not None)
+    )
+
+
+def _table_c1(params: Params, model: str, gamma: Any, gradient: bool) -> float:
+    """``c1`` of a run with a damper table: none (0), after refusing gamma and its gradient."""
+    if gamma is not None:
+        raise ParameterError(
+            "gamma does not apply with a damper table (it replaces the viscous damper); "
+            "scale the table with nonlinear.damper_scale instead"
+        )
+    if gradient:
+        raise ParameterError(
+            "gradient=True is d sigma / d gamma, which a damper table does not have"
+        )
+    return 0.0
 
 
 def simulate_sweep(
@@ -415,6 +496,11 @@ def simulate_sweep(
     The road is sampled once and shared by every ``gamma`` (common random
     numbers); the arguments are those of :func:`simulate`.
     """
+    if _has_damper_table(params, model):
+        raise ParameterError(
+            "a gamma sweep does not apply with a damper table (it replaces the viscous "
+            "damper); vary nonlinear.damper_scale instead"
+        )
     setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
     g = np.atleast_1d(np.asarray(gammas, dtype=float))
     if g.ndim != 1 or g.size == 0:

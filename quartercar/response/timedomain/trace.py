@@ -1,0 +1,197 @@
+"""Time histories of a simulation: the compiled *trace chunk* and :class:`Trace`.
+
+The trace chunk is the plain chunk's RK4 block (the same accumulator, so the
+same statistics) with one more output: per step, the column
+:data:`~quartercar.response.timedomain.graph.TRACE_ROWS` at the step's start
+(``mapaccum`` concatenates them, 7 x :data:`CHUNK_STEPS` per call). The
+driver hands each call a scratch buffer and keeps, with numpy slices per
+chunk (no Python per step), the body acceleration of every counted step (for
+the shock metrics; 8 bytes a step, a quarter of the road samples' memory)
+and, when a trace is asked for, every ``decimate``-th row of the statistics
+window.
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+from functools import cache
+
+import casadi as ca
+import numpy as np
+
+from quartercar.errors import ParameterError
+from quartercar.response.timedomain.compile import compiled
+from quartercar.response.timedomain.graph import (
+    _N_Q,
+    BLOCKS_PER_CHUNK,
+    CHUNK_STEPS,
+    TRACE_ROWS,
+    _block,
+    _n_acc,
+    _suffix,
+)
+
+__all__ = ["TRACE_COLUMNS", "Trace", "trace_csv"]
+
+#: Columns of ``trace.csv``: (column name with unit, :class:`Trace` attribute).
+TRACE_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("t_s", "t"),
+    ("zeta_m", "zeta"),
+    ("z1_m", "z1"),
+    ("z2_m", "z2"),
+    ("travel_m", "travel"),
+    ("suspension_velocity_m_s", "suspension_velocity"),
+    ("body_acceleration_m_s2", "body_acceleration"),
+    ("tyre_force_N", "tyre_force"),
+)
+
+
+_A_ROW = TRACE_ROWS.index("body_acceleration")
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Trace:
+    """Time histories over the statistics window (settling excluded).
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Time [s] of each row (the start of its RK4 step; 0 is the start of
+        a random road, the start of the run on a measured profile).
+    zeta : numpy.ndarray
+        Road height under the tyre (after the tyre filter) [m].
+    z1, z2 : numpy.ndarray
+        Body and wheel displacements from the static equilibrium, up
+        positive [m].
+    travel : numpy.ndarray
+        Suspension deflection ``u1 = z1 - z2`` [m] (positive in rebound).
+    suspension_velocity : numpy.ndarray
+        ``du1/dt = z1' - z2'`` [m/s] (the damper table's velocity is its
+        negative).
+    body_acceleration : numpy.ndarray
+        ``z1''`` [m/s^2], W_k-weighted when ``weighted``.
+    tyre_force : numpy.ndarray
+        Total tyre force ``Fz`` [N] (the wheel load; zero off the road);
+        ``Fz - (m1 + m2) g`` is the dynamic force of ``sigma_F``.
+    decimate : int
+        Every ``decimate``-th step of the window is kept.
+    weighted : bool
+        Whether ``body_acceleration`` is ISO 2631-1 W_k-weighted.
+    """
+
+    t: np.ndarray
+    zeta: np.ndarray
+    z1: np.ndarray
+    z2: np.ndarray
+    travel: np.ndarray
+    suspension_velocity: np.ndarray
+    body_acceleration: np.ndarray
+    tyre_force: np.ndarray
+    decimate: int = 1
+    weighted: bool = False
+
+    def __len__(self) -> int:
+        return int(self.t.size)
+
+    def __repr__(self) -> str:
+        span = f"{self.t[0]:.6g} .. {self.t[-1]:.6g} s" if len(self) else "empty"
+        return f"Trace({len(self)} rows, {span}, decimate={self.decimate})"
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The arrays by their ``trace.csv`` column names."""
+        return {name: getattr(self, attr) for name, attr in TRACE_COLUMNS}
+
+    def plot(self, seconds: float = 5.0) -> object:
+        """The first ``seconds`` of the trace (:func:`quartercar.plotting.trace.plot_trace`)."""
+        from quartercar.plotting.trace import plot_trace
+
+        return plot_trace(self, seconds)
+
+
+def trace_csv(trace: Trace) -> bytes:
+    """``trace.csv``: a header of the :data:`TRACE_COLUMNS` names, then one row per sample."""
+    data = np.column_stack([getattr(trace, attr) for _, attr in TRACE_COLUMNS])
+    buf = io.StringIO()
+    buf.write(",".join(name for name, _ in TRACE_COLUMNS) + "\n")
+    np.savetxt(buf, data, fmt="%.9g", delimiter=",")
+    return buf.getvalue().encode()
+
+
+@cache
+def _trace_chunk(model: str, weighting: str = "none") -> ca.Function:
+    """Compiled ``(acc, U, c1, p, q) -> (acc, Y[7 x CHUNK_STEPS])``."""
+    rows: list[ca.SX] = []
+    a, syms, n_p = _block(model, weighting, rows=rows)
+    block = ca.Function("block_tr", syms, [a, ca.horzcat(*rows)])
+    chain = block.mapaccum("chain_tr", BLOCKS_PER_CHUNK)
+    ins = [
+        ca.MX.sym("acc", _n_acc(weighting)),
+        ca.MX.sym("U", 4, CHUNK_STEPS),
+        ca.MX.sym("c1"),
+        ca.MX.sym("p", n_p),
+        ca.MX.sym("q", _N_Q),
+    ]
+    acc, y = chain(*ins)
+    name = f"qc_{model}{_suffix(weighting)}_rk4_trace"
+    return compiled(ca.Function(name, ins, [acc[:, -1], y]))
+
+
+def run_trace(
+    setup: object, c1: float, keep: bool, decimate: int = 1
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Run the trace chunk over a set-up run (:func:`~.run._setup`).
+
+    Returns
+    -------
+    acc : numpy.ndarray
+        The final accumulator (as the plain chunk's).
+    a : numpy.ndarray
+        Body acceleration of every counted step [m/s^2].
+    rows : numpy.ndarray or None
+        With ``keep``: every ``decimate``-th counted step's
+        :data:`TRACE_ROWS`, shape ``(n, 7)``, and its step index in an
+        extra last column.
+    """
+    if isinstance(decimate, bool) or not isinstance(decimate, int) or decimate < 1:
+        raise ParameterError(f"decimate must be a positive integer, got {decimate!r}")
+    chunk = _trace_chunk(setup.model, setup.weighting)
+    n_rows = len(TRACE_ROWS)
+    n0, n1 = setup.steps - setup.n_counted, setup.steps  # counted steps: [n0, n1)
+    a_out = np.empty(setup.n_counted)
+    kept: list[np.ndarray] = []
+    scratch = np.empty((CHUNK_STEPS, n_rows))
+    buf, trigger = chunk.buffer()
+    c1_arr, p_arr, q_arr = np.array([c1]), setup.p, setup.q
+    buf.set_arg(2, memoryview(c1_arr))
+    buf.set_arg(3, memoryview(p_arr))
+    buf.set_arg(4, memoryview(q_arr))
+    buf.set_res(1, memoryview(scratch))
+    cur, nxt = setup.acc0.copy(), np.empty_like(setup.acc0)
+    for i in range(setup.n_chunks):
+        k0 = i * CHUNK_STEPS
+        buf.set_arg(0, memoryview(cur))
+        buf.set_res(0, memoryview(nxt))
+        buf.set_arg(1, memoryview(setup.U[k0 : k0 + CHUNK_STEPS]))
+        trigger()
+        cur, nxt = nxt, cur
+        lo, hi = max(n0, k0), min(n1, k0 + CHUNK_STEPS)
+        if lo >= hi:
+            continue
+        a_out[lo - n0 : hi - n0] = scratch[lo - k0 : hi - k0, _A_ROW]
+        if keep:
+            first = lo + (-(lo - n0)) % decimate  # the first kept step >= lo
+            idx = np.arange(first, hi, decimate)
+            if idx.size:
+                kept.append(np.column_stack([scratch[idx - k0], idx]))
+    rows = None
+    if keep:
+        rows = np.concatenate(kept) if kept else np.zeros((0, n_rows + 1))
+    return cur, a_out, rows
+
+
+def make_trace(setup: object, rows: np.ndarray, decimate: int) -> Trace:
+    """A :class:`Trace` from :func:`run_trace`'s rows."""
+    t = setup.t0 + rows[:, -1] * setup.dt
+    cols = {name: np.ascontiguousarray(rows[:, j]) for j, name in enumerate(TRACE_ROWS)}
+    return Trace(t=t, decimate=decimate, weighted=setup.weighting != "none", **cols)
