@@ -21,6 +21,23 @@ UNITS: dict[str, str] = {
     "lift_off_fraction": "-",
     "min_tyre_force": "N",
     "dsigma_dgamma": "m/s^2, N, m",
+    # shock metrics (ISO 2631-1 section 6.3) and time histories
+    "vdv": "m/s^1.75",
+    "mtvv": "m/s^2",
+    "crest_factor": "-",
+    "window_s": "s",
+    "notes": "-",
+    "decimate": "-",
+    "t_s": "s",
+    "zeta_m": "m",
+    "z1_m": "m",
+    "z2_m": "m",
+    "travel_m": "m",
+    "suspension_velocity_m_s": "m/s",
+    "body_acceleration_m_s2": "m/s^2",
+    "tyre_force_N": "N",
+    # measured components
+    "damper_scale": "-",
     # damping and the optimum
     "gamma": "-",
     "gammas": "-",

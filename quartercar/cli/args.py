@@ -243,14 +243,55 @@ def _add_simulate(sub: Any) -> None:
         "--gamma",
         type=_positive_float("--gamma"),
         metavar="G",
-        default=0.3,
-        help="relative damping c1/c1kr (default 0.3)",
+        default=None,
+        help="relative damping c1/c1kr (default 0.3; not with a damper table)",
     )
     sm.add_argument(
         "--profile", metavar="CSV", help="measured road profile: CSV of distance [m], height [m]"
     )
+    sm.add_argument(
+        "--comfort",
+        choices=["none", "iso2631"],
+        default="none",
+        help="body acceleration (sigma_a, shock metrics) unweighted (default) or ISO 2631-1 W_k",
+    )
+    _component_flags(sm)
+    sm.add_argument(
+        "--out",
+        metavar="DIR",
+        help="also write trace.csv, simulate.json and trace.png (the first seconds) into DIR",
+    )
+    sm.add_argument(
+        "--decimate",
+        type=_positive_int("--decimate"),
+        metavar="N",
+        default=None,
+        help="keep every N-th step in trace.csv (default 1; the metrics use every step)",
+    )
     _simulation_flags(sm, jobs=False)
     _common(sm)
+
+
+def _component_flags(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("measured components (--model nonlinear)")
+    g.add_argument(
+        "--damper-table",
+        metavar="CSV",
+        help="measured damper: CSV 'velocity_m_s, force_N', compression positive "
+        "(replaces the viscous damper, so no --gamma)",
+    )
+    g.add_argument(
+        "--damper-scale",
+        type=_positive_float("--damper-scale"),
+        metavar="X",
+        help="factor on the damper table's force (default: parameters, 1)",
+    )
+    g.add_argument(
+        "--spring-table",
+        metavar="CSV",
+        help="measured spring: CSV 'deflection_m, force_N' about the static equilibrium, "
+        "compression positive, stops included (replaces the polynomial spring)",
+    )
 
 
 def _add_sensitivity(sub: Any) -> None:

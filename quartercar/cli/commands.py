@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 from quartercar.cli.inputs import _executor, _load, _model, _study
 from quartercar.cli.output import _emit, _header, _optimum_record, _optimum_rows, _table
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
+from quartercar.parameters.core import Params
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -142,12 +145,15 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    """``quartercar simulate``: one time-domain run."""
+    """``quartercar simulate``: one time-domain run, its shock metrics and its trace."""
     from quartercar.response.timedomain.run import simulate
 
-    params = _load(args)
+    params = _components(args, _load(args))
     if args.model == "linear" and args.friction is not None:
         raise ParameterError("--friction applies to the non-linear model only")
+    if args.decimate is not None and not args.out:
+        raise ParameterError("--decimate thins the trace that --out writes: add --out DIR")
+    gamma = _simulate_gamma(args, params)
     if args.profile:
         if args.road or args.seed is not None:
             raise ParameterError("--profile replaces the random road: drop --road and --seed")
@@ -162,24 +168,93 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         params,
         road,
         args.speed,
-        args.gamma,
+        gamma,
         model=args.model,
         friction=args.friction,
         dt=args.dt,
         length=None,
+        weighting=args.comfort,
+        trace=bool(args.out),
+        decimate=args.decimate,
     )
+    nl = params.nonlinear
+    tables = args.model != "linear"
     data = {
         "model": args.model,
         "road": road_name,
         "speed_kmh": args.speed,
-        "gamma": args.gamma,
+        "gamma": gamma,
+        "comfort": args.comfort,
+        "damper_table": nl.damper_table.source if tables and nl.damper_table else None,
+        "damper_scale": nl.damper_scale if tables and nl.damper_table else None,
+        "spring_table": nl.spring_table.source if tables and nl.spring_table else None,
         **res.to_dict(),
         "assumed": assumed_in_use(params),
     }
+    data["files"] = _simulate_files(args, res, data)
     rows = [[k, v] for k, v in res.to_dict().items() if not isinstance(v, (list, dict))]
+    damper = f"damper table x {nl.damper_scale:g}" if gamma is None else f"gamma = {gamma:g}"
     text = (
-        f"{args.model} model, road {road_name}, {args.speed:g} km/h, gamma = {args.gamma:g}\n"
+        f"{args.model} model, road {road_name}, {args.speed:g} km/h, {damper}\n"
         + _table(["quantity", "value"], rows)
+        + "".join(f"\nnote: {n}" for n in res.notes)
+        + "".join(f"\nwrote {f}" for f in data["files"])
     )
     _emit(args, data, text)
     return 0
+
+
+def _components(args: argparse.Namespace, params: Params) -> Params:
+    """``params`` with the measured tables and damper scale of the flags."""
+    changes: dict[str, Any] = {}
+    flags = (("damper_table", "damper"), ("spring_table", "spring"))
+    for key, kind in flags:
+        if getattr(args, key, None):
+            from quartercar.parameters.tables import read_table
+
+            changes[key] = read_table(getattr(args, key), kind)
+    if getattr(args, "damper_scale", None) is not None:
+        changes["damper_scale"] = args.damper_scale
+    keys = ("damper_table", "spring_table", "damper_scale")
+    given = [f"--{k.replace('_', '-')}" for k in keys if getattr(args, k, None) is not None]
+    if args.model == "linear" and given:
+        raise ParameterError(f"{given[0]} applies to the non-linear model only")
+    if not changes:
+        return params
+    nl = replace(params.nonlinear, **changes)
+    if nl.damper_table is None and "damper_scale" in changes:
+        raise ParameterError("--damper-scale scales a damper table: add --damper-table FILE")
+    return replace(params, nonlinear=nl)
+
+
+def _simulate_gamma(args: argparse.Namespace, params: Params) -> float | None:
+    """gamma of the run: --gamma (default 0.3), or None with a damper table."""
+    if args.model != "linear" and params.nonlinear.damper_table is not None:
+        if args.gamma is not None:
+            where = "--damper-table" if args.damper_table else "nonlinear.damper_table"
+            raise ParameterError(
+                f"--gamma does not apply with {where} (the table replaces the viscous "
+                "damper); scale it with --damper-scale instead"
+            )
+        return None
+    return 0.3 if args.gamma is None else args.gamma
+
+
+def _simulate_files(args: argparse.Namespace, res: Any, data: dict[str, Any]) -> list[str]:
+    """trace.csv, simulate.json and trace.png into --out (all or nothing)."""
+    if not args.out:
+        return []
+    import json
+
+    from quartercar.io import to_jsonable, write_files
+    from quartercar.plotting.base import figure_bytes
+    from quartercar.response.timedomain.trace import trace_csv
+
+    names = ("trace.csv", "simulate.json", "trace.png")
+    record = {**data, "files": [str(Path(args.out) / n) for n in names]}
+    files = {
+        names[0]: trace_csv(res.trace),
+        names[1]: (json.dumps(to_jsonable(record), indent=2) + "\n").encode(),
+        names[2]: figure_bytes(res.trace.plot(), "png"),
+    }
+    return [str(p) for p in write_files(args.out, files)]
