@@ -1,0 +1,230 @@
+"""Measured damper and spring tables: interpolation, AD, refusal of bad tables,
+and the simulations they give against the analytic characteristics."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import casadi as ca
+import numpy as np
+import pytest
+from scipy.interpolate import PchipInterpolator
+
+from quartercar.errors import InputFileError, ParameterError
+from quartercar.models.linear import critical_damping
+from quartercar.models.nonlinear import NonlinearQuarterCar, nonlinear_model, structure_key
+from quartercar.models.tables import pchip_slopes, table_capacity, table_function
+from quartercar.parameters import Road, load_params, paper_case
+from quartercar.parameters.tables import MeasuredTable, read_table
+from quartercar.response.timedomain.run import simulate, simulate_sweep
+
+ROAD = Road.iso("C", length=200.0, seed=3)
+SPEED = 60.0
+GAMMA = 0.3
+
+
+def _c1(params) -> float:
+    v = params.vehicle
+    return GAMMA * float(critical_damping(v.m1, v.m2, v.k1, v.k2))
+
+
+def _with(params, **changes):
+    return replace(params, nonlinear=replace(params.nonlinear, **changes))
+
+
+def _spring(params, s: np.ndarray) -> np.ndarray:
+    a2, a3, a4, a5 = params.nonlinear.spring_coeffs
+    return s * (params.vehicle.k1 + s * (a2 + s * (a3 + s * (a4 + s * a5))))
+
+
+# --- the interpolant ---------------------------------------------------------
+
+
+def test_slopes_are_scipys_pchip_on_monotone_data() -> None:
+    x = np.array([-1.5, -1.0, -0.5, -0.2, 0.0, 0.1, 0.3, 0.8, 1.2])
+    y = np.array([-5000, -4000, -2500, -1000, 0, 300, 800, 1500, 1800.0])
+    ref = PchipInterpolator(x, y)
+    assert np.allclose(pchip_slopes(x, y), ref.derivative()(x), rtol=1e-12)
+    fn = table_function(MeasuredTable("damper", tuple(x), tuple(y)))
+    xs = np.linspace(x[0], x[-1], 2001)
+    assert np.max(np.abs(np.asarray(fn(xs)).ravel() - ref(xs))) < 1e-9
+
+
+def test_interpolant_is_strictly_increasing_and_extrapolates_linearly() -> None:
+    rng = np.random.default_rng(4)
+    x = np.sort(np.concatenate([-rng.uniform(0.01, 2, 7), [0.0], rng.uniform(0.01, 2, 7)]))
+    y = np.cumsum(rng.uniform(1, 500, x.size))
+    y -= y[x == 0]
+    fn = table_function(MeasuredTable("damper", tuple(x), tuple(y)))
+    xs = np.linspace(-4, 4, 8001)
+    f = np.asarray(fn(xs)).ravel()
+    assert np.all(np.diff(f) > 0)
+    d = pchip_slopes(x, y)
+    for xe in (-4.0, -3.0, 3.0, 4.0):
+        end = 0 if xe < 0 else -1
+        expect = y[end] + d[end] * (xe - x[end])
+        assert float(fn(xe)) == pytest.approx(expect, rel=1e-12)
+
+
+def test_straight_line_table_is_exact() -> None:
+    v = np.linspace(-2, 2, 9)
+    fn = table_function(MeasuredTable("damper", tuple(v), tuple(1234.0 * v)))
+    xs = np.linspace(-5, 5, 1001)
+    assert np.max(np.abs(np.asarray(fn(xs)).ravel() - 1234.0 * xs)) < 1e-9
+
+
+def test_ad_through_a_table_matches_finite_differences() -> None:
+    x = np.array([-1.0, -0.4, -0.1, 0.0, 0.05, 0.3, 1.0])
+    y = np.array([-3000.0, -1800, -600, 0, 150, 700, 1600])
+    fn = table_function(MeasuredTable("damper", tuple(x), tuple(y)))
+    v = ca.SX.sym("v")
+    dfn = ca.Function("dF", [v], [ca.jacobian(fn(v), v)])
+    h = 1e-6
+    for vi in (-1.7, -0.7, -0.25, -0.03, 0.02, 0.17, 0.6, 1.4):
+        fd = (float(fn(vi + h)) - float(fn(vi - h))) / (2 * h)
+        assert float(dfn(vi)) == pytest.approx(fd, rel=1e-6)
+
+
+def test_ad_through_the_model_with_respect_to_the_damper_scale(paper) -> None:
+    v = np.linspace(-1, 1, 11)
+    params = _with(paper, damper_table=MeasuredTable("damper", tuple(v), tuple(900 * v)))
+    model = nonlinear_model(structure_key(params.nonlinear))
+    p0 = NonlinearQuarterCar.params(params.vehicle, params.nonlinear)
+    x = ca.SX.sym("x", 4)
+    p = ca.SX.sym("p", p0.size)
+    damper = model.forces(x, ca.DM([0.0, 0.0]), 0.0, p)[1]
+    grad = ca.Function("g", [x, p], [ca.gradient(damper, p)])
+    state = np.array([0.0, 0.0, -0.2, 0.1])  # compression velocity 0.3 m/s
+    i_scale = len(model.param_names)
+    assert float(grad(state, p0)[i_scale]) == pytest.approx(900 * 0.3, rel=1e-12)
+
+
+# --- refusing bad tables -----------------------------------------------------
+
+
+def _csv(tmp_path, text: str, name: str = "t.csv"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("velocity_m_s,force_N\n-1,-10\n0,0\n0.5,20\n1,15\n", ["t.csv:5", "increase strictly"]),
+        ("-1,-10\n0,0\n", ["at least 3 rows"]),
+        ("-1,-10\n0,0\nnan,5\n", ["t.csv:3", "finite"]),
+        ("-1,-10\n0.5,20\n0,0\n", ["t.csv:3", "velocity_m_s must increase strictly"]),
+        ("force_N,velocity_m_s\n-1,-1\n0,0\n1,1\n", ["t.csv:1", "velocity_m_s, force_N"]),
+        ("-1,-10\n0,0\n1,10,3\n", ["t.csv:3", "2 columns"]),
+        ("-1,-10\n0,5\n1,10\n", ["t.csv:2", "must be 0"]),
+        ("-1,-10\n-0.5,-5\n1,10\n", ["row 0, 0"]),
+        ("0,0\n0.5,5\n1,10\n", ["both directions"]),
+    ],
+)
+def test_bad_damper_tables_are_refused(tmp_path, text: str, words: list[str]) -> None:
+    with pytest.raises((InputFileError, ParameterError)) as info:
+        read_table(_csv(tmp_path, text), "damper")
+    for w in words:
+        assert w in str(info.value)
+
+
+def test_missing_file_and_bad_api_tables_are_refused(tmp_path) -> None:
+    with pytest.raises(InputFileError, match="cannot read the spring table"):
+        read_table(tmp_path / "absent.csv", "spring")
+    with pytest.raises(ParameterError, match="row 3"):
+        MeasuredTable("spring", (-0.1, 0.0, 0.05, 0.1), (-100.0, 0.0, -1.0, 300.0))
+    with pytest.raises(ParameterError, match="damper MeasuredTable"):
+        _with(paper_case(), damper_table=MeasuredTable("spring", (-1, 0, 1), (-1, 0, 1)))
+
+
+def test_toml_tables_are_read_relative_to_the_file(tmp_path) -> None:
+    _csv(tmp_path, "velocity_m_s, force_N\n-1,-2000\n0,0\n1,1500\n", "d.csv")
+    _csv(tmp_path, "# spring\ndeflection_m, force_N\n-0.1,-4000\n0,0\n0.1,4000\n", "s.csv")
+    toml = tmp_path / "p.toml"
+    toml.write_text(
+        '[nonlinear]\ndamper_table = "d.csv"\nspring_table = "s.csv"\ndamper_scale = 1.2\n'
+    )
+    nl = load_params(toml).nonlinear
+    assert nl.damper_table.x == (-1.0, 0.0, 1.0)
+    assert nl.damper_table.force == (-2000.0, 0.0, 1500.0)
+    assert nl.spring_table.force == (-4000.0, 0.0, 4000.0)
+    assert nl.damper_scale == 1.2
+    assert hash(nl) == hash(load_params(toml).nonlinear)
+    toml.write_text("[nonlinear]\ndamper_table = 3\n")
+    with pytest.raises(ParameterError, match=r"damper_table \(line 2\) must be the path"):
+        load_params(toml)
+
+
+def test_capacity_keys_the_structure() -> None:
+    assert [table_capacity(n) for n in (3, 8, 9, 31, 33)] == [8, 8, 16, 32, 64]
+    t = MeasuredTable("damper", (-1.0, 0.0, 1.0), (-1.0, 0.0, 1.0))
+    s = MeasuredTable("spring", tuple(np.linspace(-1, 1, 11)), tuple(np.linspace(-1, 1, 11)))
+    nl = paper_case().nonlinear
+    assert structure_key(nl) == "nonlinear"
+    assert structure_key(replace(nl, damper_table=t, spring_table=s)) == "nonlinear_d8_s16"
+
+
+# --- simulations against the analytic characteristics -------------------------
+
+
+def test_straight_line_damper_table_reproduces_the_viscous_damper(paper) -> None:
+    v = np.linspace(-2.0, 2.0, 9)
+    table = MeasuredTable("damper", tuple(v), tuple(_c1(paper) * v))
+    viscous = simulate(paper, ROAD, SPEED, GAMMA)
+    tabled = simulate(_with(paper, damper_table=table), ROAD, SPEED)
+    assert np.allclose(tabled.sigmas, viscous.sigmas, rtol=1e-9)
+    assert tabled.vdv == pytest.approx(viscous.vdv, rel=1e-9)
+
+
+def test_asymmetric_table_reproduces_the_broken_line_damper(paper) -> None:
+    kc, kr = 0.6, 1.4
+    c1 = _c1(paper)
+    v = np.array([-2.0, -1.0, -0.5, -0.2, -0.1, -0.05, 0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0])
+    force = np.where(v > 0, kc * c1 * v, kr * c1 * v)
+    table = MeasuredTable("damper", tuple(v), tuple(force))
+    broken = _with(paper, compression_factor=kc, rebound_factor=kr)
+    tabled = _with(paper, damper_table=table)
+    # the force functions, pointwise away from the rounded corner at v = 0
+    vs = np.concatenate([np.linspace(-3, -0.05, 300), np.linspace(0.05, 3, 300)])
+    states = np.zeros((4, vs.size))
+    states[3] = vs  # z2' - z1' = v
+    f_broken = nonlinear_model().forces
+    f_table = nonlinear_model(structure_key(tabled.nonlinear)).forces
+    p_b = NonlinearQuarterCar.params(broken.vehicle, broken.nonlinear)
+    p_t = NonlinearQuarterCar.params(tabled.vehicle, tabled.nonlinear)
+    fb = np.asarray(f_broken(states, np.zeros((2, vs.size)), c1, p_b))[1]
+    ft = np.asarray(f_table(states, np.zeros((2, vs.size)), 0.0, p_t))[1]
+    assert np.max(np.abs(ft - fb)) < 1e-9 * np.max(np.abs(fb))
+    # and the simulations closely (the corners are rounded differently)
+    ref = simulate(broken, ROAD, SPEED, GAMMA)
+    res = simulate(tabled, ROAD, SPEED)
+    assert np.allclose(res.sigmas, ref.sigmas, rtol=5e-3)
+
+
+def test_spring_table_sampled_from_the_polynomial_reproduces_it(paper) -> None:
+    s = np.linspace(-0.15, 0.15, 31)
+    table = MeasuredTable("spring", tuple(s), tuple(_spring(paper, s)))
+    params = _with(paper, spring_table=table)
+    ss = np.linspace(-0.05, 0.05, 401)
+    fn = table_function(table)
+    err = np.asarray(fn(ss)).ravel() - _spring(paper, ss)
+    assert np.max(np.abs(err)) < 1e-3 * np.max(np.abs(_spring(paper, ss)))
+    ref = simulate(paper, Road.iso("D", length=200.0, seed=3), SPEED, GAMMA)
+    res = simulate(params, Road.iso("D", length=200.0, seed=3), SPEED, GAMMA)
+    assert np.allclose(res.sigmas, ref.sigmas, rtol=1e-3)
+
+
+def test_gamma_is_refused_with_a_damper_table(paper) -> None:
+    table = MeasuredTable("damper", (-1.0, 0.0, 1.0), (-900.0, 0.0, 900.0))
+    params = _with(paper, damper_table=table)
+    with pytest.raises(ParameterError, match="gamma does not apply"):
+        simulate(params, ROAD, SPEED, 0.3)
+    with pytest.raises(ParameterError, match="damper_scale"):
+        simulate_sweep(params, ROAD, SPEED, [0.2, 0.3])
+    # the scale is the design variable: twice the force is twice c1
+    double = simulate(_with(params, damper_scale=2.0), ROAD, SPEED)
+    line = simulate(
+        _with(paper, damper_table=replace(table, force=(-1800.0, 0.0, 1800.0))), ROAD, SPEED
+    )
+    assert np.allclose(double.sigmas, line.sigmas, rtol=1e-12)
