@@ -13,10 +13,12 @@ from quartercar.parameters.core import (
 )
 from quartercar.parameters.fitting import PolynomialFit, TyreFit, fit_spring, fit_tyre
 from quartercar.parameters.loader import load_params, params_from_dict
+from quartercar.parameters.tables import MeasuredTable, read_table
 
 __all__ = [
     "ASSUMED",
     "ISO_CLASSES",
+    "MeasuredTable",
     "NonlinearParams",
     "Params",
     "PolynomialFit",
@@ -30,4 +32,5 @@ __all__ = [
     "load_params",
     "paper_case",
     "params_from_dict",
+    "read_table",
 ]

@@ -49,6 +49,13 @@ the run starts ``settle`` seconds before the road's origin, so the
 statistics cover exactly one road length.
 ``sigma^2 = mean(y^2) - mean(y)^2``.
 
+Time histories
+--------------
+The *trace chunk* (:mod:`quartercar.response.timedomain.trace`) is the same
+block with one more output per step (:data:`TRACE_ROWS`), so it gives the
+same statistics plus the per-step values behind the shock metrics and the
+trace of ``simulate(..., trace=True)``.
+
 Derivatives
 -----------
 ``d sigma / d gamma`` comes from forward-mode AD through the whole
