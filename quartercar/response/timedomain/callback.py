@@ -15,6 +15,7 @@ from quartercar.response.timedomain.options import SimulationOptions, resolve_op
 from quartercar.response.timedomain.run import (
     _check_dt,
     _finish,
+    _refuse_damper_table,
     _run_forward,
     _Setup,
     _setup,
@@ -137,6 +138,7 @@ def simulated_sigma_function(
     :class:`~quartercar.errors.SimulationDivergedError`. ``weighting`` as in
     :func:`simulate`.
     """
+    _refuse_damper_table(params, model, "a sigma(gamma) function")
     setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
     _check_dt(setup, setup.c1kr * 0.1)
     return _SigmaCallback(setup)

@@ -18,6 +18,7 @@ from quartercar.response.timedomain.run import (
     _check_number,
     _drive,
     _finish,
+    _refuse_damper_table,
     _samples,
     _Setup,
     _setup,
@@ -129,6 +130,7 @@ class SigmaJet:
         options: SimulationOptions | None = None,
         **changes: Any,
     ) -> None:
+        _refuse_damper_table(params, model, "derivatives in gamma (SigmaJet)")
         self.setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
         self.p = self.setup.p
         self.c1kr = self.setup.c1kr

@@ -467,6 +467,15 @@ def _has_damper_table(params: Params, model: str) -> bool:
     )
 
 
+def _refuse_damper_table(params: Params, model: str, what: str) -> None:
+    """Refuse ``what`` (something of gamma) for a model whose damper is a table."""
+    if _has_damper_table(params, model):
+        raise ParameterError(
+            f"{what} does not apply with a damper table (it replaces the viscous damper "
+            "and its gamma); vary nonlinear.damper_scale instead"
+        )
+
+
 def _table_c1(params: Params, model: str, gamma: Any, gradient: bool) -> float:
     """``c1`` of a run with a damper table: none (0), after refusing gamma and its gradient."""
     if gamma is not None:
@@ -496,11 +505,7 @@ def simulate_sweep(
     The road is sampled once and shared by every ``gamma`` (common random
     numbers); the arguments are those of :func:`simulate`.
     """
-    if _has_damper_table(params, model):
-        raise ParameterError(
-            "a gamma sweep does not apply with a damper table (it replaces the viscous "
-            "damper); vary nonlinear.damper_scale instead"
-        )
+    _refuse_damper_table(params, model, "a gamma sweep")
     setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
     g = np.atleast_1d(np.asarray(gammas, dtype=float))
     if g.ndim != 1 or g.size == 0:

@@ -16,6 +16,7 @@ from __future__ import annotations
 import io
 from dataclasses import dataclass
 from functools import cache
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -31,6 +32,9 @@ from quartercar.response.timedomain.graph import (
     _n_acc,
     _suffix,
 )
+
+if TYPE_CHECKING:  # pragma: no cover
+    from quartercar.response.timedomain.run import _Setup
 
 __all__ = ["TRACE_COLUMNS", "Trace", "trace_csv"]
 
@@ -138,7 +142,7 @@ def _trace_chunk(model: str, weighting: str = "none") -> ca.Function:
 
 
 def run_trace(
-    setup: object, c1: float, keep: bool, decimate: int = 1
+    setup: _Setup, c1: float, keep: bool, decimate: int = 1
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Run the trace chunk over a set-up run (:func:`~.run._setup`).
 
@@ -190,7 +194,7 @@ def run_trace(
     return cur, a_out, rows
 
 
-def make_trace(setup: object, rows: np.ndarray, decimate: int) -> Trace:
+def make_trace(setup: _Setup, rows: np.ndarray, decimate: int) -> Trace:
     """A :class:`Trace` from :func:`run_trace`'s rows."""
     t = setup.t0 + rows[:, -1] * setup.dt
     cols = {name: np.ascontiguousarray(rows[:, j]) for j, name in enumerate(TRACE_ROWS)}

@@ -128,3 +128,15 @@ def test_simulate_refusals_are_one_line(tmp_path, capsys, extra, words) -> None:
 def test_decimate_needs_out(capsys) -> None:
     assert main(["simulate", "--decimate", "4"]) == 2
     assert "--out" in capsys.readouterr().err
+
+
+def test_measured_profile_trace_starts_after_the_settling(paper, tmp_path) -> None:
+    from quartercar.road.profiles import RoadProfile
+
+    x = np.linspace(0.0, 100.0, 2001)
+    csv_path = tmp_path / "profile.csv"
+    csv_path.write_text("".join(f"{a},{0.01 * np.sin(a)}\n" for a in x))
+    res = simulate(paper, RoadProfile.from_csv(csv_path), 36.0, 0.3, settle=1.0, trace=True)
+    tr = res.trace
+    assert tr.t[0] == pytest.approx(1.0) and res.window_s == pytest.approx(tr.t[-1] - 1.0 + res.dt)
+    assert np.std(tr.travel) == pytest.approx(res.sigma_uz, rel=1e-9)
