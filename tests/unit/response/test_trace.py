@@ -140,3 +140,19 @@ def test_measured_profile_trace_starts_after_the_settling(paper, tmp_path) -> No
     tr = res.trace
     assert tr.t[0] == pytest.approx(1.0) and res.window_s == pytest.approx(tr.t[-1] - 1.0 + res.dt)
     assert np.std(tr.travel) == pytest.approx(res.sigma_uz, rel=1e-9)
+
+
+def test_crest_factor_note_in_text_and_json(monkeypatch, capsys) -> None:
+    from quartercar.response.timedomain import run
+    from quartercar.response.timedomain.run import SimulationResult
+
+    spiky = SimulationResult(
+        1.0, 800.0, 0.01, 0.0, 10.0, 100, 0.002, 0.0, vdv=9.0, mtvv=2.0, crest_factor=12.5
+    )
+    monkeypatch.setattr(run, "simulate", lambda *a, **k: spiky)
+    assert main(["simulate"]) == 0
+    text = capsys.readouterr().out
+    assert "note: crest factor 12.5 exceeds 9" in text
+    assert main(["simulate", "--json"]) == 0
+    notes = json.loads(capsys.readouterr().out)["notes"]
+    assert len(notes) == 1 and "ISO 2631-1" in notes[0]
