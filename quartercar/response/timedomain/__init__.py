@@ -4,12 +4,14 @@ chunk after chunk over a sampled road, with forward-mode derivatives."""
 from quartercar.response.timedomain.graph import DEFAULT_DT, DEFAULT_SETTLE
 from quartercar.response.timedomain.model import SimulatedModel
 from quartercar.response.timedomain.run import SimulationResult, simulate, simulate_sweep
+from quartercar.response.timedomain.trace import Trace
 
 __all__ = [
     "DEFAULT_DT",
     "DEFAULT_SETTLE",
     "SimulatedModel",
     "SimulationResult",
+    "Trace",
     "simulate",
     "simulate_sweep",
 ]
