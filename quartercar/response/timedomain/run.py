@@ -425,8 +425,10 @@ def simulate(
     """
     t_start = time.perf_counter()
     setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
-    c1 = _table_c1(params, model, gamma, gradient) if _has_damper_table(params, model) else None
-    c1 = _c1(setup, 0.3 if gamma is None else gamma) if c1 is None else c1
+    if _has_damper_table(params, model):
+        c1 = _table_c1(gamma, gradient)
+    else:
+        c1 = _c1(setup, 0.3 if gamma is None else gamma)
     _check_dt(setup, c1)
     keep = trace or decimate is not None
     step = 1 if decimate is None else decimate
@@ -476,7 +478,7 @@ def _refuse_damper_table(params: Params, model: str, what: str) -> None:
         )
 
 
-def _table_c1(params: Params, model: str, gamma: Any, gradient: bool) -> float:
+def _table_c1(gamma: Any, gradient: bool) -> float:
     """``c1`` of a run with a damper table: none (0), after refusing gamma and its gradient."""
     if gamma is not None:
         raise ParameterError(
