@@ -15,7 +15,7 @@ Both curves must be strictly increasing, span both directions and pass
 through ``(0, 0)``. :class:`MeasuredTable` holds the values themselves (the
 file name only for messages), so a parameter set with a table is
 self-contained and hashable. The smooth interpolation is
-:mod:`quartercar.models.tables`.
+:mod:`quartercar.models.tables`; ``docs/components.md`` describes both.
 """
 
 from __future__ import annotations

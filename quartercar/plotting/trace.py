@@ -13,8 +13,8 @@ def plot_trace(trace: Any, seconds: float = 5.0) -> Any:
     """The first ``seconds`` [s] of a trace, four panels sharing the time axis.
 
     Panels: road height, wheel and body displacement [mm]; suspension travel
-    [mm]; body acceleration [m/s^2] (W_k-weighted if the trace is); total
-    tyre force [kN].
+    ``u1 = z1 - z2`` [mm]; body acceleration [m/s^2] (W_k-weighted if the
+    trace is, as its legend says); total tyre force [kN].
 
     Parameters
     ----------
@@ -41,16 +41,18 @@ def plot_trace(trace: Any, seconds: float = 5.0) -> Any:
     ax.set_ylabel("displacement [mm]")
     ax.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), fontsize="small", ncol=3, frameon=False)
     axes[1].plot(tt, 1e3 * trace.travel[keep], color=orange, lw=1.0)
-    axes[1].set_ylabel("travel $u_1 = z_1 - z_2$ [mm]")
-    word = "W$_k$-weighted " if trace.weighted else ""
-    axes[2].plot(tt, trace.body_acceleration[keep], color=blue, lw=0.8)
-    axes[2].set_ylabel(f"{word}body acc. [m/s$^2$]")
+    axes[1].set_ylabel("travel $u_1$ [mm]")
+    label = "$W_k$-weighted" if trace.weighted else "unweighted"
+    axes[2].plot(tt, trace.body_acceleration[keep], color=blue, lw=0.8, label=label)
+    axes[2].legend(loc="upper right", fontsize="small", frameon=False)
+    axes[2].set_ylabel(r"body acc. $\ddot z_1$ [m/s$^2$]")
     axes[3].plot(tt, 1e-3 * trace.tyre_force[keep], color=red, lw=0.8)
     axes[3].axhline(0.0, color="0.3", lw=0.6, ls=":")
     axes[3].set_ylabel("tyre force $F_z$ [kN]")
     axes[3].set_xlabel("time [s]")
     for a in axes:
         a.grid(True, lw=0.3, alpha=0.5)
+    fig.align_ylabels(axes)
     step = "" if trace.decimate == 1 else f" (decimated by {trace.decimate})"
     axes[0].set_title(f"first {tt[-1] - tt[0]:.3g} s{step}", loc="left", fontsize="medium")
     return fig

@@ -17,7 +17,7 @@ factor of 9; above it the RMS under-states the exposure to shocks and the
 VDV or the MTVV should be reported as well (:func:`crest_factor_note`).
 For a sine of amplitude ``A`` over whole periods, the crest factor is
 ``sqrt 2``, ``MTVV = A / sqrt 2`` (when 1 s holds whole half-periods) and
-``VDV = A (3 D / 8)^(1/4)``.
+``VDV = A (3 D / 8)^(1/4)``. See also ``docs/components.md``.
 """
 
 from __future__ import annotations
