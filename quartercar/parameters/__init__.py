@@ -14,11 +14,13 @@ from quartercar.parameters.core import (
 from quartercar.parameters.fitting import PolynomialFit, TyreFit, fit_spring, fit_tyre
 from quartercar.parameters.laden import laden, laden_equilibrium
 from quartercar.parameters.loader import load_params, params_from_dict
+from quartercar.parameters.tables import MeasuredTable, read_table
 from quartercar.parameters.usage import UsageCase, UsageProfile, load_usage
 
 __all__ = [
     "ASSUMED",
     "ISO_CLASSES",
+    "MeasuredTable",
     "NonlinearParams",
     "Params",
     "PolynomialFit",
@@ -37,4 +39,5 @@ __all__ = [
     "load_usage",
     "paper_case",
     "params_from_dict",
+    "read_table",
 ]

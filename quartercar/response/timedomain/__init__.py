@@ -5,6 +5,7 @@ from quartercar.response.timedomain.graph import DEFAULT_DT, DEFAULT_SETTLE
 from quartercar.response.timedomain.model import SimulatedModel
 from quartercar.response.timedomain.options import SimulationOptions
 from quartercar.response.timedomain.run import SimulationResult, simulate, simulate_sweep
+from quartercar.response.timedomain.trace import Trace
 
 __all__ = [
     "DEFAULT_DT",
@@ -12,6 +13,7 @@ __all__ = [
     "SimulatedModel",
     "SimulationOptions",
     "SimulationResult",
+    "Trace",
     "simulate",
     "simulate_sweep",
 ]
