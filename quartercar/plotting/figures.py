@@ -27,7 +27,13 @@ import numpy as np
 from quartercar import __version__
 from quartercar.criteria import TRAVEL_FACTOR
 from quartercar.plotting.base import _ROAD_WORDS, _colour, _new_figure, _road_title, _tex
-from quartercar.plotting.sweep import plot_qz, plot_sigma
+from quartercar.plotting.sweep import (
+    INFEASIBLE_STYLE,
+    SET_LINESTYLES,
+    SET_MARKERS,
+    plot_qz,
+    plot_sigma,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -44,10 +50,19 @@ def _speed_handles(speeds: Sequence[float]) -> list[Any]:
     ]
 
 
-def _style_handle(linestyle: str, label: str, **kw: Any) -> Any:
+#: Heights [in] of the figure title and of each legend row above the panels.
+_TITLE_IN, _ROW_IN = 0.34, 0.25
+
+
+#: Panel letters, row by row.
+_LETTERS = "abcdefghijklmnopqrstuvwxyz"
+
+
+def _style_handle(linestyle: Any = "-", label: str = "", **kw: Any) -> Any:
     from matplotlib.lines import Line2D
 
-    return Line2D([], [], color="0.2", linestyle=linestyle, lw=1.6, label=label, **kw)
+    kw = {"color": "0.2", "linestyle": linestyle, "lw": 1.6, **kw}
+    return Line2D([], [], label=label, **kw)
 
 
 def _footer(fig: Figure, ps: PaperStudy) -> None:
@@ -68,29 +83,40 @@ def _footer(fig: Figure, ps: PaperStudy) -> None:
         )
 
 
-def _legend(fig: Figure, ps: PaperStudy, title: str, row1: list[Any], row2: list[Any]) -> None:
-    """Title and one legend above the panels: ``row1`` on its first line, ``row2`` below.
+def _legend(fig: Figure, ps: PaperStudy, title: str, *rows: list[Any]) -> None:
+    """Title and one legend line per row of handles, above the panels.
 
-    The title is the legend's (constrained layout does not stack an outside
-    legend below a suptitle).
+    Each row is its own legend, centred, so that its entries are evenly
+    spaced (one legend of several rows aligns them in columns, as wide as
+    the widest entry of each). The panels are laid out below (the
+    constrained layout's rectangle is lowered to leave the strip free).
     """
-    from matplotlib.lines import Line2D
-
-    n = max(len(row1), len(row2))
-    blank = Line2D([], [], linestyle="none", label=" ")
-    row1 = row1 + [blank] * (n - len(row1))
-    row2 = row2 + [blank] * (n - len(row2))
-    # matplotlib fills a legend column by column: interleave the two rows
-    handles = [h for pair in zip(row1, row2, strict=True) for h in pair]
-    fig.legend(
-        handles=handles,
-        loc="outside upper center",
-        ncol=n,
-        frameon=False,
-        fontsize=9,
-        title=("[QUICK RUN] " if ps.quick else "") + title,
-        title_fontsize=11,
+    height = fig.get_figheight()
+    top = _TITLE_IN + _ROW_IN * len(rows) + 0.06
+    engine = fig.get_layout_engine()
+    left, bottom, width, _ = engine.get()["rect"]
+    engine.set(rect=(left, bottom, width, 1.0 - bottom - top / height))
+    fig.text(
+        0.5,
+        1.0 - 0.06 / height,
+        ("[QUICK RUN] " if ps.quick else "") + title,
+        ha="center",
+        va="top",
+        fontsize=11,
     )
+    for n, row in enumerate(rows):
+        fig.legend(
+            handles=row,
+            loc="upper center",
+            bbox_to_anchor=(0.5, 1.0 - (_TITLE_IN + _ROW_IN * n) / height),
+            ncol=len(row),
+            frameon=False,
+            fontsize=9,
+            borderaxespad=0.0,
+            borderpad=0.2,
+            handlelength=2.4,
+            columnspacing=2.2,
+        )
 
 
 def fig2_travel(ps: PaperStudy) -> Figure:
@@ -105,16 +131,19 @@ def fig2_travel(ps: PaperStudy) -> Figure:
     fig = _new_figure(3.6 * len(roads) + 0.6, 4.6, ps.quick)
     axes = fig.subplots(1, len(roads), squeeze=False)[0]
     limit_mm = 1000.0 * ps.study.travel_limit / TRAVEL_FACTOR
-    letters = "abcdefgh"
     for i, (ax, road) in enumerate(zip(axes, roads, strict=True)):
-        top = limit_mm
+        top = 0.0
         for key, ls in (("linear", "-"), ("nonlinear", "--")):
             if ps.has(key):
                 plot_sigma(ax, ps.sweeps[key], i, 2, linestyle=ls)
                 top = max(top, 1000.0 * float(ps.sweeps[key].sigma[i, :, :, 2].max()))
-        ax.axhline(limit_mm, color="black", linestyle="-.", linewidth=1.2)
+        # the y-range fits the data; a limit above it is pointed at, not drawn
         ax.set_ylim(0.0, 1.08 * top)
-        ax.set_title(_road_title(letters[i], road), fontsize=10)
+        if limit_mm <= 1.08 * top:
+            ax.axhline(limit_mm, color="black", linestyle="-.", linewidth=1.2)
+        else:
+            _limit_above(ax, limit_mm)
+        ax.set_title(_road_title(_LETTERS[i], road), fontsize=10)
     styles = [_style_handle("-", "linear model")]
     if ps.has("nonlinear"):
         styles.append(_style_handle("--", _tex(ps.variant("nonlinear").label)))
@@ -130,6 +159,22 @@ def fig2_travel(ps: PaperStudy) -> Figure:
     )
     _footer(fig, ps)
     return fig
+
+
+def _limit_above(ax: Any, limit_mm: float) -> None:
+    """An arrow at the top of ``ax`` pointing at the limit r_zg/6, above the y-range."""
+    ax.annotate(
+        f"limit $r_{{zg}}/6$ = {limit_mm:.0f} mm\n(above the range)",
+        xy=(0.8, 1.0),
+        xycoords="axes fraction",
+        xytext=(0.8, 0.8),
+        textcoords="axes fraction",
+        ha="center",
+        va="center",
+        fontsize=8,
+        arrowprops={"arrowstyle": "-|>", "color": "black", "lw": 1.2, "linestyle": "-."},
+        bbox={"boxstyle": "round,pad=0.25", "fc": "white", "ec": "none"},
+    )
 
 
 def _middle_road(ps: PaperStudy) -> int:
@@ -174,39 +219,98 @@ def fig3_sigmas(ps: PaperStudy) -> Figure:
     return fig
 
 
+def _zoom_inset(ax: Any, result: Any, i: int, ps: PaperStudy, optima: Sequence[Any]) -> Any:
+    """An inset zoomed on the curves' peaks when they crowd within the panel, else None.
+
+    The peaks crowd when their spread is under a sixth of the panel's
+    y-range: then the curves merge at the panel's scale. The inset spans the
+    peaks' gamma range (two grid steps either side) and the Qz values there.
+    """
+    from quartercar.criteria import qz_grid
+
+    q = qz_grid(result, ps.study.weights)[i]  # (speeds, sets, gammas)
+    lo, hi = ax.get_ylim()
+    peaks = q.max(axis=-1)
+    if float(peaks.max() - peaks.min()) >= (hi - lo) / 6.0:
+        return None
+    g = result.gammas
+    step = float(g[1] - g[0]) if len(g) > 1 else 0.05
+    road = result.roads[i].name
+    at = np.r_[
+        g[q.argmax(axis=-1)].ravel(), [o.gamma for o in optima if o.road == road and o.feasible]
+    ]
+    x0, x1 = max(g[0], float(at.min()) - 2 * step), min(g[-1], float(at.max()) + 2 * step)
+    window = (g >= x0 - 1e-12) & (g <= x1 + 1e-12)
+    y0, y1 = float(q[..., window].min()), float(peaks.max())
+    pad = 0.08 * (y1 - y0)
+    inset = ax.inset_axes((0.2, 0.07, 0.36, 0.45))
+    feasible = [o for o in optima if o.feasible]  # the x of the others is in the panel
+    plot_qz(inset, result, i, ps.study.weights, ps.study.travel_limit, feasible, note=False)
+    inset.set_xlim(x0, x1)
+    inset.set_ylim(y0 - pad, y1 + pad)
+    inset.set_xlabel("")
+    inset.set_ylabel("")
+    inset.tick_params(labelsize=7, pad=1)
+    ax.indicate_inset_zoom(inset, edgecolor="0.4")
+    return inset
+
+
 def _qz_figure(ps: PaperStudy, key: str, number: int) -> Figure:
     roads = ps.roads
     cols = [k for k in ("linear", key) if ps.has(k)]
     fig = _new_figure(4.8 * len(cols) + 0.6, 3.1 * len(roads) + 1.4, ps.quick)
     axes = fig.subplots(len(roads), len(cols), squeeze=False, sharex=True)
-    letters = "abcdefgh"
     w = ps.study.weights
+    infeasible = False
     for i, road in enumerate(roads):
         lo = np.inf
         for c, k in enumerate(cols):
             ax = axes[i, c]
-            plot_qz(ax, ps.sweeps[k], i, w, ps.study.travel_limit, ps.optima.get(k, ()))
+            bad = plot_qz(ax, ps.sweeps[k], i, w, ps.study.travel_limit, ps.optima.get(k, ()))
+            infeasible = infeasible or bool(bad)
             lo = min(lo, float(np.nanmin(ax.get_ylim()[0])))
             model = "linear model" if k == "linear" else _tex(ps.variant(k).label)
-            ax.set_title(f"{_road_title(letters[i], road)}: {model}", fontsize=10)
+            letter = _LETTERS[i * len(cols) + c]  # row by row: a, b in the first row, ...
+            ax.set_title(f"{_road_title(letter, road)}: {model}", fontsize=10)
             if i < len(roads) - 1:
                 ax.set_xlabel("")
-        for c in range(len(cols)):
+        for c, k in enumerate(cols):
             axes[i, c].set_ylim(lo, 101.0)
-    line_styles = ("-", "--", ":", "-.")
-    styles = [
-        _style_handle(line_styles[n % 4], f"set {n + 1}: $w_k$ = {ws[0]:g}, $w_b$ = {ws[1]:g}")
+            _zoom_inset(axes[i, c], ps.sweeps[k], i, ps, ps.optima.get(k, ()))
+    sets = [
+        _style_handle(
+            SET_LINESTYLES[n % len(SET_LINESTYLES)],
+            f"set {n + 1}: $w_k$ = {ws[0]:g}, $w_b$ = {ws[1]:g}",
+        )
         for n, ws in enumerate(w)
     ]
-    styles.append(_style_handle("none", "optimum (NLP)", marker="o"))
-    styles.append(_style_handle("-", r"faded: $6\sigma_{uz} > r_{zg}$", alpha=0.3))
+    sets += [
+        _style_handle("none", f"optimum (NLP), set {n + 1}", marker=SET_MARKERS[n % 4], ms=6)
+        for n in range(len(w))
+    ]
+    thin = INFEASIBLE_STYLE
+    limits = [
+        _style_handle(
+            thin["linestyle"],
+            r"thin dotted: $6\sigma_{uz} > r_{zg}$ (travel limit exceeded)",
+            lw=thin["linewidth"] + 0.3,
+            alpha=thin["alpha"],
+        )
+    ]
+    if infeasible:
+        limits.append(
+            _style_handle(
+                "none", r"no feasible $\gamma$: closest $\gamma$", marker="x", ms=6, mew=1.8
+            )
+        )
     what = "with friction" if number == 4 else "friction off in the non-linear model"
     _legend(
         fig,
         ps,
         f"Fig. {number}: objective $Q_z$ vs relative damping ({what})",
         _speed_handles(ps.study.speeds_kmh),
-        styles,
+        sets,
+        limits,
     )
     _footer(fig, ps)
     return fig

@@ -69,6 +69,18 @@ def plot_sigma(
     ax.grid(True, alpha=0.3)
 
 
+#: Line style of weight set k (set 1 solid, set 2 dashed, ...).
+SET_LINESTYLES = ("-", "--", "-.", (0, (5, 1, 1, 1, 1, 1)))
+
+
+#: Marker of weight set k's optimum (set 1 circle, set 2 square, ...).
+SET_MARKERS = ("o", "s", "^", "D")
+
+
+#: How a stretch with ``6 sigma_uz > r_zg`` is drawn: thin, dotted, pale.
+INFEASIBLE_STYLE = {"linestyle": ":", "linewidth": 0.9, "alpha": 0.65}
+
+
 def plot_qz(
     ax: Axes,
     result: SweepResult,
@@ -76,11 +88,16 @@ def plot_qz(
     weights: Sequence[Sequence[float]],
     travel_limit: float,
     optima: Sequence[Optimum] = (),
-) -> None:
+    *,
+    note: bool = True,
+) -> list[Optimum]:
     """Plot Qz [%] vs gamma per speed and weight set (set 1 solid, set 2 dashed, ...).
 
-    Stretches with ``6 sigma_uz > r_zg`` are faded; the feasible optima in
-    ``optima`` (for this road) are marked with dots.
+    Stretches with ``6 sigma_uz > r_zg`` are drawn thin and dotted
+    (:data:`INFEASIBLE_STYLE`); the optima in ``optima`` (for this road) are
+    marked, a marker per weight set (:data:`SET_MARKERS`); an infeasible
+    optimum (no gamma keeps ``6 sigma_uz <= r_zg``) is marked ``x`` at its
+    closest gamma and, with ``note``, named in a note in the panel.
 
     Parameters
     ----------
@@ -95,29 +112,88 @@ def plot_qz(
     travel_limit : float
         ``r_zg`` [m].
     optima : sequence of Optimum
-        Optima to mark (those of this road).
+        Optima to mark (those of other roads are skipped).
+    note : bool
+        Write the note naming the infeasible cases.
+
+    Returns
+    -------
+    list of Optimum
+        The infeasible optima of this road.
     """
     from quartercar.criteria import qz_grid
 
-    styles = ("-", "--", ":", "-.")
     q = qz_grid(result, weights)[road_index]
     g = result.gammas
     road = result.roads[road_index].name
     for j, _v in enumerate(result.speeds_kmh):
-        ok = TRAVEL_FACTOR * result.sigma[road_index, j, :, 2] <= travel_limit
+        bad = TRAVEL_FACTOR * result.sigma[road_index, j, :, 2] > travel_limit
+        # the dotted stretch reaches the neighbouring grid points, so that it joins the line
+        near = bad | np.r_[bad[1:], False] | np.r_[False, bad[:-1]]
         for k, _w in enumerate(weights):
-            ls = styles[k % len(styles)]
-            ax.plot(g, q[j, k], linestyle=ls, color=_colour(j), linewidth=1.4, alpha=0.3)
-            ax.plot(g, np.where(ok, q[j, k], np.nan), linestyle=ls, color=_colour(j), lw=1.6)
+            ls = SET_LINESTYLES[k % len(SET_LINESTYLES)]
+            ax.plot(g, np.where(~bad, q[j, k], np.nan), linestyle=ls, color=_colour(j), lw=1.6)
+            if bad.any():
+                ax.plot(g, np.where(near, q[j, k], np.nan), color=_colour(j), **INFEASIBLE_STYLE)
+    sets = [tuple(w) for w in weights]
+    infeasible = []
     for o in optima:
-        if o.road != road or not o.feasible:
+        if o.road != road:
             continue
         j = list(result.speeds_kmh).index(o.speed_kmh)
-        ax.plot(o.gamma, o.Qz, "o", color=_colour(j), markersize=4.5, zorder=3)
+        if not o.feasible:
+            infeasible.append(o)
+            ax.plot(o.gamma, o.Qz, "x", color=_colour(j), ms=7, mew=1.8, zorder=4, clip_on=False)
+            continue
+        k = sets.index(tuple(o.weights)) if tuple(o.weights) in sets else 0
+        marker = SET_MARKERS[k % len(SET_MARKERS)]
+        ax.plot(o.gamma, o.Qz, marker, color=_colour(j), ms=5, mec="white", mew=0.6, zorder=3)
+    if note and infeasible:
+        ax.text(
+            0.98,
+            0.04,
+            infeasible_note(infeasible, sets),
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            multialignment="left",
+            fontsize=7,
+            color="#B00000",
+            bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "#B00000", "lw": 0.6},
+            zorder=5,
+        )
     ax.set_xlabel(_GAMMA_LABEL)
     ax.set_ylabel(r"$Q_z$ [%]")
     ax.set_xlim(g[0], g[-1])
     ax.grid(True, alpha=0.3)
+    return infeasible
+
+
+def infeasible_note(infeasible: Sequence[Optimum], sets: Sequence[tuple[float, ...]]) -> str:
+    """The note naming the infeasible cases of one panel, one line per speed.
+
+    Parameters
+    ----------
+    infeasible : sequence of Optimum
+        The infeasible optima (of one road).
+    sets : sequence of tuple
+        The weight sets, to number them.
+    """
+    by_speed: dict[float, list[Optimum]] = {}
+    for o in infeasible:
+        by_speed.setdefault(o.speed_kmh, []).append(o)
+    lines = []
+    for v, opts in by_speed.items():
+        names = ", ".join(
+            str(sets.index(tuple(o.weights)) + 1) if tuple(o.weights) in sets else "?" for o in opts
+        )
+        o = opts[0]
+        lines.append(
+            f"INFEASIBLE, {v:g} km/h (set {names}):\n"
+            f"$6\\sigma_{{uz}} > r_{{zg}}$ for every $\\gamma$;\n"
+            f"$\\times$: closest $\\gamma$ = {o.gamma:.2f} (by {-1000.0 * o.travel_margin:.1f} mm)"
+        )
+    return "\n".join(lines)
 
 
 def plot_sweep(result: SweepResult, road: str | None = None, axes: Any = None) -> Any:
