@@ -78,7 +78,7 @@ def cmd_friction(args: argparse.Namespace) -> int:
     fig, axes = new_figure(
         figsize=(4.2 * len(fs.roads), 3.8), ncols=len(fs.roads), sharey=True, squeeze=False
     )
-    plot_friction_sweep(fs, axes[0])
+    plot_friction_sweep(fs, axes[0], domain=(study.gamma_min, study.gamma_max))
     data = {
         **fs.to_dict(),
         "assumed": assumed_in_use(params),
@@ -165,7 +165,7 @@ def cmd_confidence(args: argparse.Namespace) -> int:
             first_seed=params.road.seed,
         )
     fig, ax = new_figure(figsize=(6.5, 4.2))
-    plot_spread(spread, ax)
+    plot_spread(spread, ax, domain=(study.gamma_min, study.gamma_max))
     data = {
         **spread.to_dict(),
         "assumed": assumed_in_use(params),

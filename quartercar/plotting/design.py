@@ -19,6 +19,10 @@ if TYPE_CHECKING:  # pragma: no cover
 def plot_pareto(fronts: Sequence[ParetoFront], ax: Any = None) -> Any:
     """sigma_F against sigma_a for each front, optima marked and labelled by w_k.
 
+    The gamma labels (ends and middle of each trace) sit outside the front,
+    the w_k labels of the extreme optima inside it with a leader line, so
+    that no two labels overlap.
+
     Parameters
     ----------
     fronts : sequence of ParetoFront
@@ -26,49 +30,94 @@ def plot_pareto(fronts: Sequence[ParetoFront], ax: Any = None) -> Any:
     ax : matplotlib.axes.Axes, optional
         Default: a new figure.
     """
+    from quartercar.plotting.base import _colour
+
     if ax is None:
         from quartercar.plotting.base import new_figure
 
         _, ax = new_figure(figsize=(6.5, 4.5))
-    for front, style in zip(fronts, ("-", "--", "-.", ":") * 4, strict=False):
-        (line,) = ax.plot(
-            front.sigma_a,
-            front.sigma_F,
-            style,
-            label=f"{front.model}, road {front.road}, {front.speed_kmh:g} km/h",
+    for n, front in enumerate(fronts):
+        colour = _colour(n)
+        label = f"{front.model}, road {front.road}, {front.speed_kmh:g} km/h"
+        ax.plot(
+            front.sigma_a, front.sigma_F, ("-", "--", "-.", ":")[n % 4], color=colour, label=label
         )
-        xs = [o.sigma_a for o in front.optima]
-        ys = [o.sigma_F for o in front.optima]
-        ax.plot(xs, ys, "o", color=line.get_color(), ms=4)
-        for o, dy in ((front.optima[0], -12), (front.optima[-1], 6)):
+        ax.plot(
+            [o.sigma_a for o in front.optima],
+            [o.sigma_F for o in front.optima],
+            "o",
+            color=colour,
+            ms=4,
+        )
+        # the optima run from the comfort end (w_k = 1) to the safety end (w_k = 0):
+        # their labels go inside the front (up and right), one above the other
+        by_wk = sorted(front.optima, key=lambda o: o.weights[0])
+        for o, dy in ((by_wk[-1], 26), (by_wk[0], 12)):
             ax.annotate(
-                f"$w_k$={o.weights[0]:g}",
+                f"$w_k$ = {o.weights[0]:g}",
                 (o.sigma_a, o.sigma_F),
-                fontsize=7,
-                xytext=(6, dy),
+                xytext=(34, dy),
                 textcoords="offset points",
-                color=line.get_color(),
+                fontsize=7.5,
+                color=colour,
+                arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.6},
             )
-        for g_mark in (front.gammas[0], front.gammas[len(front.gammas) // 2], front.gammas[-1]):
-            k = int(np.argmin(np.abs(front.gammas - g_mark)))
+        # gamma at both ends and where sigma_F is least, outside the front
+        marks = (
+            (0, (-6, 4), "right", "bottom"),
+            (len(front.gammas) - 1, (0, -10), "center", "top"),
+            (int(np.argmin(front.sigma_F)), (0, -10), "center", "top"),
+        )
+        for k, offset, ha, va in marks:
+            ax.plot(front.sigma_a[k], front.sigma_F[k], "|", color="0.3", ms=6)
             ax.annotate(
-                f"$\\gamma$={front.gammas[k]:.2f}",
+                f"$\\gamma$ = {front.gammas[k]:.2f}",
                 (front.sigma_a[k], front.sigma_F[k]),
-                fontsize=7,
-                xytext=(4, -10),
+                xytext=offset,
                 textcoords="offset points",
+                ha=ha,
+                va=va,
+                fontsize=7.5,
                 color="0.3",
             )
+    ax.margins(x=0.06, y=0.1)
     ax.set_xlabel(r"$\sigma_a$ [m/s$^2$]")
     ax.set_ylabel(r"$\sigma_F$ [N]")
     ax.set_title("Comfort-safety trade-off over $\\gamma$ (dots: optima of $Q_z$)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left")
     return ax
 
 
-def plot_friction_sweep(fs: FrictionSweep, axes: Any = None) -> Any:
+def _domain_bounds(ax: Any, domain: tuple[float, float] | None, values: Any) -> list[Any]:
+    """Dashed lines at the bounds of the gamma domain that ``values`` reach; their handles."""
+    if domain is None:
+        return []
+    lo, hi = domain
+    span = hi - lo
+    handles = []
+    for bound in (lo, hi):
+        if np.nanmin(np.abs(np.asarray(values, dtype=float) - bound)) <= 0.02 * span:
+            handles.append(
+                ax.axhline(
+                    bound,
+                    color="0.35",
+                    ls=(0, (6, 3)),
+                    lw=1.0,
+                    label=rf"bound of the $\gamma$ domain ({bound:g})",
+                )
+            )
+    return handles
+
+
+def plot_friction_sweep(
+    fs: FrictionSweep, axes: Any = None, domain: tuple[float, float] | None = None
+) -> Any:
     """gamma* against F_T, one panel per road, one line per speed.
+
+    Colours per speed as in the paper's figures (:data:`SPEED_COLOURS`);
+    infeasible optima are crosses; a bound of the gamma ``domain`` that an
+    optimum reaches is drawn dashed. Each of them is in the legend.
 
     Parameters
     ----------
@@ -76,28 +125,63 @@ def plot_friction_sweep(fs: FrictionSweep, axes: Any = None) -> Any:
         The sweep.
     axes : sequence of matplotlib.axes.Axes, optional
         One per road; default: a new figure.
+    domain : (float, float), optional
+        ``(gamma_min, gamma_max)`` of the study; default: bounds not drawn.
     """
+    from matplotlib.lines import Line2D
+
+    from quartercar.plotting.base import _colour
+
     if axes is None:
         from quartercar.plotting.base import new_figure
 
         _, axes = new_figure(figsize=(4 * len(fs.roads), 3.6), ncols=len(fs.roads), sharey=True)
     axes = np.atleast_1d(axes)
+    extra: dict[str, Any] = {}
     for r, (ax, road) in enumerate(zip(axes, fs.roads, strict=True)):
         for v, speed in enumerate(fs.speeds_kmh):
             ok = fs.feasible[:, r, v]
-            (line,) = ax.plot(fs.friction, fs.gamma[:, r, v], "-", label=f"{speed:g} km/h")
+            c = _colour(v)
+            ax.plot(fs.friction, fs.gamma[:, r, v], "-", color=c, label=f"{speed:g} km/h")
             if not ok.all():
-                ax.plot(fs.friction[~ok], fs.gamma[~ok, r, v], "x", color=line.get_color())
+                ax.plot(fs.friction[~ok], fs.gamma[~ok, r, v], "x", color=c, ms=7, mew=1.6)
+                extra["infeasible"] = Line2D(
+                    [],
+                    [],
+                    ls="none",
+                    marker="x",
+                    color="0.2",
+                    ms=7,
+                    mew=1.6,
+                    label=r"infeasible: $6\sigma_{uz} > r_{zg}$ at every $\gamma$",
+                )
+        for h in _domain_bounds(ax, domain, fs.gamma[:, r, :]):
+            extra.setdefault(h.get_label(), h)
         ax.set_title(f"road {road}")
         ax.set_xlabel(r"dry friction $F_T$ [N]")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel(r"optimum $\gamma^*$ [-]")
-    axes[-1].legend(fontsize=8, title=f"w = {fs.weights[0]:g}/{fs.weights[1]:g}")
+    handles = [ln for ln in axes[-1].get_lines() if ln.get_label().endswith("km/h")]
+    axes[-1].legend(
+        handles=handles + list(extra.values()),
+        fontsize=8,
+        title=f"w = {fs.weights[0]:g}/{fs.weights[1]:g}",
+    )
     return axes
 
 
-def plot_spread(spread: OptimumSpread, ax: Any = None) -> Any:
+#: Fills of the spread figure: one realisation's 95 % interval, the mean's 95 % CI (opaque,
+#: side by side, so that the figure shows the legend's colours).
+_INTERVAL_FILL, _CI_FILL = "#C6DBEF", "#F4B183"
+
+
+def plot_spread(
+    spread: OptimumSpread, ax: Any = None, domain: tuple[float, float] | None = None
+) -> Any:
     """gamma* per realisation, mean and 95 % intervals against road length.
+
+    The bands are clipped to the gamma ``domain`` (an optimum cannot leave
+    it); a bound they reach is drawn dashed.
 
     Parameters
     ----------
@@ -105,36 +189,44 @@ def plot_spread(spread: OptimumSpread, ax: Any = None) -> Any:
         The spread.
     ax : matplotlib.axes.Axes, optional
         Default: a new figure.
+    domain : (float, float), optional
+        ``(gamma_min, gamma_max)`` of the study; default: not clipped.
     """
     if ax is None:
         from quartercar.plotting.base import new_figure
 
         _, ax = new_figure(figsize=(6, 4))
-    for j in range(spread.gammas.shape[1]):
-        ax.plot(spread.lengths, spread.gammas[:, j], ".", color="0.6", ms=4)
-    ax.plot(spread.lengths, spread.mean, "k-", label="mean")
+    interval, ci = np.array(spread.interval, dtype=float), np.array(spread.ci_mean, dtype=float)
+    if domain is not None:
+        interval, ci = np.clip(interval, *domain), np.clip(ci, *domain)
+    x = spread.lengths
+    # the interval around the CI, not under it: no blend of the two colours
+    ax.fill_between(x, interval[:, 0], ci[:, 0], color=_INTERVAL_FILL, lw=0)
     ax.fill_between(
-        spread.lengths,
-        spread.interval[:, 0],
-        spread.interval[:, 1],
-        alpha=0.2,
+        x,
+        ci[:, 1],
+        interval[:, 1],
+        color=_INTERVAL_FILL,
+        lw=0,
         label="95 % interval, one realisation",
     )
-    ax.fill_between(
-        spread.lengths,
-        spread.ci_mean[:, 0],
-        spread.ci_mean[:, 1],
-        alpha=0.4,
-        label="95 % CI of the mean",
-    )
+    ax.fill_between(x, ci[:, 0], ci[:, 1], color=_CI_FILL, lw=0, label="95 % CI of the mean")
+    for j in range(spread.gammas.shape[1]):
+        label = "one realisation" if j == 0 else None
+        ax.plot(x, spread.gammas[:, j], ".", color="0.35", ms=4, zorder=3, label=label)
+    ax.plot(x, spread.mean, "k-", label="mean", zorder=3)
+    _domain_bounds(ax, domain, interval)
     ax.set_xscale("log")
+    ax.set_xticks(x, [f"{v:g}" for v in x])
+    ax.minorticks_off()
     ax.set_xlabel("road length [m]")
     ax.set_ylabel(r"optimum $\gamma^*$ [-]")
     ax.set_title(
         f"road {spread.road}, {spread.speed_kmh:g} km/h, {spread.gammas.shape[1]} realisations"
     )
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    # below the axes: the bands fill the panel
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=3, frameon=False)
     return ax
 
 
@@ -168,6 +260,16 @@ def plot_tornado(sens: Sensitivity, ax: Any = None) -> Any:
     return ax
 
 
+def _round_ticks(levels: np.ndarray) -> np.ndarray:
+    """Round colour-bar ticks within ``levels``' range, its ends included."""
+    from matplotlib.ticker import MaxNLocator
+
+    lo, hi = float(levels[0]), float(levels[-1])
+    gap = 0.06 * (hi - lo)  # no inner tick label on top of an end's
+    inner = [t for t in MaxNLocator(6).tick_values(lo, hi) if lo + gap < t < hi - gap]
+    return np.array([lo, *inner, hi])
+
+
 def plot_asymmetric(
     grid: AsymmetricGrid, optimum: AsymmetricOptimum | None = None, ax: Any = None
 ) -> Any:
@@ -187,8 +289,11 @@ def plot_asymmetric(
 
         _, ax = new_figure(figsize=(6.4, 4.6))
     gg, rr = np.meshgrid(grid.gammas, grid.ratios, indexing="ij")
-    cs = ax.contourf(gg, rr, grid.qz, levels=20, cmap="viridis")
-    ax.figure.colorbar(cs, ax=ax, label="$Q_z$ [%]")
+    # levels over the Qz reached, so that the colour bar ends where the data do
+    q = np.asarray(grid.qz, dtype=float)
+    levels = np.linspace(float(np.nanmin(q)), float(np.nanmax(q)), 21)
+    cs = ax.contourf(gg, rr, q, levels=levels, cmap="viridis")
+    ax.figure.colorbar(cs, ax=ax, label="$Q_z$ [%]", ticks=_round_ticks(levels), format="%.1f")
     if not grid.feasible.all():
         ax.contourf(
             gg, rr, (~grid.feasible).astype(float), levels=[0.5, 1.5], colors="none", hatches=["//"]

@@ -91,6 +91,7 @@ def test_spread_statistics_are_student_t_intervals(paper) -> None:
     lo, hi = stats.t.interval(0.95, df=n - 1, loc=mean, scale=sd / np.sqrt(n))
     np.testing.assert_allclose(spread.ci_mean, np.column_stack([lo, hi]))
     ax = spread.plot()
-    assert len(ax.collections) == 2 and len(ax.lines) == n + 1  # two bands, n scatters + mean
+    # the interval (below and above the CI) and the CI; n scatters + mean
+    assert len(ax.collections) == 3 and len(ax.lines) == n + 1
     with pytest.raises(ParameterError, match="n_realisations"):
         optimum_spread(factory, paper, Road.iso("C"), 60.0, [500.0], n_realisations=1)
