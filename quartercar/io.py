@@ -8,6 +8,7 @@ or failed run never leaves a half-written file behind.
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import math
 import os
 import signal
@@ -223,3 +224,50 @@ class Progress:
             self.stream.write("\n")
             self.stream.flush()
             self._last = 0
+
+
+#: The progress line of the innermost :func:`reporting` block (None: silent).
+_REPORTING: contextvars.ContextVar[tuple[Progress, str] | None] = contextvars.ContextVar(
+    "quartercar_reporting", default=None
+)
+
+
+@contextlib.contextmanager
+def reporting(progress: Progress | None, what: str) -> Iterator[None]:
+    """Send :func:`report` calls within the block to ``progress``, labelled ``what``.
+
+    The line is closed when the block ends. ``progress=None`` silences the
+    reports of the code within (e.g. of the cases of a study that reports
+    each case itself). Worker processes never report: the setting does not
+    travel to them.
+
+    Parameters
+    ----------
+    progress : Progress or None
+        The progress line; None for none.
+    what : str
+        What the work is, shown before each step's label.
+    """
+    token = _REPORTING.set(None if progress is None else (progress, what))
+    try:
+        yield
+    finally:
+        _REPORTING.reset(token)
+        if progress is not None:
+            progress.close()
+
+
+def report(done: int, total: int, label: str = "") -> None:
+    """Report ``done`` of ``total`` steps to the innermost :func:`reporting` block, if any.
+
+    Parameters
+    ----------
+    done, total : int
+        Steps finished and in all.
+    label : str
+        The step, after the block's ``what``.
+    """
+    active = _REPORTING.get()
+    if active is not None:
+        progress, what = active
+        progress(done, total, f"{what}: {label}" if label else what)

@@ -157,6 +157,7 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+    p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
 
 
 def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:

@@ -133,7 +133,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
     from quartercar.paper.report import run, summary_json, summary_text
 
     params = _load(args)
-    progress = Progress(enabled=False) if args.json else Progress()
+    progress = Progress(enabled=False if args.quiet else None)  # on a terminal only
     args.model = "nonlinear"  # the study simulates: --jobs applies
     with _executor(args) as executor:
         study, files = run(args.out, params, quick=args.quick, progress=progress, executor=executor)

@@ -9,8 +9,14 @@ import argparse
 from quartercar.cli.inputs import _executor, _load, _model, _nonlinear_factory, _single_case, _study
 from quartercar.cli.output import _emit, _table, _write_study
 from quartercar.errors import ParameterError
+from quartercar.io import Progress, reporting
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Study
+
+
+def _progress(args: argparse.Namespace) -> Progress:
+    """The progress line on stderr: on a terminal, unless ``--quiet``."""
+    return Progress(enabled=False if args.quiet else None)
 
 
 def cmd_sensitivity(args: argparse.Namespace) -> int:
@@ -66,7 +72,7 @@ def cmd_friction(args: argparse.Namespace) -> int:
     weights = tuple(args.weights) if args.weights else (0.5, 0.5)
     frictions = np.arange(0.0, args.friction_max + 1e-9, args.friction_step)
     factory = _nonlinear_factory(args, sweeps_friction=True)
-    with _executor(args) as executor:
+    with _executor(args) as executor, reporting(_progress(args), "friction sweep"):
         fs = friction_sweep(
             factory,
             params,
@@ -151,7 +157,7 @@ def cmd_confidence(args: argparse.Namespace) -> int:
     weights = tuple(args.weights) if args.weights else (0.5, 0.5)
     factory = _nonlinear_factory(args)
     road = params.road.with_class(road_name)
-    with _executor(args) as executor:
+    with _executor(args) as executor, reporting(_progress(args), "realisations"):
         spread = optimum_spread(
             factory,
             params,
@@ -200,19 +206,20 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
     lo, hi = args.ratio_bounds
     if not lo < hi:
         raise ParameterError(f"--ratio-bounds expects LO < HI, got {lo:g} {hi:g}")
-    opt, grid = optimize_asymmetric(
-        params,
-        params.road.with_class(road_name),
-        speed,
-        weights,
-        (lo, hi),
-        args.n_ratio,
-        study=study,
-        travel_limit=study.travel_limit,
-        normalisation_mode=args.normalisation,
-        friction=args.friction,
-        dt=args.dt,
-    )
+    with reporting(_progress(args), "asymmetric grid"):
+        opt, grid = optimize_asymmetric(
+            params,
+            params.road.with_class(road_name),
+            speed,
+            weights,
+            (lo, hi),
+            args.n_ratio,
+            study=study,
+            travel_limit=study.travel_limit,
+            normalisation_mode=args.normalisation,
+            friction=args.friction,
+            dt=args.dt,
+        )
     fig, ax = new_figure(figsize=(6.5, 4.5))
     plot_asymmetric(grid, opt, ax)
     data = {

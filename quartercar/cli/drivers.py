@@ -10,7 +10,7 @@ from pathlib import Path
 
 from quartercar.design.asymmetric import asymmetric_grid, optimize_asymmetric
 from quartercar.errors import QuartercarError
-from quartercar.io import Progress, interrupt_status, signal_policy
+from quartercar.io import Progress, interrupt_status, reporting, signal_policy
 from quartercar.paper.report import run
 from quartercar.parameters.assumed import paper_case
 from quartercar.parameters.core import Params
@@ -20,18 +20,21 @@ from quartercar.plotting.design import plot_asymmetric
 def study_driver(
     argv: Sequence[str] | None,
     description: str | None,
-    job: Callable[[str, Params, bool], tuple[str | None, Sequence[Path]]],
+    job: Callable[[str, Params, bool, Progress], tuple[str | None, Sequence[Path]]],
 ) -> int:
-    """Entry point of a ``studies/`` driver: ``--out DIR [--quick] [--params F]``.
+    """Entry point of a ``studies/`` driver: ``--out DIR [--quick] [--params F] [--quiet]``.
 
-    ``job(out_dir, params, quick)`` runs the study and returns ``(note, files)``
-    (the note, e.g. the quick-mode warning, is printed first). Returns the
-    exit status (0, 2 for bad input, 130 on Ctrl-C, 143 on SIGTERM).
+    ``job(out_dir, params, quick, progress)`` runs the study and returns
+    ``(note, files)`` (the note, e.g. the quick-mode warning, is printed
+    first); ``progress`` is the progress line on stderr (shown on a terminal,
+    unless ``--quiet``). Returns the exit status (0, 2 for bad input, 130 on
+    Ctrl-C, 143 on SIGTERM).
     """
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--out", default="results", metavar="DIR", help="output folder")
     parser.add_argument("--quick", action="store_true", help="reduced study (tests, notebooks)")
     parser.add_argument("--params", metavar="FILE", help="TOML parameter file")
+    parser.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     args = parser.parse_args(argv)
     try:
         with signal_policy():
@@ -41,7 +44,8 @@ def study_driver(
                 params = load_params(args.params)
             else:
                 params = paper_case()
-            note, files = job(args.out, params, args.quick)
+            progress = Progress(enabled=False if args.quiet else None)
+            note, files = job(args.out, params, args.quick, progress)
     except QuartercarError as exc:
         sys.stderr.write(f"{parser.prog}: error: {exc}\n")
         return 2
@@ -61,8 +65,10 @@ def paper_driver_main(
 ) -> int:
     """Entry point of the paper's ``studies/`` drivers (see :func:`study_driver`)."""
 
-    def job(out: str, params: Params, quick: bool) -> tuple[str | None, Sequence[Path]]:
-        ps, files = run(out, params, quick=quick, outputs=outputs, progress=Progress())
+    def job(
+        out: str, params: Params, quick: bool, progress: Progress
+    ) -> tuple[str | None, Sequence[Path]]:
+        ps, files = run(out, params, quick=quick, outputs=outputs, progress=progress)
         return (ps.quick_note if ps.quick else None), files
 
     return study_driver(argv, description, job)
@@ -83,8 +89,11 @@ def asymmetric_study(
     params: Params,
     quick: bool = False,
     weights: Sequence[tuple[float, float]] | None = None,
+    progress: Progress | None = None,
 ) -> list[Path]:
     """The asymmetric-damper study: optima for every road and speed, figure of one case.
+
+    ``progress`` (optional) shows each case's grid on a line of its own.
 
     Writes ``asymmetric.json`` (every optimum, SI units) and
     ``asymmetric.png`` / ``asymmetric.pdf`` (Qz over ``(gamma, r)`` for
@@ -107,11 +116,13 @@ def asymmetric_study(
         study, n_ratio, length = params.study, 9, None
     rows = []
     shown = None
-    for road_class, speed in cases:
+    for n, (road_class, speed) in enumerate(cases):
         road = params.road.with_class(road_class)
-        base = asymmetric_grid(
-            params, road, speed, weights[0], n_ratio=n_ratio, study=study, length=length
-        )
+        what = f"asymmetric, road {road_class}, {speed:g} km/h (case {n + 1} of {len(cases)})"
+        with reporting(progress, what):
+            base = asymmetric_grid(
+                params, road, speed, weights[0], n_ratio=n_ratio, study=study, length=length
+            )
         for w in weights:
             opt, g = optimize_asymmetric(
                 params,
@@ -144,7 +155,10 @@ def asymmetric_driver_main(argv: Sequence[str] | None, description: str | None =
     """Entry point of ``studies/asymmetric_damper.py`` (see :func:`paper.study_driver`)."""
     from quartercar.cli.drivers import study_driver
 
-    def job(out: str, params: Params, quick: bool) -> tuple[str | None, Sequence[Path]]:
-        return (QUICK_NOTE if quick else None), asymmetric_study(out, params, quick=quick)
+    def job(
+        out: str, params: Params, quick: bool, progress: Progress
+    ) -> tuple[str | None, Sequence[Path]]:
+        files = asymmetric_study(out, params, quick=quick, progress=progress)
+        return (QUICK_NOTE if quick else None), files
 
     return study_driver(argv, description, job)

@@ -47,6 +47,7 @@ import numpy as np
 
 from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
 from quartercar.errors import ParameterError, SolverError
+from quartercar.io import report
 from quartercar.models.nonlinear import NONLINEAR_PARAMS
 from quartercar.optimize.nlp import (
     IpoptSettings,
@@ -275,6 +276,7 @@ def asymmetric_grid(
     opts = replace(opts, friction=f_t)
     sigma = np.empty((gammas.size, ratios.size, 3))
     for j, r in enumerate(ratios):
+        report(j, ratios.size, f"r = {r:.3g}")
         sigma[:, j] = simulate_sweep(
             _with_ratio(params, float(r)),
             road,
@@ -283,6 +285,7 @@ def asymmetric_grid(
             model="nonlinear",
             options=opts,
         )
+    report(ratios.size, ratios.size, "grid done")
     if normalisation_mode == "symmetric":
         k = int(np.flatnonzero(ratios == 1.0)[0])
         (norm,) = normalisation(sigma[None, :, k, 0], sigma[None, :, k, 1])
