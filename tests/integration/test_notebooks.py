@@ -31,6 +31,15 @@ def _execute(name: str, tmp_path: Path, monkeypatch) -> nbformat.NotebookNode:
     return nb
 
 
+def _images_per_cell(nb: nbformat.NotebookNode) -> list[int]:
+    """The number of images each code cell shows."""
+    return [
+        sum("image/png" in o.get("data", {}) for o in c.outputs)
+        for c in nb.cells
+        if c.cell_type == "code"
+    ]
+
+
 def test_notebooks_are_stored_without_outputs() -> None:
     assert sorted(p.stem for p in NOTEBOOKS.glob("*.ipynb")) == NAMES
     for name in NAMES:
@@ -48,15 +57,16 @@ def test_01_linear_quickstart_runs(tmp_path, monkeypatch) -> None:
     assert "quick mode" in text and "c1kr = 8763.9" in text
     images = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
     assert len(images) >= 3
+    assert max(_images_per_cell(nb)) == 1  # each figure shown once, not twice
 
 
 def test_02_nonlinear_and_friction_runs(tmp_path, monkeypatch) -> None:
     nb = _execute("02_nonlinear_and_friction", tmp_path, monkeypatch)
-    images = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
-    assert images
+    assert sum(_images_per_cell(nb)) == 2 and max(_images_per_cell(nb)) == 1  # each once
 
 
 def test_03_design_studies_runs(tmp_path, monkeypatch) -> None:
     nb = _execute("03_design_studies", tmp_path, monkeypatch)
     images = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
     assert len(images) >= 4
+    assert max(_images_per_cell(nb)) == 1
