@@ -224,7 +224,8 @@ def _zoom_inset(ax: Any, result: Any, i: int, ps: PaperStudy, optima: Sequence[A
 
     The peaks crowd when their spread is under a sixth of the panel's
     y-range: then the curves merge at the panel's scale. The inset spans the
-    peaks' gamma range (two grid steps either side) and the Qz values there.
+    peaks' and the optima's gamma range (two grid steps either side) and
+    their Qz values.
     """
     from quartercar.criteria import qz_grid
 
@@ -240,8 +241,11 @@ def _zoom_inset(ax: Any, result: Any, i: int, ps: PaperStudy, optima: Sequence[A
         g[q.argmax(axis=-1)].ravel(), [o.gamma for o in optima if o.road == road and o.feasible]
     ]
     x0, x1 = max(g[0], float(at.min()) - 2 * step), min(g[-1], float(at.max()) + 2 * step)
-    window = (g >= x0 - 1e-12) & (g <= x1 + 1e-12)
-    y0, y1 = float(q[..., window].min()), float(peaks.max())
+    # from the lowest peak or marked optimum, less half their spread (at least 0.5 %), to
+    # the top: the peaks fill the inset
+    y1 = float(peaks.max())
+    base = min([float(peaks.min())] + [o.Qz for o in optima if o.road == road and o.feasible])
+    y0 = base - max(0.5 * (y1 - base), 0.5)
     pad = 0.08 * (y1 - y0)
     inset = ax.inset_axes((0.2, 0.07, 0.36, 0.45))
     feasible = [o for o in optima if o.feasible]  # the x of the others is in the panel
