@@ -1,0 +1,66 @@
+"""Every command and Python example of the README runs as written.
+
+The two quick-start lines (installing, the full paper study and the test
+suite itself) are CI's own job and are not repeated here. The other shell
+lines run in one temporary folder, in README order (a later line may read a
+file an earlier one wrote); each Python block runs there too, on its own.
+"""
+
+from __future__ import annotations
+
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+README = (ROOT / "README.md").read_text()
+QUICK_START = (
+    "pip install -e . && quartercar paper",
+    'pip install -e ".[test]" && pytest',
+)
+
+
+def _blocks(lang: str) -> list[str]:
+    return [body for tag, body in re.findall(r"```(\w*)\n(.*?)```", README, re.S) if tag == lang]
+
+
+def _shell_lines() -> list[str]:
+    lines = []
+    for block in _blocks(""):
+        for raw in block.splitlines():
+            line = re.sub(r"\s+#.*$", "", raw).strip()
+            if line and not line.startswith("#") and line not in QUICK_START:
+                lines.append(line)
+    return lines
+
+
+def test_the_readme_has_the_quick_start_and_examples() -> None:
+    for line in QUICK_START:
+        assert line in README
+    assert len(_shell_lines()) >= 8 and len(_blocks("python")) >= 1
+    assert all(line.split()[0] in ("quartercar", "python") for line in _shell_lines())
+
+
+def test_every_readme_command_runs(tmp_path: Path) -> None:
+    for line in _shell_lines():
+        argv = shlex.split(line)
+        if argv[0] == "quartercar":
+            argv = [sys.executable, "-m", "quartercar.cli", *argv[1:]]
+        else:  # a script of the repository, named from its root
+            argv = [sys.executable, str(ROOT / argv[1]), *argv[2:]]
+        proc = subprocess.run(
+            argv, cwd=tmp_path, capture_output=True, text=True, timeout=600, check=False
+        )
+        assert proc.returncode == 0, f"{line}\n{proc.stderr[-2000:]}"
+        assert "Traceback" not in proc.stderr, line
+
+
+@pytest.mark.parametrize("index", range(len(_blocks("python"))))
+def test_every_readme_python_block_runs(index: int, tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    code = _blocks("python")[index]
+    exec(compile(code, f"README.md python block {index + 1}", "exec"), {"__name__": "__readme__"})
