@@ -6,11 +6,18 @@ from __future__ import annotations
 
 import argparse
 
-from quartercar.cli.inputs import _executor, _load, _model, _nonlinear_factory, _single_case, _study
+from quartercar.cli.inputs import (
+    _executor,
+    _load,
+    _model,
+    _nonlinear_factory,
+    _single_case,
+    _study,
+    _weight_pair,
+)
 from quartercar.cli.output import _emit, _table, _write_study
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
-from quartercar.parameters.core import Study
 
 
 def cmd_sensitivity(args: argparse.Namespace) -> int:
@@ -22,8 +29,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
     study = _study(args, params)
     if len(study.roads) != 1 or len(study.speeds_kmh) != 1:
         raise ParameterError("sensitivity needs exactly one --road and one --speed")
-    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
-    Study(weights=(weights,))
+    weights = _weight_pair(args, study)
     model = _model(args, params)
     road = params.road.with_class(study.roads[0])
     sens = optimum_sensitivity(model, road, study.speeds_kmh[0], weights, study, study.travel_limit)
@@ -63,7 +69,7 @@ def cmd_friction(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
-    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    weights = _weight_pair(args, study)
     frictions = np.arange(0.0, args.friction_max + 1e-9, args.friction_step)
     factory = _nonlinear_factory(args, sweeps_friction=True)
     with _executor(args) as executor:
@@ -148,7 +154,7 @@ def cmd_confidence(args: argparse.Namespace) -> int:
     params = _load(args)
     study = _study(args, params)
     road_name, speed = _single_case(study, "confidence")
-    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    weights = _weight_pair(args, study)
     factory = _nonlinear_factory(args)
     road = params.road.with_class(road_name)
     with _executor(args) as executor:
@@ -196,7 +202,7 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
     params = _load(args)
     study = _study(args, params)
     road_name, speed = _single_case(study, "asymmetric")
-    weights = tuple(args.weights) if args.weights else (0.5, 0.5)
+    weights = _weight_pair(args, study)
     lo, hi = args.ratio_bounds
     if not lo < hi:
         raise ParameterError(f"--ratio-bounds expects LO < HI, got {lo:g} {hi:g}")

@@ -43,8 +43,11 @@ def _study(args: argparse.Namespace, params: Params) -> Study:
         changes["roads"] = tuple(dict.fromkeys(args.road))
     if getattr(args, "speed", None):
         changes["speeds_kmh"] = tuple(dict.fromkeys(args.speed))
-    if getattr(args, "weights", None):
-        changes["weights"] = tuple(tuple(w) for w in args.weights)
+    weights = getattr(args, "weights", None)
+    if weights:
+        # --weights WK WB once (one pair) or repeated (a list of pairs)
+        pairs = [weights] if not isinstance(weights[0], (list, tuple)) else weights
+        changes["weights"] = tuple(tuple(w) for w in pairs)
     if getattr(args, "travel_limit", None) is not None:
         changes["travel_limit"] = args.travel_limit
     try:
@@ -119,6 +122,14 @@ def _executor(args: argparse.Namespace) -> Iterator[Any]:
         yield pool
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _weight_pair(args: argparse.Namespace, study: Study) -> tuple[float, float]:
+    """The one ``(w_k, w_b)`` of the single-pair commands: ``--weights``, else 0.5 0.5.
+
+    ``study`` comes from :func:`_study`, which has checked the flag's pair.
+    """
+    return study.weights[0] if getattr(args, "weights", None) else (0.5, 0.5)
 
 
 def _single_case(study: Study, what: str) -> tuple[str, float]:

@@ -1,0 +1,38 @@
+"""Regression tests of the bugs of issue 11 found by trying the CLI as a new user."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from quartercar.cli import main
+from quartercar.cli.args import build_parser
+from quartercar.cli.inputs import _study, _weight_pair
+from quartercar.parameters import paper_case
+
+
+def _run(capsys, *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+# -- 1: --weights on the single-pair commands -------------------------------
+
+
+def test_readme_sensitivity_with_weights(capsys) -> None:
+    argv = "sensitivity --model linear --road C --speed 60 --weights 0.4 0.6 --json".split()
+    code, out, err = _run(capsys, *argv)
+    assert code == 0, err
+    assert json.loads(out)["weights"] == [0.4, 0.6]
+
+
+@pytest.mark.parametrize("command", ["sensitivity", "friction", "confidence", "asymmetric"])
+def test_one_weight_pair_reaches_the_study(command: str) -> None:
+    args = build_parser().parse_args(
+        [command, "--road", "B", "--speed", "30", "--weights", "0.4", "0.6"]
+    )
+    study = _study(args, paper_case())
+    assert study.weights == ((0.4, 0.6),)
+    assert _weight_pair(args, study) == (0.4, 0.6)
