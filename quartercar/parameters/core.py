@@ -35,6 +35,10 @@ ISO_CLASSES: dict[str, float] = {
 MAX_GAMMA_POINTS = 10_001
 
 
+#: Largest allowed ``|w_k + w_b - 1|`` of a weight set.
+WEIGHT_SUM_TOLERANCE = 1e-9
+
+
 def _check_positive(obj: object, *names: str, allow_inf: bool = False) -> None:
     for name in names:
         value = getattr(obj, name)
@@ -300,7 +304,8 @@ class Study:
         Grid of relative damping ``gamma = c1 / c1kr`` [-].
     weights : tuple of (float, float)
         Weight sets ``(w_k, w_b)`` for comfort and safety, each in [0, 1],
-        not both zero.
+        with ``w_k + w_b = 1`` (to :data:`WEIGHT_SUM_TOLERANCE`), so that Qz
+        is a percentage.
     travel_limit : float
         Suspension displacement limit ``r_zg`` [m]; the constraint is
         ``6 sigma_uz <= r_zg``.
@@ -367,8 +372,11 @@ class Study:
                     raise ParameterError(
                         f"study.weights: each weight must lie in [0, 1], got {pair!r}"
                     )
-            if pair[0] == 0 and pair[1] == 0:
-                raise ParameterError("study.weights: w_k and w_b must not both be zero")
+            if abs(pair[0] + pair[1] - 1.0) > WEIGHT_SUM_TOLERANCE:
+                raise ParameterError(
+                    f"study.weights: w_k + w_b must equal 1 (Qz is a percentage), "
+                    f"got {pair[0]:g} + {pair[1]:g} = {pair[0] + pair[1]:g}"
+                )
             checked.append((float(pair[0]), float(pair[1])))
         object.__setattr__(self, "weights", tuple(checked))
 

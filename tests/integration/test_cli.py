@@ -83,7 +83,7 @@ def test_optimize_table_reports_infeasible(capsys) -> None:
         (["sweep", "--speed", "fast"], "--speed expects a positive number"),
         (["sweep", "--model", "quantum"], "invalid choice"),
         (["sweep", "--gamma-min", "0.5", "--gamma-max", "0.2"], "--gamma-max must be greater"),
-        (["optimize", "--weights", "0", "0"], "must not both be zero"),
+        (["optimize", "--weights", "0", "0"], "--weights: w_k + w_b must equal 1"),
         (["optimize", "--weights", "0.5", "2"], "--weights expects numbers in [0, 1]"),
         (["optimize", "--travel-limit", "0"], "--travel-limit expects a positive number"),
         (["sweep", "--params", "/nonexistent.toml"], "parameter file not found"),

@@ -36,3 +36,35 @@ def test_one_weight_pair_reaches_the_study(command: str) -> None:
     study = _study(args, paper_case())
     assert study.weights == ((0.4, 0.6),)
     assert _weight_pair(args, study) == (0.4, 0.6)
+
+
+# -- 5: the weights of a set sum to 1 ----------------------------------------
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        "optimize --model linear --road C --speed 60 --weights 0.7 0.7",
+        "sensitivity --model linear --road C --speed 60 --weights 0.7 0.7",
+        "friction --road B --speed 30 --weights 0.7 0.7",
+        "confidence --road B --speed 30 --weights 0.7 0.7",
+        "asymmetric --road B --speed 30 --weights 0.7 0.7",
+    ],
+)
+def test_weights_not_summing_to_one_are_refused(capsys, argv: str) -> None:
+    code, _, err = _run(capsys, *argv.split())
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1
+    assert "--weights" in err
+
+
+def test_study_api_refuses_weights_not_summing_to_one() -> None:
+    from quartercar.errors import ParameterError
+    from quartercar.parameters import Study
+    from quartercar.parameters.core import WEIGHT_SUM_TOLERANCE
+
+    Study(weights=((0.3, 0.7 + WEIGHT_SUM_TOLERANCE / 2),))
+    with pytest.raises(ParameterError, match=r"w_k \+ w_b must equal 1"):
+        Study(weights=((0.7, 0.7),))
+    with pytest.raises(ParameterError, match=r"w_k \+ w_b must equal 1"):
+        Study(weights=((0.3, 0.7 + 10 * WEIGHT_SUM_TOLERANCE),))

@@ -51,7 +51,7 @@ def test_gamma_grid_has_26_values() -> None:
         (lambda: Study(gamma_min=0.6, gamma_max=0.1), "gamma_max must be greater"),
         (lambda: Study(gamma_step=0), "gamma_step"),
         (lambda: Study(gamma_step=1.0), "gamma_step must not exceed"),
-        (lambda: Study(weights=((0, 0),)), "must not both be zero"),
+        (lambda: Study(weights=((0, 0),)), r"w_k \+ w_b must equal 1"),
         (lambda: Study(weights=((0.5, 1.5),)), r"each weight must lie in \[0, 1\]"),
         (lambda: Study(weights=((0.5,),)), "pairs"),
         (lambda: Study(speeds_kmh=()), "at least one speed"),
