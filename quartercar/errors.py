@@ -14,6 +14,7 @@ __all__ = [
     "NumericsError",
     "SimulationDivergedError",
     "SolverError",
+    "QuartercarWarning",
     "NoCompilerWarning",
 ]
 
@@ -48,7 +49,16 @@ class SolverError(QuartercarError):
     """An optimiser (Ipopt) did not converge; the message gives its status."""
 
 
-class NoCompilerWarning(UserWarning):
+class QuartercarWarning(UserWarning):
+    """Base class of the warnings quartercar issues to its users.
+
+    A result was computed but deserves a caveat (a bouncing wheel, a cache
+    that could not be used, an input that overrides another). The
+    command-line tool prints each as one line ``quartercar: warning: ...``.
+    """
+
+
+class NoCompilerWarning(QuartercarWarning):
     """No working C compiler: a Function runs in CasADi's (slower) virtual machine."""
 
 

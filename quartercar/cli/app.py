@@ -5,6 +5,7 @@ the signal policy.
 from __future__ import annotations
 
 import sys
+import warnings
 from collections.abc import Sequence
 
 from quartercar.cli.args import build_parser
@@ -17,7 +18,7 @@ from quartercar.cli.design_commands import (
     cmd_pareto,
     cmd_sensitivity,
 )
-from quartercar.errors import QuartercarError
+from quartercar.errors import QuartercarError, QuartercarWarning
 from quartercar.io import interrupt_status, signal_policy
 
 _COMMANDS = {
@@ -32,6 +33,14 @@ _COMMANDS = {
     "paper": cmd_paper,
     "classify": cmd_classify,
 }
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Print a warning as one line ``quartercar: warning: ...`` (no source line)."""
+    text = " ".join(str(message).split())
+    if not issubclass(category, QuartercarWarning):
+        text = f"{category.__name__}: {text}"
+    sys.stderr.write(f"quartercar: warning: {text}\n")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -49,7 +58,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        with signal_policy():
+        with signal_policy(), warnings.catch_warnings():
+            warnings.simplefilter("default", QuartercarWarning)
+            warnings.showwarning = _show_warning
             return _COMMANDS[args.command](args)
     except QuartercarError as exc:
         sys.stderr.write(f"quartercar: error: {exc}\n")

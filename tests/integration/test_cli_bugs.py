@@ -68,3 +68,26 @@ def test_study_api_refuses_weights_not_summing_to_one() -> None:
         Study(weights=((0.7, 0.7),))
     with pytest.raises(ParameterError, match=r"w_k \+ w_b must equal 1"):
         Study(weights=((0.3, 0.7 + 10 * WEIGHT_SUM_TOLERANCE),))
+
+
+# -- 12: warnings are one clean line ------------------------------------------
+
+
+def test_no_compiler_warning_is_one_clean_line(tmp_path) -> None:
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "CC": str(tmp_path / "no-such-cc"), "QUARTERCAR_CACHE_DIR": str(tmp_path)}
+    argv = "simulate --road B --speed 60 --length 100 --friction 0 --json".split()
+    proc = subprocess.run(
+        [sys.executable, "-m", "quartercar.cli", *argv],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert lines and all(line.startswith("quartercar: warning: ") for line in lines)
+    assert any("no C compiler found" in line for line in lines)
