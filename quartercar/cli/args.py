@@ -173,7 +173,8 @@ def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
         action="append",
         type=_road_class,
         metavar="CLASS",
-        help="ISO 8608 road class A-H (repeatable; default: the study's roads)",
+        help="ISO 8608 road class A-H (repeatable; default: [study] roads, else [road] "
+        "class, else B C D; overriding the file's roads is warned about)",
     )
     p.add_argument(
         "--speed",

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import warnings
 from collections.abc import Iterator
 from dataclasses import replace
 from typing import Any
 
-from quartercar.errors import ParameterError
+from quartercar.errors import ParameterError, QuartercarWarning
 from quartercar.parameters.assumed import paper_case
-from quartercar.parameters.core import Params, Study
+from quartercar.parameters.core import ISO_CLASSES, Params, Study
 
 
 def _load(args: argparse.Namespace) -> Params:
@@ -41,6 +42,20 @@ def _study(args: argparse.Namespace, params: Params) -> Study:
             changes[key] = value
     if getattr(args, "road", None):
         changes["roads"] = tuple(dict.fromkeys(args.road))
+        if args.params and set(changes["roads"]) != set(study.roads) != set(Study().roads):
+            warnings.warn(
+                f"--road {' '.join(changes['roads'])} overrides the roads of "
+                f"{args.params} ({', '.join(study.roads)})",
+                QuartercarWarning,
+                stacklevel=2,
+            )
+    elif params.road.name not in ISO_CLASSES:
+        warnings.warn(
+            f"the custom road (road.sd0 = {params.road.sd0:g} m^3/rad) is used by simulate "
+            f"only; this study runs the ISO classes {', '.join(study.roads)} of study.roads",
+            QuartercarWarning,
+            stacklevel=2,
+        )
     if getattr(args, "speed", None):
         changes["speeds_kmh"] = tuple(dict.fromkeys(args.speed))
     weights = getattr(args, "weights", None)

@@ -4,8 +4,11 @@ A file may hold the tables ``[vehicle]``, ``[nonlinear]``, ``[road]`` and
 ``[study]``. A table that is absent keeps the paper case. Within
 ``[vehicle]``, ``m1``, ``m2``, ``k1``, ``k2`` and ``c2`` are required; within
 ``[road]``, exactly one of ``class`` and ``sd0``. Every other key is optional
-and defaults to the paper case. Unknown keys, wrong types and non-physical
-values are errors that name the file, the key, its line, and what is expected.
+and defaults to the paper case. ``road.class`` also sets the study's roads
+(``study.roads = [class]``) unless ``[study] roads`` names them; a
+``road.class`` that is not among ``study.roads`` is an error naming both.
+Unknown keys, wrong types and non-physical values are errors that name the
+file, the key, its line, and what is expected.
 """
 
 from __future__ import annotations
@@ -185,9 +188,17 @@ def params_from_dict(
             road = build("road", lambda: Road(**kwargs))
 
     study = base.study
-    if "study" in data:
-        tab = dict(data["study"])
+    tab = dict(data.get("study", {}))
+    if "class" in data.get("road", {}) and "roads" not in tab:
+        tab["roads"] = [road.name]  # [road] sets the study's road
+    if tab:
         study = build("study", lambda: replace(base.study, **tab))
+    if "class" in data.get("road", {}) and road.name not in study.roads:
+        raise ParameterError(
+            f"{source}: road.class{_line_of(text, 'road', 'class')} = {road.name!r} disagrees "
+            f"with study.roads{_line_of(text, 'study', 'roads')} = {list(study.roads)}; "
+            "drop one of them or make them agree"
+        )
 
     try:
         return Params(vehicle=vehicle, nonlinear=nonlinear, road=road, study=study)

@@ -91,3 +91,39 @@ def test_no_compiler_warning_is_one_clean_line(tmp_path) -> None:
     lines = proc.stderr.strip().splitlines()
     assert lines and all(line.startswith("quartercar: warning: ") for line in lines)
     assert any("no C compiler found" in line for line in lines)
+
+
+# -- 2: [road] sets the study's road -----------------------------------------
+
+
+def _toml(tmp_path, text: str) -> str:
+    path = tmp_path / "car.toml"
+    path.write_text(text)
+    return str(path)
+
+
+def test_road_table_sets_the_roads_of_every_study(tmp_path, capsys) -> None:
+    from quartercar.parameters.loader import load_params
+
+    path = _toml(tmp_path, '[road]\nclass = "D"\n')
+    assert load_params(path).study.roads == ("D",)  # sweep, optimize, paper read these
+    for command in ("sweep", "optimize"):
+        code, out, err = _run(capsys, command, "--params", path, "--speed", "60", "--json")
+        assert code == 0, err
+        assert {r["road"] for r in json.loads(out)["results"]} == {"D"}
+
+
+def test_road_class_disagreeing_with_study_roads_names_both(tmp_path, capsys) -> None:
+    path = _toml(tmp_path, '[road]\nclass = "D"\n[study]\nroads = ["B", "C"]\n')
+    code, _, err = _run(capsys, "sweep", "--params", path)
+    assert code == 2
+    assert "road.class" in err and "study.roads" in err and len(err.splitlines()) == 1
+
+
+def test_road_flag_overriding_the_file_warns(tmp_path, capsys) -> None:
+    path = _toml(tmp_path, '[road]\nclass = "D"\n')
+    code, _, err = _run(capsys, "sweep", "--params", path, "--road", "B", "--speed", "60")
+    assert code == 0
+    assert err.startswith("quartercar: warning: --road B overrides")
+    code, _, err = _run(capsys, "sweep", "--params", path, "--road", "D", "--speed", "60")
+    assert code == 0 and err == ""
