@@ -191,8 +191,13 @@ def _linear_findings(c: _Context) -> list[Finding]:
                 "gamma = 0.31 (set 1) and 0.32 (set 2)",
                 run_txt,
                 ok_all,
-                "k1 and k2 are assumed (DESIGN.md section 5), chosen to give this optimum; "
-                f"agreement means within {AGREE_TOL} (half the paper's grid step)."
+                (
+                    "k1 and k2 are assumed (DESIGN.md section 5), chosen to give this optimum; "
+                    if ps.is_paper_case
+                    else f"a custom case (k1 = {ps.params.vehicle.k1:g} N/m, k2 = "
+                    f"{ps.params.vehicle.k2:g} N/m): the paper's optimum need not apply; "
+                )
+                + f"agreement means within {AGREE_TOL} (half the paper's grid step)."
                 + ("" if ok_all else " The difference points at k1, k2 or the assumed WP reading."),
             )
         )

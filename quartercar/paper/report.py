@@ -9,6 +9,7 @@ import csv
 import io
 from collections.abc import Sequence
 from concurrent.futures import Executor
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -81,6 +82,8 @@ def results_json(ps: PaperStudy) -> dict[str, Any]:
         "c1kr": ps.c1kr,
         "tyre_b1": _tyre(ps)[0],
         "tyre_b2": _tyre(ps)[1],
+        "case": ps.case,
+        "parameters": to_jsonable(asdict(ps.params)),
         "assumed": assumed,
         "assumed_values": {k: ASSUMED[k] for k in assumed},
         "study": {
@@ -283,8 +286,9 @@ def report_markdown(ps: PaperStudy) -> str:
     if ps.quick:
         lines += [f"> **{ps.quick_note}.** Do not read the paper comparison from it.", ""]
     lines += [
-        f"quartercar {__version__}. Paper case: m1 = {ps.params.vehicle.m1:g} kg, "
-        f"m2 = {ps.params.vehicle.m2:g} kg, c2 = {ps.params.vehicle.c2:g} N s/m, "
+        f"quartercar {__version__}. {ps.case.capitalize()}: m1 = {ps.params.vehicle.m1:g} kg, "
+        f"m2 = {ps.params.vehicle.m2:g} kg, k1 = {ps.params.vehicle.k1:g} N/m, "
+        f"k2 = {ps.params.vehicle.k2:g} N/m, c2 = {ps.params.vehicle.c2:g} N s/m, "
         f"r_zg = {ps.study.travel_limit:g} m; roads {', '.join(ps.roads)}; "
         f"V = {', '.join(f'{v:g}' for v in ps.study.speeds_kmh)} km/h; "
         f"gamma = {ps.gammas[0]:.2f} to {ps.gammas[-1]:.2f} in steps of "
@@ -306,7 +310,10 @@ def report_markdown(ps: PaperStudy) -> str:
         "## Assumed parameters",
         "",
         "The paper's text lost these numbers; the values used are **assumed** "
-        "(DESIGN.md section 5):",
+        "(DESIGN.md section 5):"
+        if ps.is_paper_case
+        else "A custom case: the values below are the paper case's **assumed** ones "
+        "that this run keeps (DESIGN.md section 5); every value is in results.json:",
         "",
     ]
     lines += [f"- **assumed** `{k}`: {ASSUMED[k]}" for k in assumed_in_use(ps.params)]

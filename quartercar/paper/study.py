@@ -41,7 +41,7 @@ from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import SweepResult, sweep
-from quartercar.parameters.assumed import paper_case
+from quartercar.parameters.assumed import case_name, is_paper_case, paper_case
 from quartercar.parameters.core import Params, Study
 from quartercar.response.factory import make_model
 
@@ -165,6 +165,16 @@ class PaperStudy:
         """Critical damping ``2 m1 omega01`` [N s/m]."""
         v = self.params.vehicle
         return float(critical_damping(v.m1, v.m2, v.k1, v.k2))
+
+    @property
+    def is_paper_case(self) -> bool:
+        """True if the vehicle and non-linear characteristics are the paper case's."""
+        return is_paper_case(self.params)
+
+    @property
+    def case(self) -> str:
+        """``"paper case"`` or ``"custom case"`` (see :func:`~quartercar.parameters.case_name`)."""
+        return case_name(self.params)
 
     @property
     def roads(self) -> tuple[str, ...]:

@@ -2,7 +2,13 @@
 the paper case with its assumed values, TOML parameter files and polynomial
 fits of measured characteristics."""
 
-from quartercar.parameters.assumed import ASSUMED, assumed_in_use, paper_case
+from quartercar.parameters.assumed import (
+    ASSUMED,
+    assumed_in_use,
+    case_name,
+    is_paper_case,
+    paper_case,
+)
 from quartercar.parameters.core import (
     ISO_CLASSES,
     NonlinearParams,
@@ -25,8 +31,10 @@ __all__ = [
     "TyreFit",
     "Vehicle",
     "assumed_in_use",
+    "case_name",
     "fit_spring",
     "fit_tyre",
+    "is_paper_case",
     "load_params",
     "paper_case",
     "params_from_dict",

@@ -40,6 +40,31 @@ def paper_case() -> Params:
     )
 
 
+def is_paper_case(params: Params) -> bool:
+    """True if ``params`` has the paper case's vehicle and non-linear characteristics.
+
+    The road and the study settings may differ (they are what a study varies).
+
+    Parameters
+    ----------
+    params : Params
+        The parameters of a run.
+    """
+    base = paper_case()
+    return params.vehicle == base.vehicle and params.nonlinear == base.nonlinear
+
+
+def case_name(params: Params) -> str:
+    """``"paper case"`` or ``"custom case"``: what figures and reports call ``params``.
+
+    Parameters
+    ----------
+    params : Params
+        The parameters of a run.
+    """
+    return "paper case" if is_paper_case(params) else "custom case"
+
+
 def assumed_in_use(params: Params) -> list[str]:
     """The assumed paper-case values (DESIGN.md section 5) that ``params`` uses.
 

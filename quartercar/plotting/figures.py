@@ -54,6 +54,8 @@ def _footer(fig: Figure, ps: PaperStudy) -> None:
     text = (
         f"quartercar {__version__}: paper case with assumed parameter values "
         "(DESIGN.md section 5; listed in report.md)"
+        if ps.is_paper_case
+        else f"quartercar {__version__}: custom case (parameters in results.json)"
     )
     fig.text(0.5, 0.004, text, ha="center", va="bottom", fontsize=7, color="0.35")
     if ps.quick:

@@ -1,0 +1,49 @@
+"""A custom vehicle is not called the paper case (issue 11, bug 3)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, replace
+
+import matplotlib.pyplot as plt
+import pytest
+
+from quartercar.paper import findings, report, study
+from quartercar.parameters import case_name, is_paper_case, paper_case
+from quartercar.plotting.figures import fig2_travel
+
+
+@pytest.fixture(scope="module")
+def custom_study():
+    base = paper_case()
+    params = replace(base, vehicle=replace(base.vehicle, k1=1.25 * base.vehicle.k1))
+    return study.run_study(params, quick=True, variant_keys=("linear",))
+
+
+def test_paper_case_is_recognised() -> None:
+    base = paper_case()
+    assert is_paper_case(base) and case_name(base) == "paper case"
+    other = replace(base, road=base.road.with_class("D"))  # roads are what a study varies
+    assert is_paper_case(other)
+    assert case_name(replace(base, vehicle=replace(base.vehicle, m1=600.0))) == "custom case"
+
+
+def test_results_json_holds_the_custom_parameters(custom_study) -> None:
+    data = report.results_json(custom_study)
+    assert data["case"] == "custom case"
+    assert data["parameters"]["vehicle"] == asdict(custom_study.params.vehicle)
+    assert set(data["parameters"]) == {"vehicle", "nonlinear", "road", "study"}
+
+
+def test_report_and_findings_do_not_call_it_the_paper_case(custom_study) -> None:
+    md = report.report_markdown(custom_study)
+    assert "Paper case" not in md and "Custom case" in md
+    first = findings.comparison(custom_study)[0]
+    assert first.topic == "Linear optimum"
+    assert "chosen to give this optimum" not in first.why
+
+
+def test_figure_footer_names_the_case(custom_study) -> None:
+    fig = fig2_travel(custom_study)
+    texts = " ".join(t.get_text() for t in fig.texts)
+    plt.close(fig)
+    assert "custom case" in texts and "paper case" not in texts
