@@ -27,6 +27,15 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
+#: How Qz is normalised, for the --help of the commands that show it.
+QZ_NOTE = (
+    "Qz [%] = w_k WP1 + w_b WP2 normalises sigma_a and sigma_F by their maxima over gamma at "
+    "each speed and shifts WP1, WP2 by the minimum over gamma and all the speeds studied "
+    "together (the paper's definition): the Qz of one case depends on which other --speed "
+    "values are in the run."
+)
+
+
 def _positive_float(flag: str):
     def parse(text: str) -> float:
         try:
@@ -193,7 +202,9 @@ def _gamma_grid(p: argparse.ArgumentParser) -> None:
 
 def _add_sweep(sub: Any) -> None:
     """The ``sweep`` sub-command's flags."""
-    sp = sub.add_parser("sweep", help="sigma_a, sigma_F, sigma_uz over the gamma grid")
+    sp = sub.add_parser(
+        "sweep", help="sigma_a, sigma_F, sigma_uz over the gamma grid", description=QZ_NOTE
+    )
     _cases(sp)
     _gamma_grid(sp)
     _simulation_flags(sp)
@@ -202,7 +213,9 @@ def _add_sweep(sub: Any) -> None:
 
 def _add_optimize(sub: Any) -> None:
     """The ``optimize`` sub-command's flags."""
-    op = sub.add_parser("optimize", help="optimum gamma by grid sweep and Ipopt NLP")
+    op = sub.add_parser(
+        "optimize", help="optimum gamma by grid sweep and Ipopt NLP", description=QZ_NOTE
+    )
     _cases(op)
     _gamma_grid(op)
     _simulation_flags(op)
@@ -341,7 +354,9 @@ def _add_confidence(sub: Any) -> None:
 def _add_asymmetric(sub: Any) -> None:
     """The ``asymmetric`` sub-command's flags."""
     asy = sub.add_parser(
-        "asymmetric", help="optimum gamma and rebound/compression ratio (non-linear)"
+        "asymmetric",
+        help="optimum gamma and rebound/compression ratio (non-linear)",
+        description=QZ_NOTE,
     )
     _cases(asy, model=False)
     _gamma_grid(asy)

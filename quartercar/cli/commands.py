@@ -107,6 +107,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     text = (
         f"{result.model} model optimum (gamma: Ipopt NLP, gamma_grid: grid sweep)\n"
         f"{_header(params, result)}\n"
+        f"Qz: WP shifts over the speeds studied together "
+        f"({', '.join(f'{v:g}' for v in study.speeds_kmh)} km/h; see --help)\n"
         + _table(
             [
                 "road",

@@ -27,6 +27,11 @@ constraint ``6 sigma_uz <= r_zg``. Normalisation (``normalisation=``):
 * ``"domain"``: the same rule applied to the whole 2-D design domain
   (maxima and minimum over the ``(gamma, r)`` grid).
 
+In both, the WP shifts ``min sigma_u`` run over every speed of the study
+(``study.speeds_kmh``, from the symmetric sweeps at the other speeds), as the
+paper defines them and as every other study computes them: Qz at one speed
+depends on the speeds studied together.
+
 Solution
 --------
 Ipopt (``casadi.nlpsol``) over ``(gamma, s)`` with exact gradients:
@@ -283,13 +288,10 @@ def asymmetric_grid(
             model="nonlinear",
             options=opts,
         )
-    if normalisation_mode == "symmetric":
-        k = int(np.flatnonzero(ratios == 1.0)[0])
-        (norm,) = normalisation(sigma[None, :, k, 0], sigma[None, :, k, 1])
-    else:
-        (norm,) = normalisation(
-            sigma[None, :, :, 0].reshape(1, -1), sigma[None, :, :, 1].reshape(1, -1)
-        )
+    k = int(np.flatnonzero(ratios == 1.0)[0])
+    norm = _normalisation(
+        sigma, k, _other_speeds(params, road, speed_kmh, gammas, study, opts), normalisation_mode
+    )
     q = qz(sigma[:, :, 0], sigma[:, :, 1], norm, weights)
     return AsymmetricGrid(
         gammas=gammas,
@@ -304,6 +306,44 @@ def asymmetric_grid(
         travel_limit=r_zg,
         normalisation=normalisation_mode,
         friction=f_t,
+    )
+
+
+def _other_speeds(
+    params: Params,
+    road: Road,
+    speed_kmh: float,
+    gammas: np.ndarray,
+    study: Study,
+    opts: SimulationOptions,
+) -> np.ndarray:
+    """Sigma's of the symmetric damper at the study's other speeds, ``(n_other, n_gamma, 3)``."""
+    others = [v for v in study.speeds_kmh if v != float(speed_kmh)]
+    sym = _with_ratio(params, 1.0)
+    out = [simulate_sweep(sym, road, v, gammas, model="nonlinear", options=opts) for v in others]
+    return np.asarray(out, dtype=float).reshape(len(others), gammas.size, 3)
+
+
+def _normalisation(sigma: np.ndarray, k: int, others: np.ndarray, mode: str) -> Normalisation:
+    """Eq. 8-11 constants at this speed, the WP shifts over every speed of the study.
+
+    ``sigma`` is the ``(n_gamma, n_ratio, 3)`` grid at this speed, ``k`` the
+    column of ``r = 1`` and ``others`` the symmetric sweeps at the study's
+    other speeds. The maxima are this speed's (of the ``r = 1`` column, or of
+    the whole grid for ``"domain"``); the shifts ``min sigma_u`` also run over
+    the other speeds (the paper's "minimum over all V"), as in
+    :func:`quartercar.criteria.normalisation` of a sweep.
+    """
+    if mode == "symmetric":
+        here_a, here_f = sigma[:, k, 0], sigma[:, k, 1]
+    else:
+        here_a, here_f = sigma[:, :, 0].ravel(), sigma[:, :, 1].ravel()
+    (norm,) = normalisation(here_a[None, :], here_f[None, :])
+    if others.shape[0] == 0:
+        return norm
+    rest = normalisation(others[:, :, 0], others[:, :, 1])[0]
+    return replace(
+        norm, shift_a=min(norm.shift_a, rest.shift_a), shift_F=min(norm.shift_F, rest.shift_F)
     )
 
 

@@ -127,3 +127,20 @@ def test_road_flag_overriding_the_file_warns(tmp_path, capsys) -> None:
     assert err.startswith("quartercar: warning: --road B overrides")
     code, _, err = _run(capsys, "sweep", "--params", path, "--road", "D", "--speed", "60")
     assert code == 0 and err == ""
+
+
+# -- 4: Qz depends on the speeds studied together, and says so ----------------
+
+
+@pytest.mark.parametrize("command", ["sweep", "optimize", "asymmetric"])
+def test_help_explains_the_qz_normalisation(capsys, command: str) -> None:
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "all the speeds studied together" in text
+
+
+def test_optimize_text_names_the_speeds_of_the_shift(capsys) -> None:
+    argv = "optimize --model linear --road D --speed 30 --speed 60".split()
+    code, out, _ = _run(capsys, *argv)
+    assert code == 0 and "speeds studied together (30, 60 km/h" in out

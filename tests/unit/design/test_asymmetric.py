@@ -29,7 +29,8 @@ def test_damper_factors_keep_the_mean() -> None:
 @pytest.mark.parametrize(("cls", "speed"), [("C", 60.0), ("D", 90.0)])
 def test_nlp_agrees_with_2d_grid(paper, cls: str, speed: float) -> None:
     road = Road.iso(cls, length=300.0)
-    opt, grid = optimize_asymmetric(paper, road, speed, WEIGHTS)
+    alone = replace(paper.study, speeds_kmh=(speed,))  # the WP shifts of this speed only
+    opt, grid = optimize_asymmetric(paper, road, speed, WEIGHTS, study=alone)
     assert opt.solver_status == "Solve_Succeeded" and opt.feasible
     i, j = grid.best()
     assert abs(opt.gamma - grid.gammas[i]) <= 0.02 + 1e-12
@@ -83,6 +84,23 @@ def test_grid_holds_the_symmetric_damper(paper) -> None:
         paper, road, 30.0, WEIGHTS, n_ratio=5, study=study, normalisation_mode="domain"
     )
     assert dom.norm.sigma_a_max == pytest.approx(grid.sigma[:, :, 0].max())
+
+
+def test_qz_shifts_run_over_the_study_speeds(paper) -> None:
+    """At r = 1 the grid's Qz is the one-variable Qz of a sweep over the same speeds."""
+    from quartercar.criteria import qz_grid
+
+    study = replace(paper.study, gamma_step=0.1, speeds_kmh=(30.0, 90.0))
+    road = Road.iso("D", length=300.0)
+    res = sweep(SimulatedModel(paper), roads=[road], study=study)
+    reference = qz_grid(res, [WEIGHTS])[0, :, 0]  # (n_speeds, n_gamma)
+    for j, speed in enumerate(study.speeds_kmh):
+        grid = asymmetric_grid(paper, road, speed, WEIGHTS, n_ratio=3, study=study)
+        assert np.allclose(grid.qz[:, 1], reference[j], rtol=1e-10)
+    alone = asymmetric_grid(
+        paper, road, 30.0, WEIGHTS, n_ratio=3, study=replace(study, speeds_kmh=(30.0,))
+    )
+    assert alone.norm.shift_a >= grid.norm.shift_a  # fewer speeds, a larger (or equal) shift
 
 
 def test_bad_ratio_bounds(paper) -> None:
