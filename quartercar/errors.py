@@ -11,6 +11,7 @@ __all__ = [
     "QuartercarError",
     "ParameterError",
     "InputFileError",
+    "OutputPathError",
     "NumericsError",
     "SimulationDivergedError",
     "SolverError",
@@ -32,6 +33,11 @@ class ParameterError(QuartercarError, ValueError):
 
 class InputFileError(QuartercarError):
     """An input file is missing, unreadable or malformed (TOML, CSV)."""
+
+
+class OutputPathError(QuartercarError):
+    """An output path cannot be written: not a directory, or not creatable, or
+    a file format that is not known."""
 
 
 class NumericsError(QuartercarError):

@@ -18,7 +18,7 @@ from quartercar.cli.design_commands import (
     cmd_pareto,
     cmd_sensitivity,
 )
-from quartercar.errors import QuartercarError, QuartercarWarning
+from quartercar.errors import OutputPathError, QuartercarError, QuartercarWarning
 from quartercar.io import interrupt_status, signal_policy
 
 _COMMANDS = {
@@ -43,6 +43,34 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
     sys.stderr.write(f"quartercar: warning: {text}\n")
 
 
+def _check_outputs(args) -> None:
+    """Refuse an unusable ``--out`` or ``--plot`` before any work is done."""
+    from quartercar.io import check_output_dir
+
+    if getattr(args, "out", None):
+        try:
+            check_output_dir(args.out)
+        except OutputPathError as exc:
+            raise OutputPathError(f"--out {exc}") from None
+    plot = getattr(args, "plot", None)
+    if plot:
+        from pathlib import Path
+
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        known = FigureCanvasBase.get_supported_filetypes()
+        fmt = Path(plot).suffix.lstrip(".").lower() or "png"
+        if fmt not in known:
+            raise OutputPathError(
+                f"--plot {plot}: unknown figure format {fmt!r}; expected one of "
+                f"{', '.join(sorted(known))}"
+            )
+        try:
+            check_output_dir(Path(plot).parent)
+        except OutputPathError as exc:
+            raise OutputPathError(f"--plot {exc}") from None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``quartercar`` console script.
 
@@ -61,6 +89,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         with signal_policy(), warnings.catch_warnings():
             warnings.simplefilter("default", QuartercarWarning)
             warnings.showwarning = _show_warning
+            _check_outputs(args)
             return _COMMANDS[args.command](args)
     except QuartercarError as exc:
         sys.stderr.write(f"quartercar: error: {exc}\n")

@@ -144,3 +144,32 @@ def test_optimize_text_names_the_speeds_of_the_shift(capsys) -> None:
     argv = "optimize --model linear --road D --speed 30 --speed 60".split()
     code, out, _ = _run(capsys, *argv)
     assert code == 0 and "speeds studied together (30, 60 km/h" in out
+
+
+# -- 6: bad output paths are input errors (exit 2, one line) ------------------
+
+
+def _bad_paths(tmp_path) -> dict[str, list[str]]:
+    a_file = tmp_path / "a_file"
+    a_file.write_text("not a directory")
+    case = "sensitivity --model linear --road C --speed 60".split()
+    return {
+        "out_is_a_file": [*case, "--out", str(a_file)],
+        "out_not_creatable": [*case, "--out", str(a_file / "sub")],
+        "plot_unknown_format": [*case, "--plot", str(tmp_path / "t.xyz")],
+        "paper_out_is_a_file": ["paper", "--quick", "--out", str(a_file)],
+    }
+
+
+@pytest.mark.parametrize(
+    "which", ["out_is_a_file", "out_not_creatable", "plot_unknown_format", "paper_out_is_a_file"]
+)
+def test_bad_output_path_exits_2_with_one_line(tmp_path, capsys, which: str) -> None:
+    argv = _bad_paths(tmp_path)[which]
+    code, out, err = _run(capsys, *argv)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1
+    assert err.startswith(
+        "quartercar: error: --out " if "out" in which else "quartercar: error: --plot"
+    )
+    assert not (tmp_path / "t.xyz").exists()

@@ -16,7 +16,9 @@ version, the compiler and its flags, so a change of any of them compiles
 afresh and nothing stale is ever loaded. Each process builds in a private
 temporary directory and moves the finished library into place with an atomic
 :func:`os.replace`, so concurrent processes sharing the cache never see a
-half-written file (at worst both compile, and one identical file wins).
+half-written file (at worst both compile, and one identical file wins). A
+cache path that is a file or cannot be written is replaced, with a
+:class:`QuartercarWarning`, by a private temporary directory removed at exit.
 
 Fallback
 --------
@@ -27,6 +29,7 @@ much slower).
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
 import shutil
@@ -37,7 +40,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from quartercar.errors import NoCompilerWarning
+from quartercar.errors import NoCompilerWarning, QuartercarWarning
 
 #: Environment variable that overrides the cache directory.
 CACHE_ENV = "QUARTERCAR_CACHE_DIR"
@@ -54,16 +57,55 @@ _FORMAT = "1"
 _LOADED: dict[str, ca.Function] = {}
 
 
-def cache_dir() -> Path:
-    """The directory of the compiled libraries (created on demand)."""
+#: The cache directory chosen for each configured one (see :func:`cache_dir`).
+_CHOSEN: dict[Path, Path] = {}
+
+
+def configured_cache_dir() -> Path:
+    """The configured cache directory: ``$QUARTERCAR_CACHE_DIR``, else the XDG one."""
     env = os.environ.get(CACHE_ENV)
     if env:
-        path = Path(env).expanduser()
-    else:
-        base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-        path = Path(base) / "quartercar"
-    path.mkdir(parents=True, exist_ok=True)
-    return path
+        return Path(env).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "quartercar"
+
+
+def cache_dir() -> Path:
+    """The directory of the compiled libraries (created on demand).
+
+    :func:`configured_cache_dir` if it can be used; else (a file, or not
+    creatable, or not writable) a private temporary directory for this
+    process, with a :class:`QuartercarWarning` naming the reason.
+    """
+    path = configured_cache_dir()
+    if path not in _CHOSEN:
+        problem = _unusable(path)
+        if problem is None:
+            _CHOSEN[path] = path
+        else:
+            fallback = Path(tempfile.mkdtemp(prefix="quartercar-cache-"))
+            atexit.register(shutil.rmtree, fallback, ignore_errors=True)
+            warnings.warn(
+                f"compile cache {path} {problem}; using the private directory {fallback} "
+                f"for this run (set {CACHE_ENV} to a directory of your own)",
+                QuartercarWarning,
+                stacklevel=3,
+            )
+            _CHOSEN[path] = fallback
+    return _CHOSEN[path]
+
+
+def _unusable(path: Path) -> str | None:
+    """Why ``path`` cannot serve as the cache (None if it can), creating it if needed."""
+    if path.exists() and not path.is_dir():
+        return "is not a directory"
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        return f"cannot be written ({exc.strerror})"
+    return None
 
 
 def find_compiler() -> str | None:
