@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import pytest
 
@@ -173,3 +174,34 @@ def test_bad_output_path_exits_2_with_one_line(tmp_path, capsys, which: str) -> 
         "quartercar: error: --out " if "out" in which else "quartercar: error: --plot"
     )
     assert not (tmp_path / "t.xyz").exists()
+
+
+# -- 9: a truncated library in the cache is rebuilt, not loaded (was SIGBUS) ---
+
+
+def test_simulate_survives_a_truncated_cached_library(tmp_path) -> None:
+    import os
+    import subprocess
+    import sys
+
+    if shutil.which(os.environ.get("CC") or "gcc") is None:
+        pytest.skip("no C compiler")
+    cache = tmp_path / "cache"
+    cache.mkdir(mode=0o700)
+    env = {**os.environ, "QUARTERCAR_CACHE_DIR": str(cache)}
+    case = "simulate --road B --length 100 --json".split()
+    argv = [sys.executable, "-m", "quartercar.cli", *case]
+    first = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)
+    assert first.returncode == 0, first.stderr
+    libs = list(cache.glob("*.so"))
+    assert libs
+    for lib in libs:
+        with lib.open("r+b") as fh:
+            fh.truncate(1000)
+    again = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)
+    assert again.returncode == 0, (again.returncode, again.stderr)
+    assert "does not match its sha256" in again.stderr
+    sigmas = ("sigma_a", "sigma_F", "sigma_uz")
+    assert [json.loads(again.stdout)[k] for k in sigmas] == [
+        json.loads(first.stdout)[k] for k in sigmas
+    ]

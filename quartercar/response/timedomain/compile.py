@@ -17,8 +17,13 @@ afresh and nothing stale is ever loaded. Each process builds in a private
 temporary directory and moves the finished library into place with an atomic
 :func:`os.replace`, so concurrent processes sharing the cache never see a
 half-written file (at worst both compile, and one identical file wins). A
-cache path that is a file or cannot be written is replaced, with a
-:class:`QuartercarWarning`, by a private temporary directory removed at exit.
+cache path that is a file, cannot be written, or can be written by other
+users (group or others write permission, or another owner) is replaced, with
+a :class:`QuartercarWarning`, by a private temporary directory removed at
+exit. Each library has its sha256 written beside it (``<library>.sha256``)
+when it is built and checked before it is loaded; a library that does not
+match (truncated or altered) is rebuilt, with a warning; one without a
+checksum (from an older version) is rebuilt quietly.
 
 Fallback
 --------
@@ -33,6 +38,7 @@ import atexit
 import hashlib
 import os
 import shutil
+import stat
 import subprocess
 import tempfile
 import warnings
@@ -100,11 +106,17 @@ def _unusable(path: Path) -> str | None:
     if path.exists() and not path.is_dir():
         return "is not a directory"
     try:
-        path.mkdir(parents=True, exist_ok=True)
+        path.mkdir(mode=0o700, parents=True, exist_ok=True)
         with tempfile.TemporaryFile(dir=path):
             pass
+        st = path.stat()
     except OSError as exc:
         return f"cannot be written ({exc.strerror})"
+    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH) or st.st_uid != os.getuid():
+        return (
+            "can be written by other users (loading a library from it would run their code; "
+            f"chmod go-w {path} if it is yours)"
+        )
     return None
 
 
@@ -154,6 +166,16 @@ def compiled(fn: ca.Function, derivatives: bool = False) -> ca.Function:
         return _LOADED[key]
     name = fn.name()
     lib = cache_dir() / f"{name}{'-ad' if derivatives else ''}-{key}.so"
+    if lib.exists() and not _checksum_file(lib).exists():
+        lib.unlink(missing_ok=True)  # built before checksums were written: rebuild
+    elif lib.exists() and not _verified(lib):
+        warnings.warn(
+            f"the cached library {lib.name} does not match its sha256 (truncated or altered?); "
+            "rebuilding it",
+            QuartercarWarning,
+            stacklevel=2,
+        )
+        lib.unlink(missing_ok=True)
     if not lib.exists():
         try:
             _build(fn, cc, lib, derivatives)
@@ -169,6 +191,29 @@ def compiled(fn: ca.Function, derivatives: bool = False) -> ca.Function:
     ext = ca.external(name, str(lib))
     _LOADED[key] = ext
     return ext
+
+
+def _digest(path: Path) -> str:
+    """sha256 of a file, hex."""
+    h = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _checksum_file(lib: Path) -> Path:
+    """``<library>.sha256`` beside the library."""
+    return lib.with_name(lib.name + ".sha256")
+
+
+def _verified(lib: Path) -> bool:
+    """Whether ``lib`` matches the sha256 written beside it when it was built."""
+    try:
+        expected = _checksum_file(lib).read_text().split()[0]
+        return _digest(lib) == expected
+    except (OSError, IndexError):
+        return False
 
 
 def _build(fn: ca.Function, cc: str, lib: Path, derivatives: bool) -> None:
@@ -201,4 +246,8 @@ def _build(fn: ca.Function, cc: str, lib: Path, derivatives: bool) -> None:
             capture_output=True,
             text=True,
         )
+        # the checksum first: a library in place always has its checksum beside it
+        sha = Path(tmp) / (lib.name + ".sha256")
+        sha.write_text(f"{_digest(out)}  {lib.name}\n")
+        os.replace(sha, _checksum_file(lib))
         os.replace(out, lib)

@@ -44,3 +44,55 @@ def test_unusable_cache_dir_warns_and_falls_back(tmp_path, fresh, kind: str) -> 
     assert chosen != configured and chosen.is_dir() and os.access(chosen, os.W_OK)
     assert any(chosen.glob("qc_cache_test-*.so"))
     _check(fn)
+
+
+def _private_cache(fresh, path) -> None:
+    path.mkdir(mode=0o700)
+    fresh.setenv(cc.CACHE_ENV, str(path))
+    cc._CHOSEN.clear()
+    cc._LOADED.clear()
+
+
+def test_checksum_is_written_beside_each_library(tmp_path, fresh) -> None:
+    import hashlib
+
+    if cc.find_compiler() is None:
+        pytest.skip("no C compiler")
+    _private_cache(fresh, tmp_path / "cache")
+    _check(cc.compiled(_tiny()))
+    (lib,) = (tmp_path / "cache").glob("qc_cache_test-*.so")
+    recorded = (tmp_path / "cache" / (lib.name + ".sha256")).read_text().split()[0]
+    assert recorded == hashlib.sha256(lib.read_bytes()).hexdigest()
+
+
+def test_truncated_library_is_rebuilt_not_loaded(tmp_path, fresh) -> None:
+    """The reproduction of the SIGBUS: a library cut to 1000 bytes."""
+    if cc.find_compiler() is None:
+        pytest.skip("no C compiler")
+    _private_cache(fresh, tmp_path / "first")
+    cc.compiled(_tiny())
+    (built,) = (tmp_path / "first").glob("qc_cache_test-*.so")
+    # a second cache holding a truncated copy (a path never loaded in this process)
+    _private_cache(fresh, tmp_path / "second")
+    cut = tmp_path / "second" / built.name
+    cut.write_bytes(built.read_bytes()[:1000])
+    sha = built.name + ".sha256"
+    (tmp_path / "second" / sha).write_text((tmp_path / "first" / sha).read_text())
+    with pytest.warns(QuartercarWarning, match="does not match its sha256"):
+        fn = cc.compiled(_tiny())
+    assert cut.stat().st_size > 1000 and cc._verified(cut)
+    _check(fn)
+
+
+@pytest.mark.parametrize("mode", [0o770, 0o707, 0o777], ids=["g+w", "o+w", "a+w"])
+def test_cache_writable_by_others_is_refused(tmp_path, fresh, mode: int) -> None:
+    if cc.find_compiler() is None:
+        pytest.skip("no C compiler")
+    shared = tmp_path / "shared"
+    shared.mkdir()
+    shared.chmod(mode)
+    fresh.setenv(cc.CACHE_ENV, str(shared))
+    with pytest.warns(QuartercarWarning, match="can be written by other users"):
+        fn = cc.compiled(_tiny())
+    assert cc.cache_dir() != shared and not any(shared.iterdir())
+    _check(fn)
