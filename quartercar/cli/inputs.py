@@ -25,7 +25,11 @@ def _load(args: argparse.Namespace) -> Params:
         k: getattr(args, k) for k in ("seed", "length") if getattr(args, k, None) is not None
     }
     if road_changes:
-        params = replace(params, road=replace(params.road, **road_changes))
+        try:
+            params = replace(params, road=replace(params.road, **road_changes))
+        except ParameterError as exc:
+            msg = str(exc).replace("road.length", "--length").replace("road.seed", "--seed")
+            raise ParameterError(msg) from None
     return params
 
 

@@ -35,6 +35,76 @@ ISO_CLASSES: dict[str, float] = {
 MAX_GAMMA_POINTS = 10_001
 
 
+#: Plausible range ``(low, high, unit)`` of every bounded parameter, checked on
+#: construction (a value outside is a typo or a unit slip, e.g. grams for
+#: kilograms). The bounds are generous: any road vehicle, from a light
+#: trailer to a heavy truck axle, lies well inside them.
+RANGES: dict[str, tuple[float, float, str]] = {
+    "vehicle.m1": (1.0, 1e4, "kg"),
+    "vehicle.m2": (1.0, 1e4, "kg"),
+    "vehicle.k1": (1e2, 1e8, "N/m"),
+    "vehicle.k2": (1e2, 1e8, "N/m"),
+    "vehicle.c2": (0.0, 1e5, "N s/m"),
+    "vehicle.contact_length": (0.0, 1.0, "m"),
+    "vehicle.g": (1.0, 30.0, "m/s^2"),
+    "nonlinear.tyre_b3": (-1e10, 1e10, "N/m^3"),
+    "nonlinear.tyre_static_deflection": (1e-4, 0.5, "m"),
+    "nonlinear.friction_smoothing": (1e-5, 1.0, "m/s"),
+    "nonlinear.damper_knee": (1e-3, 10.0, "m/s"),
+    "nonlinear.damper_post_knee_ratio": (0.01, 10.0, "-"),
+    "nonlinear.compression_factor": (0.01, 10.0, "-"),
+    "nonlinear.rebound_factor": (0.01, 10.0, "-"),
+    "nonlinear.damper_smoothing": (0.0, 1.0, "m/s"),
+    "nonlinear.contact_smoothing": (0.0, 0.01, "m"),
+    "road.sd0": (1e-9, 1.0, "m^3/rad"),
+    "road.waviness": (0.5, 5.0, "-"),
+    "road.wavelength_min": (0.0, 1e3, "m"),
+    "road.length": (1.0, 1e6, "m"),
+    "study.gamma_max": (0.0, 10.0, "-"),
+    "study.travel_limit": (1e-3, 1.0, "m"),
+}
+
+#: Largest ``|a_n| (0.1 m)^n`` [N] of a spring polynomial term: 10 MN at 10 cm.
+SPRING_TERM_MAX = 1e7
+
+#: Largest speed [km/h] of a study.
+SPEED_MAX_KMH = 500.0
+
+#: Largest dry friction ``F_T`` as a fraction of the sprung mass's static load ``m1 g``.
+FRICTION_MAX_FRACTION = 0.5
+
+
+def _check_ranges(obj: object) -> None:
+    """Each field of ``obj`` listed in :data:`RANGES` inside its plausible range."""
+    section = getattr(obj, "_section", type(obj).__name__)
+    for key, (low, high, unit) in RANGES.items():
+        table, _, name = key.partition(".")
+        if table != section:
+            continue
+        value = getattr(obj, name)
+        if not low <= value <= high:
+            raise ParameterError(
+                f"{key} = {value:g} {unit} is outside its plausible range "
+                f"{low:g} to {high:g} {unit}"
+            )
+
+
+def check_friction(friction: float, vehicle: Vehicle, name: str = "nonlinear.friction") -> None:
+    """Dry friction ``F_T`` [N] at most :data:`FRICTION_MAX_FRACTION` of ``m1 g``.
+
+    Raises
+    ------
+    ParameterError
+        Naming ``name`` and the largest friction allowed for this vehicle.
+    """
+    limit = FRICTION_MAX_FRACTION * vehicle.m1 * vehicle.g
+    if friction > limit:
+        raise ParameterError(
+            f"{name} = {friction:g} N exceeds {FRICTION_MAX_FRACTION:g} m1 g = {limit:.4g} N "
+            "(a damper that friction locks; expected a few hundred N)"
+        )
+
+
 #: Largest allowed ``|w_k + w_b - 1|`` of a weight set.
 WEIGHT_SUM_TOLERANCE = 1e-9
 
@@ -75,23 +145,26 @@ def _qual(obj: object, name: str) -> str:
 class Vehicle:
     """Quarter-car vehicle parameters (linear part).
 
+    Every value must lie in its plausible range (:data:`RANGES`), and the
+    derived ``omega01`` and ``c1kr`` must be finite and positive.
+
     Parameters
     ----------
     m1 : float
-        Sprung mass [kg].
+        Sprung mass [kg], 1 to 10 000.
     m2 : float
-        Unsprung mass [kg].
+        Unsprung mass [kg], 1 to 10 000.
     k1 : float
-        Suspension stiffness [N/m].
+        Suspension stiffness [N/m], 1e2 to 1e8.
     k2 : float
-        Tyre radial stiffness [N/m].
+        Tyre radial stiffness [N/m], 1e2 to 1e8.
     c2 : float
-        Tyre damping [N s/m] (may be zero).
+        Tyre damping [N s/m], 0 to 1e5 (may be zero).
     contact_length : float
-        Tyre contact-patch length ``2 l_op`` [m] of the fixed-footprint
-        enveloping filter; zero switches the filter off.
+        Tyre contact-patch length ``2 l_op`` [m], 0 to 1, of the
+        fixed-footprint enveloping filter; zero switches the filter off.
     g : float
-        Gravitational acceleration [m/s^2].
+        Gravitational acceleration [m/s^2], 1 to 30.
     """
 
     m1: float
@@ -106,6 +179,17 @@ class Vehicle:
     def __post_init__(self) -> None:
         _check_positive(self, "m1", "m2", "k1", "k2", "g")
         _check_nonnegative(self, "c2", "contact_length")
+        _check_ranges(self)
+        # omega01 and c1kr = 2 m1 omega01 (as quartercar.models.linear computes them)
+        b = self.m1 * (self.k1 + self.k2) + self.m2 * self.k1
+        disc = math.sqrt(max(b * b - 4.0 * self.m1 * self.m2 * self.k1 * self.k2, 0.0))
+        omega01 = math.sqrt(2.0 * self.k1 * self.k2 / (b + disc))
+        c1kr = 2.0 * self.m1 * omega01
+        if not (math.isfinite(omega01) and omega01 > 0 and math.isfinite(c1kr) and c1kr > 0):
+            raise ParameterError(
+                f"vehicle: the derived omega01 = {omega01:g} rad/s and c1kr = {c1kr:g} N s/m "
+                "must be finite and positive (check m1, m2, k1, k2)"
+            )
 
     @property
     def l_op(self) -> float:
@@ -123,30 +207,35 @@ class NonlinearParams:
         ``(a2, a3, a4, a5)`` of the suspension spring
         ``Fs1(s) = m1 g + k1 s + a2 s^2 + a3 s^3 + a4 s^4 + a5 s^5``, in
         N/m^2, N/m^3, N/m^4, N/m^5; ``s = z2 - z1`` is the compression [m].
+        Each term at most 10 MN at 10 cm: ``|a_n| (0.1 m)^n <= 1e7 N``
+        (:data:`SPRING_TERM_MAX`).
     tyre_b3 : float
-        Cubic tyre coefficient ``b3`` [N/m^3]; ``b1`` and ``b2`` follow from
-        the static load and the tyre stiffness ``k2`` at ``delta0``.
+        Cubic tyre coefficient ``b3`` [N/m^3], -1e10 to 1e10; ``b1`` and
+        ``b2`` follow from the static load and the tyre stiffness ``k2`` at
+        ``delta0``.
     tyre_static_deflection : float
-        Static tyre deflection ``delta0`` [m].
+        Static tyre deflection ``delta0`` [m], 1e-4 to 0.5.
     friction : float
-        Dry sliding friction force ``F_T`` [N] (zero switches it off).
+        Dry sliding friction force ``F_T`` [N] (zero switches it off), at
+        most half the sprung mass's static load, ``0.5 m1 g``
+        (:data:`FRICTION_MAX_FRACTION`, checked by :class:`Params`).
     friction_smoothing : float
-        ``v_eps`` [m/s] of the smoothed sign ``tanh(sdot / v_eps)``.
+        ``v_eps`` [m/s], 1e-5 to 1, of the smoothed sign ``tanh(sdot / v_eps)``.
     damper_knee : float
-        Knee velocity ``v_k`` [m/s] of the broken-line damper.
+        Knee velocity ``v_k`` [m/s], 1e-3 to 10, of the broken-line damper.
     damper_post_knee_ratio : float
-        Slope ratio ``rho`` beyond the knee [-].
+        Slope ratio ``rho`` beyond the knee [-], 0.01 to 10.
     compression_factor : float
-        Factor ``kappa_c`` on the damper force in compression [-].
+        Factor ``kappa_c`` on the damper force in compression [-], 0.01 to 10.
     rebound_factor : float
-        Factor ``kappa_r`` on the damper force in rebound [-].
+        Factor ``kappa_r`` on the damper force in rebound [-], 0.01 to 10.
     damper_smoothing : float
-        Half-width ``eps_d`` [m/s] of the compact C2 blend that rounds the
+        Half-width ``eps_d`` [m/s], 0 to 1, of the compact C2 blend that rounds the
         damper's corners (the knee and the compression/rebound switch); the
         characteristic is exact outside ``|v - corner| < eps_d``; zero gives
         the hard broken line.
     contact_smoothing : float
-        Half-width ``eps_c`` [m] of the blend that rounds the tyre's contact
+        Half-width ``eps_c`` [m], 0 to 0.01, of the blend that rounds the tyre's contact
         switch (lift-off at ``delta = 0``); the ``Fz >= 0`` corner is rounded
         over ``k2 * eps_c`` [N]. Zero gives the hard switch. See
         :mod:`quartercar.models.nonlinear`.
@@ -184,6 +273,14 @@ class NonlinearParams:
         _check_positive(self, "tyre_static_deflection", "friction_smoothing", "damper_knee")
         _check_positive(self, "damper_post_knee_ratio", "compression_factor", "rebound_factor")
         _check_nonnegative(self, "friction", "damper_smoothing", "contact_smoothing")
+        _check_ranges(self)
+        for n, c in enumerate(self.spring_coeffs, start=2):
+            if abs(c) * 0.1**n > SPRING_TERM_MAX:
+                raise ParameterError(
+                    f"nonlinear.spring_coeffs[{n - 2}] = a{n} = {c:g} N/m^{n} is outside its "
+                    f"plausible range |a{n}| <= {SPRING_TERM_MAX / 0.1**n:g} N/m^{n} "
+                    f"({SPRING_TERM_MAX:g} N at 10 cm)"
+                )
 
     def tyre_coeffs(self, vehicle: Vehicle) -> tuple[float, float, float]:
         """Return ``(b1, b2, b3)`` of ``Fs2(delta) = b1 d + b2 d^2 + b3 d^3``.
@@ -235,17 +332,19 @@ class Road:
     Parameters
     ----------
     sd0 : float
-        Roughness ``S_d(Omega0)`` [m^3/rad] at ``Omega0 = 1 rad/m``, one-sided.
+        Roughness ``S_d(Omega0)`` [m^3/rad] at ``Omega0 = 1 rad/m``,
+        one-sided, 1e-9 to 1 (ISO class A is 1e-6, H 1.6e-2).
     name : str
         ISO class letter, or ``"custom"``.
     waviness : float
-        Exponent ``w`` [-].
+        Exponent ``w`` [-], 0.5 to 5.
     wavelength_min, wavelength_max : float
-        Wavelength band [m]; ``0`` and ``inf`` remove the limits.
+        Wavelength band [m]; ``0`` and ``inf`` remove the limits;
+        ``wavelength_min`` at most 1000.
     band_hz : float
         Upper frequency limit of the analysis [Hz]; ``inf`` removes it.
     length : float
-        Length [m] of a time-domain road realisation.
+        Length [m] of a time-domain road realisation, 1 to 1e6.
     seed : int
         Seed of the realisation's random phases.
     """
@@ -264,6 +363,7 @@ class Road:
         _check_positive(self, "sd0", "waviness", "length")
         _check_nonnegative(self, "wavelength_min")
         _check_positive(self, "wavelength_max", "band_hz", allow_inf=True)
+        _check_ranges(self)
         if not self.wavelength_max > self.wavelength_min:
             raise ParameterError(
                 "road.wavelength_max must be greater than road.wavelength_min, got "
@@ -297,18 +397,19 @@ class Study:
     Parameters
     ----------
     speeds_kmh : tuple of float
-        Vehicle speeds V [km/h].
+        Vehicle speeds V [km/h], each above 0 and at most 500.
     roads : tuple of str
         ISO classes of the roads studied.
     gamma_min, gamma_max, gamma_step : float
-        Grid of relative damping ``gamma = c1 / c1kr`` [-].
+        Grid of relative damping ``gamma = c1 / c1kr`` [-], ``gamma_max`` at
+        most 10.
     weights : tuple of (float, float)
         Weight sets ``(w_k, w_b)`` for comfort and safety, each in [0, 1],
         with ``w_k + w_b = 1`` (to :data:`WEIGHT_SUM_TOLERANCE`), so that Qz
         is a percentage.
     travel_limit : float
-        Suspension displacement limit ``r_zg`` [m]; the constraint is
-        ``6 sigma_uz <= r_zg``.
+        Suspension displacement limit ``r_zg`` [m], 1e-3 to 1; the
+        constraint is ``6 sigma_uz <= r_zg``.
     """
 
     speeds_kmh: tuple[float, ...] = (30.0, 60.0, 90.0, 120.0)
@@ -333,6 +434,11 @@ class Study:
                 raise ParameterError(
                     f"study.speeds_kmh must hold positive finite speeds [km/h], got {v!r}"
                 )
+            if v > SPEED_MAX_KMH:
+                raise ParameterError(
+                    f"study.speeds_kmh: {v:g} km/h is outside the plausible range 0 to "
+                    f"{SPEED_MAX_KMH:g} km/h"
+                )
         object.__setattr__(self, "speeds_kmh", tuple(float(v) for v in speeds))
         roads = _as_tuple(self, "roads", self.roads)
         if not roads:
@@ -344,6 +450,7 @@ class Study:
                 )
         object.__setattr__(self, "roads", tuple(r.upper() for r in roads))
         _check_positive(self, "gamma_min", "gamma_max", "gamma_step", "travel_limit")
+        _check_ranges(self)
         if not self.gamma_max > self.gamma_min:
             raise ParameterError(
                 "study.gamma_max must be greater than study.gamma_min, got "
@@ -416,6 +523,7 @@ class Params:
                 raise ParameterError(f"Params.{name} must be a {cls.__name__}")
         # the tyre characteristic must exist for this vehicle
         self.nonlinear.tyre_coeffs(self.vehicle)
+        check_friction(self.nonlinear.friction, self.vehicle)
 
 
 def field_names(cls: type) -> list[str]:

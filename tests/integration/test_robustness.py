@@ -168,7 +168,7 @@ def test_random_cli_values_never_crash(flag: str, value: str) -> None:
     [
         (["sweep", "--gamma-step", "1e-300"], "grid points; at most"),
         (["simulate", "--speed", "1e-9"], "RK4 steps (at most"),
-        (["simulate", "--length", "1e12"], "grid points (at most"),
+        (["simulate", "--length", "1e12"], "--length = 1e+12 m is outside its plausible range"),
     ],
 )
 def test_runaway_sizes_are_refused(capsys, argv, fragment) -> None:

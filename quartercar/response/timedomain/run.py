@@ -18,7 +18,7 @@ import numpy as np
 from quartercar.errors import ParameterError, SimulationDivergedError
 from quartercar.models.linear import critical_damping
 from quartercar.models.nonlinear import NonlinearQuarterCar
-from quartercar.parameters.core import Params, Road
+from quartercar.parameters.core import Params, Road, check_friction
 from quartercar.response.timedomain.graph import (
     _LIN_PARAMS,
     _MINFZ,
@@ -161,6 +161,8 @@ def _setup(
         raise ParameterError(f"road must be a Road or a RoadProfile, got {type(road).__name__}")
 
     v = params.vehicle
+    if friction is not None:
+        check_friction(friction, v, "friction")
     p = _model_params(params, model, friction)
     c1kr = float(critical_damping(v.m1, v.m2, v.k1, v.k2))
     n_settle = round(settle / dt)
