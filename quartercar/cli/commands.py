@@ -99,6 +99,13 @@ def cmd_optimize(args: argparse.Namespace) -> int:
                 f"{study.travel_limit:g} m; closest gamma = {o.gamma:.3f} "
                 f"(6 sigma_uz = {6 * o.sigma_uz:.4f} m)"
             )
+        elif o.on_bound:
+            notes.append(
+                f"road {o.road}, {o.speed_kmh:g} km/h, weights {o.weights[0]:g}/{o.weights[1]:g}: "
+                f"the optimum gamma = {o.gamma:.4f} lies ON THE BOUND of the domain "
+                f"[{study.gamma_min:g}, {study.gamma_max:g}]; the true optimum may lie beyond "
+                "(widen --gamma-min/--gamma-max)"
+            )
         if not o.agrees_with_grid:
             notes.append(
                 f"road {o.road}, {o.speed_kmh:g} km/h: NLP gamma {o.gamma:.4f} disagrees "

@@ -108,6 +108,7 @@ def _optimum_record(o: Any) -> dict[str, Any]:
         "travel_margin",
         "solver_status",
         "agrees_with_grid",
+        "on_bound",
         "model",
         "friction",
     ]

@@ -42,6 +42,13 @@ from quartercar.parameters.core import Study
 #: Tolerance [% of Qz] for "the NLP's Qz is not below the best grid Qz".
 QZ_TOLERANCE = 1e-6
 
+#: Upper bound of the (unused) travel constraint ``6 sigma_uz / r_zg - 1`` when
+#: minimising the travel: one the ratio never reaches. An infinite bound leaves
+#: Ipopt's slack of that row free and its KKT system singular under the
+#: limited-memory Hessian: steps of 1e20, failed line searches, a restoration
+#: phase and "Infeasible_Problem_Detected" on a rough sigma_uz(gamma).
+TRAVEL_MODE_UBG = 1e6
+
 
 @dataclass(frozen=True)
 class IpoptSettings:
@@ -178,10 +185,17 @@ def solve_nlp(
     when the model has one, gives Ipopt the exact derivatives of a
     one-variable problem by the chain rule (see :func:`_nlp_solver`).
 
+    With ``objective="travel"`` no design meets the travel limit and the
+    answer is "infeasible" whatever Ipopt does: if it cannot refine the start
+    (a rough ``sigma_uz(gamma)``, e.g. a bouncing wheel), the start ``x0``
+    (the grid's closest design) is returned with the status
+    ``"<Ipopt status> (grid kept)"``, as for a model Ipopt handles; so is
+    ``x0`` when Ipopt ends farther from feasibility than it started.
+
     Raises
     ------
     SolverError
-        If Ipopt does not report success.
+        If Ipopt does not report success on ``objective="qz"``.
     """
     if objective not in ("qz", "travel"):
         raise ParameterError(f"objective must be 'qz' or 'travel', got {objective!r}")
@@ -195,15 +209,27 @@ def solve_nlp(
             [travel_limit, mode],
         ]
     )
-    sol, status = run_ipopt(
-        solver,
-        x0=x0,
-        lbx=lbx,
-        ubx=ubx,
-        p=par,
-        ubg=0.0 if objective == "qz" else math.inf,
-    )
-    return np.asarray(sol["x"], dtype=float).ravel(), status
+    try:
+        sol, status = run_ipopt(
+            solver,
+            x0=x0,
+            lbx=lbx,
+            ubx=ubx,
+            p=par,
+            ubg=0.0 if objective == "qz" else TRAVEL_MODE_UBG,
+        )
+    except SolverError as exc:
+        if objective == "qz":
+            raise
+        status = str(exc).removeprefix("Ipopt did not converge: ")
+        return np.atleast_1d(np.asarray(x0, dtype=float)).ravel(), f"{status} (grid kept)"
+    x = np.asarray(sol["x"], dtype=float).ravel()
+    if objective == "travel":
+        start = np.atleast_1d(np.asarray(x0, dtype=float)).ravel()
+        at_start = TRAVEL_FACTOR * float(np.asarray(fn(start, p))[2, 0]) / travel_limit
+        if float(sol["f"]) > at_start * (1.0 + 1e-6):
+            return start, f"{status} (grid kept: closer)"  # a rough sigma_uz led Ipopt astray
+    return x, status
 
 
 def grid_start(q: np.ndarray, feasible: np.ndarray, sigma_uz: np.ndarray) -> tuple[int, str]:

@@ -29,6 +29,7 @@ derivatives.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -36,7 +37,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from quartercar.errors import ParameterError
+from quartercar.errors import ParameterError, QuartercarWarning
 from quartercar.models.iso2631 import WEIGHTINGS, wk_gain2
 from quartercar.models.linear import LINEAR_PARAMS, critical_damping, linear_model
 from quartercar.parameters.core import Params, Road, Vehicle
@@ -98,7 +99,9 @@ class SpectralSettings:
         return s, ws
 
 
-def spectral_params(vehicle: Vehicle, road: Road, speed: float) -> np.ndarray:
+def spectral_params(
+    vehicle: Vehicle, road: Road, speed: float, settings: SpectralSettings | None = None
+) -> np.ndarray:
     """Parameter vector (:data:`SPECTRAL_PARAMS`) for a vehicle, road and speed.
 
     Parameters
@@ -107,7 +110,26 @@ def spectral_params(vehicle: Vehicle, road: Road, speed: float) -> np.ndarray:
     road : Road
     speed : float
         Vehicle speed ``v`` [m/s].
+    settings : SpectralSettings, optional
+        The quadrature's settings (for the cut-off named in the warning below).
+
+    Warns
+    -----
+    QuartercarWarning
+        If sigma_F is infinite (see :func:`_sigma_F_diverges`): the value
+        returned is then set by the quadrature's cut-off ``omega_ceiling``.
     """
+    if _sigma_F_diverges(vehicle, road):
+        ceiling = (settings or SpectralSettings()).omega_ceiling
+        warnings.warn(
+            f"sigma_F is infinite with tyre damping c2 = {vehicle.c2:g} N s/m on a road band "
+            f"without an upper limit (wavelength_min = 0, band_hz = inf, waviness "
+            f"{road.waviness:g}, contact_length {vehicle.contact_length:g} m): the value "
+            f"shown is cut off at the quadrature ceiling {ceiling:g} rad/s; set "
+            "road.band_hz or road.wavelength_min",
+            QuartercarWarning,
+            stacklevel=3,
+        )
     if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
         raise ParameterError(f"speed must be a positive finite number [m/s], got {speed!r}")
     omega_min = 2 * math.pi / road.wavelength_max if math.isfinite(road.wavelength_max) else 0.0
@@ -132,6 +154,19 @@ def spectral_params(vehicle: Vehicle, road: Road, speed: float) -> np.ndarray:
         ],
         dtype=float,
     )
+
+
+def _sigma_F_diverges(vehicle: Vehicle, road: Road) -> bool:
+    """Whether sigma_F's integral diverges at high frequency.
+
+    The tyre force then feels the road velocity through ``c2`` directly
+    (``H_F -> c2 i omega``): the integrand goes as ``omega^(2 - w)``, times
+    ``omega^-2`` from the contact-patch filter when ``contact_length > 0``;
+    with no upper band limit it diverges unless that exponent is below -1.
+    """
+    unlimited = road.wavelength_min == 0 and math.isinf(road.band_hz)
+    exponent = 2.0 - road.waviness - (2.0 if vehicle.contact_length > 0 else 0.0)
+    return vehicle.c2 > 0 and unlimited and exponent >= -1.0
 
 
 @lru_cache(maxsize=8)
@@ -246,7 +281,7 @@ def spectral_sigmas(
     g = np.atleast_1d(np.asarray(gammas, dtype=float))
     if g.ndim != 1 or not np.all(np.isfinite(g)) or np.any(g <= 0):
         raise ParameterError(f"gamma must be positive finite values, got {gammas!r}")
-    p = spectral_params(vehicle, road, speed)
+    p = spectral_params(vehicle, road, speed, settings)
     fn = spectral_sigma_function(settings, weighting)
     out = np.asarray(fn.map(len(g))(g[None, :], p[:, None]))
     return out.T
@@ -281,7 +316,7 @@ class LinearSpectral:
         self._fn = spectral_sigma_function(settings, weighting)
 
     def _p(self, road: Road, speed_kmh: float) -> np.ndarray:
-        return spectral_params(self.params.vehicle, road, speed_kmh / 3.6)
+        return spectral_params(self.params.vehicle, road, speed_kmh / 3.6, self.settings)
 
     def grid(
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray

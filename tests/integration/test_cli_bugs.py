@@ -80,7 +80,7 @@ def test_no_compiler_warning_is_one_clean_line(tmp_path) -> None:
     import sys
 
     env = {**os.environ, "CC": str(tmp_path / "no-such-cc"), "QUARTERCAR_CACHE_DIR": str(tmp_path)}
-    argv = "simulate --road B --speed 60 --length 100 --friction 0 --json".split()
+    argv = "simulate --road B --speed 60 --length 200 --friction 0 --json".split()
     proc = subprocess.run(
         [sys.executable, "-m", "quartercar.cli", *argv],
         env=env,
@@ -189,7 +189,7 @@ def test_simulate_survives_a_truncated_cached_library(tmp_path) -> None:
     cache = tmp_path / "cache"
     cache.mkdir(mode=0o700)
     env = {**os.environ, "QUARTERCAR_CACHE_DIR": str(cache)}
-    case = "simulate --road B --length 100 --json".split()
+    case = "simulate --road B --length 200 --json".split()
     argv = [sys.executable, "-m", "quartercar.cli", *case]
     first = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)
     assert first.returncode == 0, first.stderr
@@ -205,3 +205,76 @@ def test_simulate_survives_a_truncated_cached_library(tmp_path) -> None:
     assert [json.loads(again.stdout)[k] for k in sigmas] == [
         json.loads(first.stdout)[k] for k in sigmas
     ]
+
+
+# -- 8: meaningless runs do not pass silently ----------------------------------
+
+
+def test_too_short_statistics_window_names_length(capsys) -> None:
+    from quartercar.models.linear import natural_frequencies
+    from quartercar.response.timedomain.run import MIN_STAT_PERIODS
+
+    v = paper_case().vehicle
+    f01 = natural_frequencies(v.m1, v.m2, v.k1, v.k2)[0] / (2 * 3.141592653589793)
+    shortest = MIN_STAT_PERIODS / f01 * 60 / 3.6  # [m] at 60 km/h (periodic road: no settling)
+    code, _, err = _run(capsys, "simulate", "--length", "1")
+    assert code == 2 and len(err.splitlines()) == 1 and "--length" in err
+    code, _, err = _run(capsys, "simulate", "--length", f"{0.98 * shortest:.6g}")
+    assert code == 2
+    code, _, err = _run(capsys, "simulate", "--length", f"{1.02 * shortest:.6g}", "--json")
+    assert code == 0, err
+
+
+def test_lift_off_warns(capsys) -> None:
+    from quartercar.response.timedomain.run import LIFT_OFF_WARN
+
+    for road, speed, bouncing in (("H", "120", True), ("B", "60", False)):
+        argv = ["simulate", "--road", road, "--speed", speed, "--length", "400", "--json"]
+        code, out, err = _run(capsys, *argv)
+        assert code == 0
+        assert (json.loads(out)["lift_off_fraction"] > LIFT_OFF_WARN) is bouncing
+        assert ("quartercar: warning: the tyre leaves the road" in err) is bouncing
+
+
+def test_optimum_on_the_gamma_bound_is_flagged(capsys) -> None:
+    case = "optimize --model linear --road C --speed 60 --weights 0.5 0.5".split()
+    code, out, _ = _run(capsys, *case, "--gamma-max", "0.25", "--json")
+    (rec,) = json.loads(out)["results"]
+    assert code == 0 and rec["on_bound"] is True and rec["gamma"] == pytest.approx(0.25)
+    _, text, _ = _run(capsys, *case, "--gamma-max", "0.25")
+    assert "ON THE BOUND" in text
+    _, out, _ = _run(capsys, *case, "--json")
+    (rec,) = json.loads(out)["results"]
+    assert rec["on_bound"] is False
+
+
+def test_nonlinear_infeasible_case_is_answered_like_the_linear_one(capsys) -> None:
+    """Road G at 30 km/h: no gamma meets the travel limit; sigma_uz(gamma) is rough."""
+    case = "--road G --speed 30 --weights 0.5 0.5 --json".split()
+    for model in ("linear", "nonlinear"):
+        extra = ["--length", "300"] if model == "nonlinear" else []
+        code, out, err = _run(capsys, "optimize", "--model", model, *case, *extra)
+        assert code == 0, err
+        (rec,) = json.loads(out)["results"]
+        assert rec["feasible"] is False
+        sweep_case = [a for a in case if a not in ("--weights", "0.5")]
+        _, grid, _ = _run(capsys, "sweep", "--model", model, *sweep_case, *extra)
+        closest = min(r["sigma_uz"] for r in json.loads(grid)["results"])
+        assert rec["sigma_uz"] <= closest * (1 + 1e-6)  # at least as close as the grid
+
+
+def test_sigma_F_on_an_unlimited_band_with_c2_warns(tmp_path, capsys) -> None:
+    from quartercar.response.spectral import SpectralSettings
+
+    path = tmp_path / "white.toml"
+    path.write_text(
+        "[vehicle]\nm1 = 578.0\nm2 = 69.5\nk1 = 4e4\nk2 = 2e5\nc2 = 150.0\n"
+        'contact_length = 0.0\n[road]\nclass = "C"\nwavelength_min = 0.0\n'
+        'wavelength_max = "inf"\nband_hz = "inf"\n'
+    )
+    code, _, err = _run(
+        capsys, "sweep", "--model", "linear", "--params", str(path), "--speed", "60"
+    )
+    assert code == 0
+    ceiling = SpectralSettings().omega_ceiling
+    assert "sigma_F is infinite" in err and f"{ceiling:g} rad/s" in err

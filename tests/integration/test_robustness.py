@@ -96,6 +96,7 @@ def test_same_seed_gives_bit_identical_results(paper) -> None:
     assert not np.array_equal(a, c)
 
 
+@pytest.mark.filterwarnings("ignore::quartercar.errors.QuartercarWarning")  # lift-off
 @SHORT
 @given(factor=st.floats(1e-2, 1e2))
 def test_simulated_linear_sigma_scales_with_sqrt_sd0(paper, factor: float) -> None:
@@ -105,6 +106,7 @@ def test_simulated_linear_sigma_scales_with_sqrt_sd0(paper, factor: float) -> No
     np.testing.assert_allclose(b, math.sqrt(factor) * a, rtol=1e-9)
 
 
+@pytest.mark.filterwarnings("ignore::quartercar.errors.QuartercarWarning")  # lift-off
 @SHORT
 @given(
     m1=st.floats(200, 2000),

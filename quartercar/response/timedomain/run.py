@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass, replace
 from functools import cache, lru_cache
 from typing import Any
@@ -15,8 +16,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from quartercar.errors import ParameterError, SimulationDivergedError
-from quartercar.models.linear import critical_damping
+from quartercar.errors import ParameterError, QuartercarWarning, SimulationDivergedError
+from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.models.nonlinear import NonlinearQuarterCar
 from quartercar.parameters.core import Params, Road, check_friction
 from quartercar.response.timedomain.graph import (
@@ -133,6 +134,34 @@ def _check_number(name: str, value: Any, *, positive: bool = True, unit: str = "
     return float(value)
 
 
+#: Shortest statistics window, in periods of the lowest natural frequency f01.
+MIN_STAT_PERIODS = 5.0
+
+#: Lift-off fraction above which :func:`simulate` warns: the statistics then
+#: describe a bouncing wheel, not a suspension on the road.
+LIFT_OFF_WARN = 0.05
+
+
+def _check_window(params: Params, window: float, speed: float, settle: float) -> None:
+    """At least :data:`MIN_STAT_PERIODS` periods of f01 in the statistics window [s].
+
+    Raises
+    ------
+    ParameterError
+        Naming the road length (``--length``) that would be long enough.
+    """
+    v = params.vehicle
+    f01 = float(natural_frequencies(v.m1, v.m2, v.k1, v.k2)[0]) / (2 * math.pi)
+    need = MIN_STAT_PERIODS / f01
+    if window < need:
+        raise ParameterError(
+            f"the statistics window of {window:.3g} s is shorter than {MIN_STAT_PERIODS:g} "
+            f"periods of the lowest natural frequency (f01 = {f01:.4g} Hz, {need:.3g} s); "
+            f"expected a road length (--length) of at least {(need + settle) * speed:.4g} m "
+            f"at {speed * 3.6:g} km/h"
+        )
+
+
 def _setup(
     params: Params,
     road: Road | RoadProfile | None,
@@ -179,6 +208,7 @@ def _setup(
             f"the road {profile.name!r} is too short for the settling time {settle} s at "
             f"{speed_kmh} km/h with dt = {dt} s: no steps left for the statistics"
         )
+    _check_window(params, n_counted * dt, speed, settle if not profile.periodic else 0.0)
     steps = n_settle + n_counted
     if steps > MAX_STEPS:
         raise ParameterError(
@@ -378,6 +408,11 @@ def simulate(
         For a bad argument.
     SimulationDivergedError
         If ``dt`` is too large or the state becomes non-finite.
+
+    Warns
+    -----
+    QuartercarWarning
+        If the tyre is off the road more than :data:`LIFT_OFF_WARN` of the time.
     """
     t_start = time.perf_counter()
     setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
@@ -388,6 +423,14 @@ def simulate(
     else:
         acc = _run(setup, c1)
     sig, lift, minfz = _finish(setup, acc)
+    if lift > LIFT_OFF_WARN:
+        warnings.warn(
+            f"the tyre leaves the road {lift:.1%} of the time (more than "
+            f"{LIFT_OFF_WARN:.0%}): the statistics describe a bouncing wheel, not a "
+            "suspension on the road",
+            QuartercarWarning,
+            stacklevel=2,
+        )
     grad = _sigma_derivative(setup, acc, dacc) * setup.c1kr if gradient else None
     return SimulationResult(
         sigma_a=float(sig[0]),

@@ -75,7 +75,7 @@ def test_friction_option_is_checked_and_the_dt_advice_stays_sane() -> None:
 
     base = paper_case()
     limit = FRICTION_MAX_FRACTION * base.vehicle.m1 * base.vehicle.g
-    road = Road.iso("B", length=50.0)
+    road = Road.iso("B", length=200.0)
     with pytest.raises(ParameterError, match=re.escape("friction = 1e+12 N exceeds")):
         simulate(base, road, 60.0, 0.3, friction=1e12)
     try:  # the stiffest friction allowed: the advised step must be a usable one

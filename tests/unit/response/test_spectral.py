@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_lyapunov
 
+from quartercar.errors import QuartercarWarning
 from quartercar.models import LinearQuarterCar, critical_damping, natural_frequencies
 from quartercar.parameters import Road
 from quartercar.response import SpectralSettings
@@ -72,9 +73,12 @@ def test_white_noise_matches_lyapunov(paper, gamma: float, c2: float) -> None:
     road = _white_road()
     speed = 60 / 3.6
     settings = SpectralSettings(n_panels=400, omega_floor=1e-4, omega_ceiling=1e7)
-    spec = spectral_sigmas(vehicle, road, speed, [gamma], settings)[0]
+    if c2 == 0:
+        spec = spectral_sigmas(vehicle, road, speed, [gamma], settings)[0]
+    else:  # sigma_F has a direct feed-through of white noise when c2 > 0 (infinite)
+        with pytest.warns(QuartercarWarning, match="sigma_F is infinite.* 1e\\+07 rad/s"):
+            spec = spectral_sigmas(vehicle, road, speed, [gamma], settings)[0]
     ref = _lyapunov_sigmas(vehicle, speed, road.sd0, gamma)
-    # sigma_F has a direct feed-through of white noise when c2 > 0 (infinite)
     check = [0, 1, 2] if c2 == 0 else [0, 2]
     np.testing.assert_allclose(spec[check], ref[check], rtol=1e-3)
 
@@ -100,7 +104,7 @@ def test_sigma_scales_with_sqrt_sd0(paper) -> None:
 
 
 def test_sigma_scales_with_sqrt_speed_without_limits(paper) -> None:
-    vehicle = replace(paper.vehicle, contact_length=0.0)
+    vehicle = replace(paper.vehicle, c2=0.0, contact_length=0.0)  # c2 > 0: sigma_F infinite
     road = _white_road()
     s30 = spectral_sigmas(vehicle, road, 30 / 3.6, GAMMAS)
     s120 = spectral_sigmas(vehicle, road, 120 / 3.6, GAMMAS)
