@@ -17,7 +17,7 @@ from typing import Any, NoReturn
 
 from quartercar import __version__
 from quartercar.cli.classify_command import add_classify
-from quartercar.parameters.core import ISO_CLASSES
+from quartercar.parameters.core import ISO_CLASSES, SPEED_MAX_KMH
 
 
 class _Parser(argparse.ArgumentParser):
@@ -78,6 +78,16 @@ def _weight(text: str) -> float:
     return value
 
 
+def _speed(text: str) -> float:
+    """A speed [km/h] above 0 and at most :data:`SPEED_MAX_KMH`."""
+    value = _positive_float("--speed")(text)
+    if value > SPEED_MAX_KMH:
+        raise argparse.ArgumentTypeError(
+            f"--speed expects a speed in km/h up to {SPEED_MAX_KMH:g}, got {text!r}"
+        )
+    return value
+
+
 def _road_class(text: str) -> str:
     key = text.strip().upper()
     if key not in ISO_CLASSES:
@@ -102,19 +112,30 @@ def _nonnegative_int(flag: str):
     return parse
 
 
-def _simulation_flags(p: argparse.ArgumentParser, jobs: bool = True) -> None:
+def _simulation_flags(
+    p: argparse.ArgumentParser, jobs: bool = True, friction: bool = True, length: bool = True
+) -> None:
+    """The simulation flags; ``friction``/``length`` False for the commands that sweep them.
+
+    Without ``friction`` (``length``), ``--friction`` (``--length``) stays
+    accepted, so that the command refuses it with a clear message rather than
+    argparse taking it for an abbreviation of ``--friction-max`` (``--lengths``),
+    but is not listed.
+    """
     g = p.add_argument_group("time-domain simulation (--model nonlinear)")
     g.add_argument(
         "--friction",
         type=_nonnegative_float("--friction"),
         metavar="N",
-        help="dry friction F_T in N (0 switches it off; default: parameters)",
+        help="dry friction F_T in N (0 switches it off; default: parameters)"
+        if friction
+        else argparse.SUPPRESS,
     )
     g.add_argument(
         "--length",
         type=_positive_float("--length"),
         metavar="M",
-        help="road length in m (default 2000)",
+        help="road length in m (default 2000)" if length else argparse.SUPPRESS,
     )
     g.add_argument(
         "--seed", type=_nonnegative_int("--seed"), metavar="S", help="seed of the road realisation"
@@ -132,12 +153,20 @@ def _simulation_flags(p: argparse.ArgumentParser, jobs: bool = True) -> None:
 
 
 def _positive_int(flag: str):
-    inner = _nonnegative_int(flag)
+    return _int_at_least(flag, 1)
+
+
+def _int_at_least(flag: str, low: int):
+    """An integer flag of at least ``low``; one wording for every bad value."""
+    expected = "a positive integer" if low == 1 else f"an integer of at least {low}"
 
     def parse(text: str) -> int:
-        value = inner(text)
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"{flag} expects a positive integer, got {text!r}")
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < low:
+            raise argparse.ArgumentTypeError(f"{flag} expects {expected}, got {text!r}")
         return value
 
     return parse
@@ -188,7 +217,7 @@ def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
     p.add_argument(
         "--speed",
         action="append",
-        type=_positive_float("--speed"),
+        type=_speed,
         metavar="KMH",
         help="vehicle speed in km/h (repeatable; default: the study's speeds)",
     )
@@ -249,7 +278,7 @@ def _add_simulate(sub: Any) -> None:
     )
     sm.add_argument(
         "--speed",
-        type=_positive_float("--speed"),
+        type=_speed,
         metavar="KMH",
         default=60.0,
         help="vehicle speed in km/h (default 60)",
@@ -301,7 +330,7 @@ def _add_friction(sub: Any) -> None:
         metavar="N",
         help="F_T step in N (default 50)",
     )
-    _simulation_flags(fr)
+    _simulation_flags(fr, friction=False)
     _study_output(fr)
     _common(fr)
 
@@ -313,7 +342,7 @@ def _add_pareto(sub: Any) -> None:
     _gamma_grid(pa)
     pa.add_argument(
         "--n-weights",
-        type=_positive_int("--n-weights"),
+        type=_int_at_least("--n-weights", 2),
         default=11,
         metavar="N",
         help="weight pairs w_k = 0..1, w_b = 1 - w_k (default 11)",
@@ -333,7 +362,7 @@ def _add_confidence(sub: Any) -> None:
     _one_weight_pair(ci)
     ci.add_argument(
         "--realisations",
-        type=_positive_int("--realisations"),
+        type=_int_at_least("--realisations", 2),
         default=8,
         metavar="N",
         help="independent seeds per length (default 8)",
@@ -346,7 +375,7 @@ def _add_confidence(sub: Any) -> None:
         metavar="M",
         help="road lengths in m (default 250 500 1000 2000)",
     )
-    _simulation_flags(ci)
+    _simulation_flags(ci, length=False)
     _study_output(ci)
     _common(ci)
 
@@ -371,7 +400,7 @@ def _add_asymmetric(sub: Any) -> None:
     )
     asy.add_argument(
         "--n-ratio",
-        type=_positive_int("--n-ratio"),
+        type=_int_at_least("--n-ratio", 3),
         default=9,
         metavar="N",
         help="grid points in r for the cross-check (default 9)",

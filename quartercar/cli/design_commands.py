@@ -151,6 +151,10 @@ def cmd_confidence(args: argparse.Namespace) -> int:
     from quartercar.plotting.base import new_figure
     from quartercar.plotting.design import plot_spread
 
+    if args.length is not None:
+        raise ParameterError(
+            "confidence takes its road lengths from --lengths (several), not --length"
+        )
     params = _load(args)
     study = _study(args, params)
     road_name, speed = _single_case(study, "confidence")

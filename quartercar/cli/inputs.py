@@ -73,8 +73,16 @@ def _study(args: argparse.Namespace, params: Params) -> Study:
         return replace(study, **changes)
     except ParameterError as exc:
         msg = str(exc)
-        for key in ("gamma_min", "gamma_max", "gamma_step", "weights", "speeds_kmh"):
-            msg = msg.replace(f"study.{key}", "--" + key.replace("_", "-").replace("-kmh", ""))
+        for key, flag in (
+            ("gamma_min", "--gamma-min"),
+            ("gamma_max", "--gamma-max"),
+            ("gamma_step", "--gamma-step"),
+            ("weights", "--weights"),
+            ("speeds_kmh", "--speed"),
+            ("roads", "--road"),
+            ("travel_limit", "--travel-limit"),
+        ):
+            msg = msg.replace(f"study.{key}", flag)
         raise ParameterError(msg) from None
 
 

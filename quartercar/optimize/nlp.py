@@ -21,7 +21,10 @@ reported as infeasible, with the gamma that comes closest.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -260,6 +263,61 @@ def agrees_with_grid(
     return near and (not feasible or q >= q_grid - QZ_TOLERANCE)
 
 
+class _DropCasadiWarnings:
+    """A text stream that passes everything to ``stream`` but CasADi's warnings.
+
+    CasADi writes a message in pieces (``"CasADi - "``, the date, ...): a line
+    that starts so is held until its newline, then dropped if it is a
+    ``WARNING(...)`` and passed on otherwise.
+    """
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+        self._held: list[str] | None = None
+        self._line_start = True
+
+    def write(self, text: str) -> int:
+        if self._held is None and self._line_start and text.startswith("CasADi - "):
+            self._held = []
+        if self._held is not None:
+            self._held.append(text)
+            if "\n" in text:
+                line, self._held = "".join(self._held), None
+                if "WARNING(" not in line:
+                    self._stream.write(line)
+                self._line_start = line.endswith("\n")
+            return len(text)
+        if text:
+            self._line_start = text.endswith("\n")
+        return self._stream.write(text)
+
+    def release(self) -> None:
+        """Pass on a held, unfinished line."""
+        if self._held:
+            self._stream.write("".join(self._held))
+        self._held = None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+@contextlib.contextmanager
+def _casadi_warnings_silenced() -> Iterator[None]:
+    """Drop CasADi's ``WARNING(...)`` lines (written to ``sys.stderr``) during a solve.
+
+    A solve's outcome is its return status, re-raised errors and interrupts;
+    CasADi's own lines (``WARNING("KeyboardInterruptException")`` on Ctrl-C,
+    ``NaN detected`` in a derivative) would only repeat it in its format.
+    """
+    stream = sys.stderr
+    sys.stderr = quiet = _DropCasadiWarnings(stream)
+    try:
+        yield
+    finally:
+        sys.stderr = stream
+        quiet.release()
+
+
 def run_ipopt(solver: ca.Function, **inputs: Any) -> tuple[dict[str, Any], str]:
     """Call an Ipopt ``nlpsol``; return ``(solution, return status)``.
 
@@ -272,7 +330,8 @@ def run_ipopt(solver: ca.Function, **inputs: Any) -> tuple[dict[str, Any], str]:
         If Ipopt does not report success; the message gives its status.
     """
     clear_callback_errors()
-    sol = solver(**inputs)
+    with _casadi_warnings_silenced():
+        sol = solver(**inputs)
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     if not stats.get("success", False):

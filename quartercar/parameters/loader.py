@@ -140,6 +140,8 @@ def params_from_dict(
             return make()
         except ParameterError as exc:
             msg = str(exc)
+            if msg.startswith(f"{source}: "):  # already names the file and the line
+                raise
             key = msg.split(" ", 1)[0].split(".", 1)[-1].split("[", 1)[0]
             raise ParameterError(f"{source}: {msg}{_line_of(text, table, key)}") from None
         except TypeError as exc:

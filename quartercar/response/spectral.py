@@ -136,10 +136,14 @@ def spectral_params(
     omega_max = 2 * math.pi / road.wavelength_min if road.wavelength_min > 0 else math.inf
     lo, hi = temporal_band(road, speed)
     if not hi > 1.001 * lo:
+        # v Omega_min < v Omega_max always: the band empties when the longest
+        # wavelength's frequency passes band_hz, i.e. at too high a speed
+        fastest = 2 * math.pi * road.band_hz / omega_min * 3.6 / 1.001 if omega_min else math.inf
         raise ParameterError(
             f"the analysis band is empty at {speed * 3.6:g} km/h: wavelengths "
             f"{road.wavelength_min:g}-{road.wavelength_max:g} m give {lo:.3g}-{hi:.3g} rad/s "
-            f"within 0-{road.band_hz:g} Hz; expected a higher speed or wider limits"
+            f"within 0-{road.band_hz:g} Hz; expected a speed below {fastest:.4g} km/h, or a "
+            "larger road.band_hz or road.wavelength_max"
         )
     return np.array(
         [getattr(vehicle, n) for n in LINEAR_PARAMS]

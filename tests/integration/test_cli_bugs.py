@@ -278,3 +278,88 @@ def test_sigma_F_on_an_unlimited_band_with_c2_warns(tmp_path, capsys) -> None:
     assert code == 0
     ceiling = SpectralSettings().omega_ceiling
     assert "sigma_F is infinite" in err and f"{ceiling:g} rad/s" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        ("sweep --speed 30000", "--speed expects a speed in km/h up to 500"),
+        ("simulate --speed 30000", "--speed expects a speed in km/h up to 500"),
+        ("sweep --jobs 0", "--jobs expects a positive integer, got '0'"),
+        ("sweep --jobs -1", "--jobs expects a positive integer, got '-1'"),
+        ("pareto --n-weights 1", "--n-weights expects an integer of at least 2"),
+        ("confidence --realisations 1", "--realisations expects an integer of at least 2"),
+        ("asymmetric --n-ratio 2", "--n-ratio expects an integer of at least 3"),
+        ("confidence --road B --speed 30 --length 300", "not --length"),
+        ("friction --road B --speed 30 --friction 10", "--friction is swept by this command"),
+    ],
+)
+def test_messages_name_the_flag(capsys, argv: str, fragment: str) -> None:
+    try:
+        code, _, err = _run(capsys, *argv.split())
+    except SystemExit as exc:  # argparse's own errors
+        code, err = exc.code, capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert fragment in err
+    assert "n_weights" not in err and "n_realisations" not in err and "n_ratio" not in err
+
+
+def test_friction_help_does_not_list_friction(capsys) -> None:
+    with pytest.raises(SystemExit):
+        main(["friction", "--help"])
+    out = capsys.readouterr().out
+    assert "--friction " not in out and "--friction-max" in out
+    with pytest.raises(SystemExit):
+        main(["confidence", "--help"])
+    assert "--length " not in capsys.readouterr().out
+
+
+def test_toml_type_error_names_the_file_once(tmp_path, capsys) -> None:
+    path = tmp_path / "car.toml"
+    path.write_text('[vehicle]\nm1 = "heavy"\nm2 = 69.5\nk1 = 4e4\nk2 = 2e5\nc2 = 150\n')
+    code, _, err = _run(capsys, "sweep", "--params", str(path))
+    assert code == 2 and err.count(str(path)) == 1 and "vehicle.m1 (line 2)" in err
+
+
+def test_empty_band_asks_for_a_lower_speed() -> None:
+    from quartercar.errors import ParameterError
+    from quartercar.parameters import Road
+    from quartercar.response.spectral import spectral_params
+
+    road = Road(sd0=16e-6, wavelength_max=100.0, band_hz=0.1)  # 0.1 Hz at 100 m: 36 km/h
+    limit = 2 * 3.141592653589793 * road.band_hz * road.wavelength_max / (2 * 3.141592653589793)
+    spectral_params(paper_case().vehicle, road, 0.95 * limit)  # [m/s]: a band remains
+    with pytest.raises(ParameterError, match="expected a speed below"):
+        spectral_params(paper_case().vehicle, road, 1.05 * limit)
+
+
+def test_ctrl_c_in_a_solve_shows_no_casadi_warning(capsys) -> None:
+    import casadi as ca
+
+    from quartercar.errors import guarded
+    from quartercar.optimize.nlp import run_ipopt
+
+    class Interrupted(ca.Callback):
+        def __init__(self) -> None:
+            ca.Callback.__init__(self)
+            self.construct("interrupted", {"enable_fd": True})
+
+        def get_n_in(self) -> int:
+            return 1
+
+        def get_n_out(self) -> int:
+            return 1
+
+        @guarded
+        def eval(self, arg):
+            raise KeyboardInterrupt
+
+    cb = Interrupted()
+    x = ca.MX.sym("x")
+    opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes"}
+    opts["ipopt.hessian_approximation"] = "limited-memory"
+    solver = ca.nlpsol("interrupted_nlp", "ipopt", {"x": x, "f": cb(x) ** 2}, opts)
+    with pytest.raises(KeyboardInterrupt):
+        run_ipopt(solver, x0=1.0)
+    captured = capsys.readouterr()
+    assert "KeyboardInterruptException" not in captured.err + captured.out

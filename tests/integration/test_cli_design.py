@@ -133,12 +133,12 @@ def test_asymmetric_json(capsys) -> None:
         (["friction", "--friction", "100"], "--friction is swept by this command"),
         (
             ["confidence", "--road", "B", "--speed", "30", "--realisations", "1"],
-            "n_realisations must be an integer >= 2",
+            "--realisations expects an integer of at least 2",
         ),
         (["confidence", "--lengths", "0"], "--lengths expects a positive number"),
         (
             ["pareto", "--road", "C", "--speed", "60", "--n-weights", "1"],
-            "n_weights must be an integer >= 2",
+            "--n-weights expects an integer of at least 2",
         ),
         (
             ["asymmetric", "--road", "C", "--speed", "60", "--ratio-bounds", "2", "1"],
