@@ -184,7 +184,10 @@ def _md_optima(ps: PaperStudy) -> list[str]:
     lines += [
         "gamma_grid: best feasible grid point; gamma_NLP: Ipopt optimum over the continuous "
         "gamma domain (for an infeasible case, the gamma closest to meeting 6 sigma_uz <= r_zg). "
-        "'binding': the travel limit decides the optimum.",
+        "'binding': the travel limit decides the optimum. "
+        "Qz shifts WP1 and WP2 by the minimum of sigma_au and sigma_Fu over gamma and all the "
+        f"speeds of this study ({', '.join(f'{v:g}' for v in ps.study.speeds_kmh)} km/h, the "
+        "paper's definition): the Qz of a case depends on the speeds studied with it.",
         "",
     ]
     for var in ps.variants:
