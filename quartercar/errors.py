@@ -11,9 +11,11 @@ __all__ = [
     "QuartercarError",
     "ParameterError",
     "InputFileError",
+    "OutputPathError",
     "NumericsError",
     "SimulationDivergedError",
     "SolverError",
+    "QuartercarWarning",
     "NoCompilerWarning",
 ]
 
@@ -33,6 +35,11 @@ class InputFileError(QuartercarError):
     """An input file is missing, unreadable or malformed (TOML, CSV)."""
 
 
+class OutputPathError(QuartercarError):
+    """An output path cannot be written: not a directory, or not creatable, or
+    a file format that is not known."""
+
+
 class NumericsError(QuartercarError):
     """A numerical computation failed (NaN, Inf, divergence)."""
 
@@ -48,7 +55,16 @@ class SolverError(QuartercarError):
     """An optimiser (Ipopt) did not converge; the message gives its status."""
 
 
-class NoCompilerWarning(UserWarning):
+class QuartercarWarning(UserWarning):
+    """Base class of the warnings quartercar issues to its users.
+
+    A result was computed but deserves a caveat (a bouncing wheel, a cache
+    that could not be used, an input that overrides another). The
+    command-line tool prints each as one line ``quartercar: warning: ...``.
+    """
+
+
+class NoCompilerWarning(QuartercarWarning):
     """No working C compiler: a Function runs in CasADi's (slower) virtual machine."""
 
 

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import warnings
 from collections.abc import Iterator
 from dataclasses import replace
 from typing import Any
 
-from quartercar.errors import ParameterError
+from quartercar.errors import ParameterError, QuartercarWarning
 from quartercar.parameters.assumed import paper_case
-from quartercar.parameters.core import Params, Study
+from quartercar.parameters.core import ISO_CLASSES, Params, Study
 
 
 def _load(args: argparse.Namespace) -> Params:
@@ -24,7 +25,11 @@ def _load(args: argparse.Namespace) -> Params:
         k: getattr(args, k) for k in ("seed", "length") if getattr(args, k, None) is not None
     }
     if road_changes:
-        params = replace(params, road=replace(params.road, **road_changes))
+        try:
+            params = replace(params, road=replace(params.road, **road_changes))
+        except ParameterError as exc:
+            msg = str(exc).replace("road.length", "--length").replace("road.seed", "--seed")
+            raise ParameterError(msg) from None
     return params
 
 
@@ -41,18 +46,43 @@ def _study(args: argparse.Namespace, params: Params) -> Study:
             changes[key] = value
     if getattr(args, "road", None):
         changes["roads"] = tuple(dict.fromkeys(args.road))
+        if args.params and set(changes["roads"]) != set(study.roads) != set(Study().roads):
+            warnings.warn(
+                f"--road {' '.join(changes['roads'])} overrides the roads of "
+                f"{args.params} ({', '.join(study.roads)})",
+                QuartercarWarning,
+                stacklevel=2,
+            )
+    elif params.road.name not in ISO_CLASSES:
+        warnings.warn(
+            f"the custom road (road.sd0 = {params.road.sd0:g} m^3/rad) is used by simulate "
+            f"only; this study runs the ISO classes {', '.join(study.roads)} of study.roads",
+            QuartercarWarning,
+            stacklevel=2,
+        )
     if getattr(args, "speed", None):
         changes["speeds_kmh"] = tuple(dict.fromkeys(args.speed))
-    if getattr(args, "weights", None):
-        changes["weights"] = tuple(tuple(w) for w in args.weights)
+    weights = getattr(args, "weights", None)
+    if weights:
+        # --weights WK WB once (one pair) or repeated (a list of pairs)
+        pairs = [weights] if not isinstance(weights[0], (list, tuple)) else weights
+        changes["weights"] = tuple(tuple(w) for w in pairs)
     if getattr(args, "travel_limit", None) is not None:
         changes["travel_limit"] = args.travel_limit
     try:
         return replace(study, **changes)
     except ParameterError as exc:
         msg = str(exc)
-        for key in ("gamma_min", "gamma_max", "gamma_step", "weights", "speeds_kmh"):
-            msg = msg.replace(f"study.{key}", "--" + key.replace("_", "-").replace("-kmh", ""))
+        for key, flag in (
+            ("gamma_min", "--gamma-min"),
+            ("gamma_max", "--gamma-max"),
+            ("gamma_step", "--gamma-step"),
+            ("weights", "--weights"),
+            ("speeds_kmh", "--speed"),
+            ("roads", "--road"),
+            ("travel_limit", "--travel-limit"),
+        ):
+            msg = msg.replace(f"study.{key}", flag)
         raise ParameterError(msg) from None
 
 
@@ -119,6 +149,14 @@ def _executor(args: argparse.Namespace) -> Iterator[Any]:
         yield pool
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _weight_pair(args: argparse.Namespace, study: Study) -> tuple[float, float]:
+    """The one ``(w_k, w_b)`` of the single-pair commands: ``--weights``, else 0.5 0.5.
+
+    ``study`` comes from :func:`_study`, which has checked the flag's pair.
+    """
+    return study.weights[0] if getattr(args, "weights", None) else (0.5, 0.5)
 
 
 def _single_case(study: Study, what: str) -> tuple[str, float]:

@@ -21,7 +21,10 @@ reported as infeasible, with the gamma that comes closest.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -41,6 +44,13 @@ from quartercar.parameters.core import Study
 
 #: Tolerance [% of Qz] for "the NLP's Qz is not below the best grid Qz".
 QZ_TOLERANCE = 1e-6
+
+#: Upper bound of the (unused) travel constraint ``6 sigma_uz / r_zg - 1`` when
+#: minimising the travel: one the ratio never reaches. An infinite bound leaves
+#: Ipopt's slack of that row free and its KKT system singular under the
+#: limited-memory Hessian: steps of 1e20, failed line searches, a restoration
+#: phase and "Infeasible_Problem_Detected" on a rough sigma_uz(gamma).
+TRAVEL_MODE_UBG = 1e6
 
 
 @dataclass(frozen=True)
@@ -178,10 +188,17 @@ def solve_nlp(
     when the model has one, gives Ipopt the exact derivatives of a
     one-variable problem by the chain rule (see :func:`_nlp_solver`).
 
+    With ``objective="travel"`` no design meets the travel limit and the
+    answer is "infeasible" whatever Ipopt does: if it cannot refine the start
+    (a rough ``sigma_uz(gamma)``, e.g. a bouncing wheel), the start ``x0``
+    (the grid's closest design) is returned with the status
+    ``"<Ipopt status> (grid kept)"``, as for a model Ipopt handles; so is
+    ``x0`` when Ipopt ends farther from feasibility than it started.
+
     Raises
     ------
     SolverError
-        If Ipopt does not report success.
+        If Ipopt does not report success on ``objective="qz"``.
     """
     if objective not in ("qz", "travel"):
         raise ParameterError(f"objective must be 'qz' or 'travel', got {objective!r}")
@@ -195,15 +212,27 @@ def solve_nlp(
             [travel_limit, mode],
         ]
     )
-    sol, status = run_ipopt(
-        solver,
-        x0=x0,
-        lbx=lbx,
-        ubx=ubx,
-        p=par,
-        ubg=0.0 if objective == "qz" else math.inf,
-    )
-    return np.asarray(sol["x"], dtype=float).ravel(), status
+    try:
+        sol, status = run_ipopt(
+            solver,
+            x0=x0,
+            lbx=lbx,
+            ubx=ubx,
+            p=par,
+            ubg=0.0 if objective == "qz" else TRAVEL_MODE_UBG,
+        )
+    except SolverError as exc:
+        if objective == "qz":
+            raise
+        status = str(exc).removeprefix("Ipopt did not converge: ")
+        return np.atleast_1d(np.asarray(x0, dtype=float)).ravel(), f"{status} (grid kept)"
+    x = np.asarray(sol["x"], dtype=float).ravel()
+    if objective == "travel":
+        start = np.atleast_1d(np.asarray(x0, dtype=float)).ravel()
+        at_start = TRAVEL_FACTOR * float(np.asarray(fn(start, p))[2, 0]) / travel_limit
+        if float(sol["f"]) > at_start * (1.0 + 1e-6):
+            return start, f"{status} (grid kept: closer)"  # a rough sigma_uz led Ipopt astray
+    return x, status
 
 
 def grid_start(q: np.ndarray, feasible: np.ndarray, sigma_uz: np.ndarray) -> tuple[int, str]:
@@ -234,6 +263,61 @@ def agrees_with_grid(
     return near and (not feasible or q >= q_grid - QZ_TOLERANCE)
 
 
+class _DropCasadiWarnings:
+    """A text stream that passes everything to ``stream`` but CasADi's warnings.
+
+    CasADi writes a message in pieces (``"CasADi - "``, the date, ...): a line
+    that starts so is held until its newline, then dropped if it is a
+    ``WARNING(...)`` and passed on otherwise.
+    """
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+        self._held: list[str] | None = None
+        self._line_start = True
+
+    def write(self, text: str) -> int:
+        if self._held is None and self._line_start and text.startswith("CasADi - "):
+            self._held = []
+        if self._held is not None:
+            self._held.append(text)
+            if "\n" in text:
+                line, self._held = "".join(self._held), None
+                if "WARNING(" not in line:
+                    self._stream.write(line)
+                self._line_start = line.endswith("\n")
+            return len(text)
+        if text:
+            self._line_start = text.endswith("\n")
+        return self._stream.write(text)
+
+    def release(self) -> None:
+        """Pass on a held, unfinished line."""
+        if self._held:
+            self._stream.write("".join(self._held))
+        self._held = None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+@contextlib.contextmanager
+def _casadi_warnings_silenced() -> Iterator[None]:
+    """Drop CasADi's ``WARNING(...)`` lines (written to ``sys.stderr``) during a solve.
+
+    A solve's outcome is its return status, re-raised errors and interrupts;
+    CasADi's own lines (``WARNING("KeyboardInterruptException")`` on Ctrl-C,
+    ``NaN detected`` in a derivative) would only repeat it in its format.
+    """
+    stream = sys.stderr
+    sys.stderr = quiet = _DropCasadiWarnings(stream)
+    try:
+        yield
+    finally:
+        sys.stderr = stream
+        quiet.release()
+
+
 def run_ipopt(solver: ca.Function, **inputs: Any) -> tuple[dict[str, Any], str]:
     """Call an Ipopt ``nlpsol``; return ``(solution, return status)``.
 
@@ -246,7 +330,8 @@ def run_ipopt(solver: ca.Function, **inputs: Any) -> tuple[dict[str, Any], str]:
         If Ipopt does not report success; the message gives its status.
     """
     clear_callback_errors()
-    sol = solver(**inputs)
+    with _casadi_warnings_silenced():
+        sol = solver(**inputs)
     stats = solver.stats()
     status = str(stats.get("return_status", "unknown"))
     if not stats.get("success", False):

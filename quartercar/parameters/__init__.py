@@ -2,7 +2,13 @@
 the paper case with its assumed values, TOML parameter files and polynomial
 fits of measured characteristics."""
 
-from quartercar.parameters.assumed import ASSUMED, assumed_in_use, paper_case
+from quartercar.parameters.assumed import (
+    ASSUMED,
+    assumed_in_use,
+    case_name,
+    is_paper_case,
+    paper_case,
+)
 from quartercar.parameters.core import (
     ISO_CLASSES,
     NonlinearParams,
@@ -31,10 +37,12 @@ __all__ = [
     "UsageProfile",
     "Vehicle",
     "assumed_in_use",
+    "case_name",
     "fit_spring",
     "fit_tyre",
     "laden",
     "laden_equilibrium",
+    "is_paper_case",
     "load_params",
     "load_usage",
     "paper_case",

@@ -53,7 +53,7 @@ def test_dask_cluster_runs_the_same_sweep(paper) -> None:
     serial = _sweep(paper)
     with (
         distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         ) as cluster,
         distributed.Client(cluster) as client,
     ):

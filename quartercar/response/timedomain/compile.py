@@ -16,7 +16,14 @@ version, the compiler and its flags, so a change of any of them compiles
 afresh and nothing stale is ever loaded. Each process builds in a private
 temporary directory and moves the finished library into place with an atomic
 :func:`os.replace`, so concurrent processes sharing the cache never see a
-half-written file (at worst both compile, and one identical file wins).
+half-written file (at worst both compile, and one identical file wins). A
+cache path that is a file, cannot be written, or can be written by other
+users (group or others write permission, or another owner) is replaced, with
+a :class:`QuartercarWarning`, by a private temporary directory removed at
+exit. Each library has its sha256 written beside it (``<library>.sha256``)
+when it is built and checked before it is loaded; a library that does not
+match (truncated or altered) is rebuilt, with a warning; one without a
+checksum (from an older version) is rebuilt quietly.
 
 Fallback
 --------
@@ -27,9 +34,11 @@ much slower).
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
 import shutil
+import stat
 import subprocess
 import tempfile
 import warnings
@@ -37,7 +46,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from quartercar.errors import NoCompilerWarning
+from quartercar.errors import NoCompilerWarning, QuartercarWarning
 
 #: Environment variable that overrides the cache directory.
 CACHE_ENV = "QUARTERCAR_CACHE_DIR"
@@ -54,16 +63,61 @@ _FORMAT = "1"
 _LOADED: dict[str, ca.Function] = {}
 
 
-def cache_dir() -> Path:
-    """The directory of the compiled libraries (created on demand)."""
+#: The cache directory chosen for each configured one (see :func:`cache_dir`).
+_CHOSEN: dict[Path, Path] = {}
+
+
+def configured_cache_dir() -> Path:
+    """The configured cache directory: ``$QUARTERCAR_CACHE_DIR``, else the XDG one."""
     env = os.environ.get(CACHE_ENV)
     if env:
-        path = Path(env).expanduser()
-    else:
-        base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-        path = Path(base) / "quartercar"
-    path.mkdir(parents=True, exist_ok=True)
-    return path
+        return Path(env).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "quartercar"
+
+
+def cache_dir() -> Path:
+    """The directory of the compiled libraries (created on demand).
+
+    :func:`configured_cache_dir` if it can be used; else (a file, or not
+    creatable, or not writable) a private temporary directory for this
+    process, with a :class:`QuartercarWarning` naming the reason.
+    """
+    path = configured_cache_dir()
+    if path not in _CHOSEN:
+        problem = _unusable(path)
+        if problem is None:
+            _CHOSEN[path] = path
+        else:
+            fallback = Path(tempfile.mkdtemp(prefix="quartercar-cache-"))
+            atexit.register(shutil.rmtree, fallback, ignore_errors=True)
+            warnings.warn(
+                f"compile cache {path} {problem}; using the private directory {fallback} "
+                f"for this run (set {CACHE_ENV} to a directory of your own)",
+                QuartercarWarning,
+                stacklevel=3,
+            )
+            _CHOSEN[path] = fallback
+    return _CHOSEN[path]
+
+
+def _unusable(path: Path) -> str | None:
+    """Why ``path`` cannot serve as the cache (None if it can), creating it if needed."""
+    if path.exists() and not path.is_dir():
+        return "is not a directory"
+    try:
+        path.mkdir(mode=0o700, parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+        st = path.stat()
+    except OSError as exc:
+        return f"cannot be written ({exc.strerror})"
+    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH) or st.st_uid != os.getuid():
+        return (
+            "can be written by other users (loading a library from it would run their code; "
+            f"chmod go-w {path} if it is yours)"
+        )
+    return None
 
 
 def find_compiler() -> str | None:
@@ -112,6 +166,16 @@ def compiled(fn: ca.Function, derivatives: bool = False) -> ca.Function:
         return _LOADED[key]
     name = fn.name()
     lib = cache_dir() / f"{name}{'-ad' if derivatives else ''}-{key}.so"
+    if lib.exists() and not _checksum_file(lib).exists():
+        lib.unlink(missing_ok=True)  # built before checksums were written: rebuild
+    elif lib.exists() and not _verified(lib):
+        warnings.warn(
+            f"the cached library {lib.name} does not match its sha256 (truncated or altered?); "
+            "rebuilding it",
+            QuartercarWarning,
+            stacklevel=2,
+        )
+        lib.unlink(missing_ok=True)
     if not lib.exists():
         try:
             _build(fn, cc, lib, derivatives)
@@ -127,6 +191,29 @@ def compiled(fn: ca.Function, derivatives: bool = False) -> ca.Function:
     ext = ca.external(name, str(lib))
     _LOADED[key] = ext
     return ext
+
+
+def _digest(path: Path) -> str:
+    """sha256 of a file, hex."""
+    h = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _checksum_file(lib: Path) -> Path:
+    """``<library>.sha256`` beside the library."""
+    return lib.with_name(lib.name + ".sha256")
+
+
+def _verified(lib: Path) -> bool:
+    """Whether ``lib`` matches the sha256 written beside it when it was built."""
+    try:
+        expected = _checksum_file(lib).read_text().split()[0]
+        return _digest(lib) == expected
+    except (OSError, IndexError):
+        return False
 
 
 def _build(fn: ca.Function, cc: str, lib: Path, derivatives: bool) -> None:
@@ -159,4 +246,8 @@ def _build(fn: ca.Function, cc: str, lib: Path, derivatives: bool) -> None:
             capture_output=True,
             text=True,
         )
+        # the checksum first: a library in place always has its checksum beside it
+        sha = Path(tmp) / (lib.name + ".sha256")
+        sha.write_text(f"{_digest(out)}  {lib.name}\n")
+        os.replace(sha, _checksum_file(lib))
         os.replace(out, lib)

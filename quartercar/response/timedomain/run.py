@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass, replace
 from functools import cache, lru_cache
 from typing import Any
@@ -15,10 +16,10 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from quartercar.errors import ParameterError, SimulationDivergedError
-from quartercar.models.linear import critical_damping
+from quartercar.errors import ParameterError, QuartercarWarning, SimulationDivergedError
+from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.models.nonlinear import NonlinearQuarterCar, structure_key
-from quartercar.parameters.core import Params, Road
+from quartercar.parameters.core import Params, Road, check_friction
 from quartercar.response.shock import crest_factor_note, shock_metrics
 from quartercar.response.timedomain.graph import (
     _LIN_PARAMS,
@@ -167,6 +168,34 @@ def _check_number(name: str, value: Any, *, positive: bool = True, unit: str = "
     return float(value)
 
 
+#: Shortest statistics window, in periods of the lowest natural frequency f01.
+MIN_STAT_PERIODS = 5.0
+
+#: Lift-off fraction above which :func:`simulate` warns: the statistics then
+#: describe a bouncing wheel, not a suspension on the road.
+LIFT_OFF_WARN = 0.05
+
+
+def _check_window(params: Params, window: float, speed: float, settle: float) -> None:
+    """At least :data:`MIN_STAT_PERIODS` periods of f01 in the statistics window [s].
+
+    Raises
+    ------
+    ParameterError
+        Naming the road length (``--length``) that would be long enough.
+    """
+    v = params.vehicle
+    f01 = float(natural_frequencies(v.m1, v.m2, v.k1, v.k2)[0]) / (2 * math.pi)
+    need = MIN_STAT_PERIODS / f01
+    if window < need:
+        raise ParameterError(
+            f"the statistics window of {window:.3g} s is shorter than {MIN_STAT_PERIODS:g} "
+            f"periods of the lowest natural frequency (f01 = {f01:.4g} Hz, {need:.3g} s); "
+            f"expected a road length (--length) of at least {(need + settle) * speed:.4g} m "
+            f"at {speed * 3.6:g} km/h"
+        )
+
+
 def _setup(
     params: Params,
     road: Road | RoadProfile | None,
@@ -195,6 +224,8 @@ def _setup(
         raise ParameterError(f"road must be a Road or a RoadProfile, got {type(road).__name__}")
 
     v = params.vehicle
+    if friction is not None:
+        check_friction(friction, v, "friction")
     p = _model_params(params, model, friction)
     c1kr = float(critical_damping(v.m1, v.m2, v.k1, v.k2))
     n_settle = round(settle / dt)
@@ -211,6 +242,7 @@ def _setup(
             f"the road {profile.name!r} is too short for the settling time {settle} s at "
             f"{speed_kmh} km/h with dt = {dt} s: no steps left for the statistics"
         )
+    _check_window(params, n_counted * dt, speed, settle if not profile.periodic else 0.0)
     steps = n_settle + n_counted
     if steps > MAX_STEPS:
         raise ParameterError(
@@ -422,6 +454,11 @@ def simulate(
         For a bad argument.
     SimulationDivergedError
         If ``dt`` is too large or the state becomes non-finite.
+
+    Warns
+    -----
+    QuartercarWarning
+        If the tyre is off the road more than :data:`LIFT_OFF_WARN` of the time.
     """
     t_start = time.perf_counter()
     setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
@@ -442,6 +479,14 @@ def simulate(
         shock = shock_metrics(a, setup.dt) if np.all(np.isfinite(a)) else None
         history = None if rows is None else make_trace(setup, rows, step)
     sig, lift, minfz = _finish(setup, acc)
+    if lift > LIFT_OFF_WARN:
+        warnings.warn(
+            f"the tyre leaves the road {lift:.1%} of the time (more than "
+            f"{LIFT_OFF_WARN:.0%}): the statistics describe a bouncing wheel, not a "
+            "suspension on the road",
+            QuartercarWarning,
+            stacklevel=2,
+        )
     grad = _sigma_derivative(setup, acc, dacc) * setup.c1kr if gradient else None
     return SimulationResult(
         sigma_a=float(sig[0]),
