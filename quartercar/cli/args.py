@@ -191,6 +191,22 @@ def _study_output(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _profile_flags(p: argparse.ArgumentParser, replaces: str = "--road") -> None:
+    """``--profile FILE`` and ``--height-unit``: a measured road instead of a random one."""
+    p.add_argument(
+        "--profile",
+        metavar="FILE",
+        help=f"measured road profile (CSV of distance [m], height; or OpenCRG .crg) "
+        f"instead of {replaces}; the linear model is then simulated",
+    )
+    p.add_argument(
+        "--height-unit",
+        choices=["m", "mm"],
+        default="m",
+        help="unit of the heights of a CSV --profile (default m)",
+    )
+
+
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -236,6 +252,7 @@ def _add_sweep(sub: Any) -> None:
         "sweep", help="sigma_a, sigma_F, sigma_uz over the gamma grid", description=QZ_NOTE
     )
     _cases(sp)
+    _profile_flags(sp)
     _gamma_grid(sp)
     _simulation_flags(sp)
     _common(sp)
@@ -247,6 +264,7 @@ def _add_optimize(sub: Any) -> None:
         "optimize", help="optimum gamma by grid sweep and Ipopt NLP", description=QZ_NOTE
     )
     _cases(op)
+    _profile_flags(op)
     _gamma_grid(op)
     _simulation_flags(op)
     op.add_argument(
@@ -291,9 +309,7 @@ def _add_simulate(sub: Any) -> None:
         default=None,
         help="relative damping c1/c1kr (default 0.3; not with a damper table)",
     )
-    sm.add_argument(
-        "--profile", metavar="CSV", help="measured road profile: CSV of distance [m], height [m]"
-    )
+    _profile_flags(sm, "--road and --seed")
     sm.add_argument(
         "--comfort",
         choices=["none", "iso2631"],
@@ -343,6 +359,7 @@ def _add_sensitivity(sub: Any) -> None:
     """The ``sensitivity`` sub-command's flags."""
     sn = sub.add_parser("sensitivity", help="derivatives of the optimum gamma* (AD + IFT)")
     _cases(sn)
+    _profile_flags(sn)
     _gamma_grid(sn)
     _one_weight_pair(sn)
     sn.add_argument("--travel-limit", type=_positive_float("--travel-limit"), metavar="M")
@@ -356,6 +373,7 @@ def _add_friction(sub: Any) -> None:
     """The ``friction`` sub-command's flags."""
     fr = sub.add_parser("friction", help="optimum gamma against dry friction F_T")
     _cases(fr, model=False)
+    _profile_flags(fr)
     _gamma_grid(fr)
     _one_weight_pair(fr)
     fr.add_argument(
@@ -400,6 +418,7 @@ def _add_confidence(sub: Any) -> None:
         "confidence", help="optimum gamma over independent road realisations (non-linear)"
     )
     _cases(ci, model=False)
+    _profile_flags(ci)
     _gamma_grid(ci)
     _one_weight_pair(ci)
     ci.add_argument(

@@ -7,7 +7,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from quartercar.cli.inputs import _executor, _load, _model, _study
+from quartercar.cli.inputs import _executor, _load, _model, _profile, _study
 from quartercar.cli.output import _emit, _header, _optimum_record, _optimum_rows, _table
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
@@ -20,9 +20,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
+    profile = _profile(args)
     with _executor(args) as executor:
-        model = _model(args, params, executor)
-        result = sweep(model, study=study)
+        model = _model(args, params, executor, profile)
+        result = sweep(model, roads=None if profile is None else [profile], study=study)
     records = result.table()
     r_zg = study.travel_limit
     data = {
@@ -81,9 +82,10 @@ def cmd_optimize(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
+    profile = _profile(args)
     with _executor(args) as executor:
-        model = _model(args, params, executor)
-        result = sweep(model, study=study)
+        model = _model(args, params, executor, profile)
+        result = sweep(model, roads=None if profile is None else [profile], study=study)
         optima = optimize(model, result, study.weights, study.travel_limit)
     data = {
         "model": result.model,
@@ -163,12 +165,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if args.decimate is not None and not args.out:
         raise ParameterError("--decimate thins the trace that --out writes: add --out DIR")
     gamma = _simulate_gamma(args, params)
-    if args.profile:
-        if args.road or args.seed is not None:
-            raise ParameterError("--profile replaces the random road: drop --road and --seed")
-        from quartercar.road.profiles import RoadProfile
-
-        road: Any = RoadProfile.from_csv(args.profile)
+    road: Any = _profile(args)
+    if road is not None:
         road_name = str(args.profile)
     else:
         road = params.road.with_class(args.road) if args.road else params.road

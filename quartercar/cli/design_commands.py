@@ -11,6 +11,7 @@ from quartercar.cli.inputs import (
     _load,
     _model,
     _nonlinear_factory,
+    _profile,
     _single_case,
     _study,
     _weight_pair,
@@ -26,8 +27,19 @@ def _progress(args: argparse.Namespace) -> Progress:
     return Progress(enabled=False if args.quiet else None)
 
 
+def _random_road_only(args: argparse.Namespace, why: str) -> None:
+    """Refuse ``--profile`` where a command needs a random road, saying why."""
+    if getattr(args, "profile", None):
+        raise ParameterError(f"--profile: {args.command} needs a random road: {why}")
+
+
 def cmd_sensitivity(args: argparse.Namespace) -> int:
     """``quartercar sensitivity``: total derivatives of gamma* by AD and the IFT."""
+    _random_road_only(
+        args,
+        "its derivatives with respect to sd0, contact_length and speed are taken "
+        "through the road's spectrum (use optimize --profile for the optimum itself)",
+    )
     from quartercar.optimize.sensitivity import optimum_sensitivity
     from quartercar.plotting.design import plot_tornado
 
@@ -78,12 +90,14 @@ def cmd_friction(args: argparse.Namespace) -> int:
     weights = _weight_pair(args, study)
     frictions = np.arange(0.0, args.friction_max + 1e-9, args.friction_step)
     factory = _nonlinear_factory(args, sweeps_friction=True)
+    profile = _profile(args)
     with _executor(args) as executor, reporting(_progress(args), "friction sweep"):
         fs = friction_sweep(
             factory,
             params,
             frictions,
             weights,
+            roads=None if profile is None else [profile],
             study=study,
             executor=executor,
         )
@@ -152,6 +166,11 @@ def cmd_pareto(args: argparse.Namespace) -> int:
 
 def cmd_confidence(args: argparse.Namespace) -> int:
     """``quartercar confidence``: gamma* over independent realisations (non-linear)."""
+    _random_road_only(
+        args,
+        "it compares independent realisations of a road class, and a measured profile "
+        "is one realisation",
+    )
 
     from quartercar.design.spread import optimum_spread
     from quartercar.plotting.base import new_figure

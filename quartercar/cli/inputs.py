@@ -105,9 +105,36 @@ def _model_options(args: argparse.Namespace) -> dict[str, Any]:
     return options
 
 
-def _model(args: argparse.Namespace, params: Params, executor: Any = None) -> Any:
+def _profile(args: argparse.Namespace) -> Any:
+    """The measured road of ``--profile`` (None without the flag)."""
+    path = getattr(args, "profile", None)
+    if not path:
+        return None
+    for flag in ("road", "seed", "length"):
+        if getattr(args, flag, None):
+            raise ParameterError(
+                f"--profile replaces the random road: drop --{flag} (the profile sets the road "
+                "and its length)"
+            )
+    from quartercar.road.profiles import RoadProfile
+
+    return RoadProfile.from_file(path, getattr(args, "height_unit", "m"))
+
+
+def _model(
+    args: argparse.Namespace, params: Params, executor: Any = None, profile: Any = None
+) -> Any:
+    """The model of ``--model`` with the flags' options; on a measured ``profile``
+    the linear model is simulated (its spectrum is not known)."""
     from quartercar.response.factory import make_model
 
+    if profile is not None and args.model == "linear":
+        from quartercar.response.timedomain.model import SimulatedModel
+
+        comfort = getattr(args, "comfort", "none")
+        return SimulatedModel(
+            params, "linear", executor=executor, dt=getattr(args, "dt", None), weighting=comfort
+        )
     options = _model_options(args)
     if args.model != "linear":
         options["executor"] = executor

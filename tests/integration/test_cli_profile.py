@@ -1,0 +1,60 @@
+"""Measured profiles in the commands: ``--profile FILE [--height-unit mm]``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from quartercar.cli import main
+from quartercar.optimize import optimize, sweep
+from quartercar.parameters import Study, paper_case
+from quartercar.response import SimulatedModel, make_model
+from quartercar.road import RoadProfile
+
+TRACK = Path(__file__).resolve().parents[2] / "docs" / "examples" / "track.csv"
+FLAGS = ["--profile", str(TRACK), "--height-unit", "mm", "--speed", "60", "--gamma-step", "0.1"]
+
+
+def _json(capsys, argv) -> dict:
+    assert main([*argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("model", ["linear", "nonlinear"])
+def test_optimize_on_a_profile_is_the_api_optimum_on_that_profile(capsys, model) -> None:
+    data = _json(capsys, ["optimize", "--model", model, *FLAGS, "--weights", "0.5", "0.5"])
+    (row,) = data["results"]
+    params = paper_case()
+    road = RoadProfile.from_file(TRACK, "mm")
+    m = SimulatedModel(params, "linear") if model == "linear" else make_model(model, params)
+    study = Study(speeds_kmh=(60.0,), gamma_step=0.1, weights=((0.5, 0.5),))
+    (ref,) = optimize(m, sweep(m, roads=[road], study=study), [(0.5, 0.5)])
+    assert row["gamma"] == pytest.approx(ref.gamma, abs=1e-9)
+    assert row["road"] == road.name == str(TRACK)
+
+
+def test_heights_in_mm_are_read_as_mm(capsys) -> None:
+    mm = _json(capsys, ["sweep", "--model", "linear", *FLAGS])["results"]
+    as_m = _json(capsys, ["sweep", "--model", "linear", *FLAGS[:2], *FLAGS[4:]])["results"]
+    ratio = np.array([a["sigma_uz"] / b["sigma_uz"] for a, b in zip(as_m, mm, strict=True)])
+    np.testing.assert_allclose(ratio, 1000.0, rtol=1e-9)  # a linear model: sigma ~ height
+
+
+def test_friction_sweep_on_a_profile(capsys) -> None:
+    data = _json(capsys, ["friction", *FLAGS, "--friction-step", "300"])
+    assert data["roads"] == [str(TRACK)] and len(data["gamma"]) == 2
+
+
+@pytest.mark.parametrize("command", ["sensitivity", "confidence"])
+def test_commands_that_need_a_random_road_refuse_a_profile(capsys, command) -> None:
+    assert main([command, *FLAGS]) == 2
+    err = capsys.readouterr().err
+    assert "--profile" in err and "random road" in err and "Traceback" not in err
+
+
+def test_a_profile_with_a_road_class_is_refused(capsys) -> None:
+    assert main(["sweep", *FLAGS, "--road", "C"]) == 2
+    assert "drop --road" in capsys.readouterr().err
