@@ -2,14 +2,16 @@
 
 The two quick-start lines (installing, the full paper study and the test
 suite itself) are CI's own job and are not repeated here. The other shell
-lines run in one temporary folder, in README order (a later line may read a
-file an earlier one wrote); each Python block runs there too, on its own.
+lines run in one temporary folder holding a copy of ``docs/examples`` (so the
+README's paths are those of the repository's root), in README order; each
+Python block runs in a folder of its own.
 """
 
 from __future__ import annotations
 
 import re
 import shlex
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -46,6 +48,7 @@ def test_the_readme_has_the_quick_start_and_examples() -> None:
 
 
 def test_every_readme_command_runs(tmp_path: Path) -> None:
+    shutil.copytree(ROOT / "docs" / "examples", tmp_path / "docs" / "examples")
     for line in _shell_lines():
         argv = shlex.split(line)
         if argv[0] == "quartercar":
