@@ -30,6 +30,7 @@ def _load(args: argparse.Namespace) -> Params:
         except ParameterError as exc:
             msg = str(exc).replace("road.length", "--length").replace("road.seed", "--seed")
             raise ParameterError(msg) from None
+    args.loaded_params = params  # for the provenance of the output (cli.output._emit)
     return params
 
 
@@ -132,13 +133,27 @@ def _model(
         from quartercar.response.timedomain.model import SimulatedModel
 
         comfort = getattr(args, "comfort", "none")
-        return SimulatedModel(
+        model = SimulatedModel(
             params, "linear", executor=executor, dt=getattr(args, "dt", None), weighting=comfort
         )
-    options = _model_options(args)
-    if args.model != "linear":
-        options["executor"] = executor
-    return make_model(args.model, params, **options)
+    else:
+        options = _model_options(args)
+        if args.model != "linear":
+            options["executor"] = executor
+        model = make_model(args.model, params, **options)
+    args.model_options = _options_record(model)
+    return model
+
+
+def _options_record(model: Any) -> dict[str, Any]:
+    """The options a model runs with, as the outputs record them."""
+    record: dict[str, Any] = {"model": model.name, "time_domain": model.time_domain}
+    options = getattr(model, "options", None)
+    if options is not None:
+        record.update(options.to_dict())
+    else:
+        record.update({"friction": model.friction, "weighting": model.weighting})
+    return record
 
 
 def _nonlinear_factory(args: argparse.Namespace, sweeps_friction: bool = False) -> Any:

@@ -36,7 +36,9 @@ def _header(params: Params, result: Any) -> str:
         f"omega01 = {result.omega01:.4f} rad/s, f01 = {result.f01:.4f} Hz, "
         f"c1kr = {result.c1kr:.1f} N s/m"
     ]
-    if result.friction is not None:
+    if getattr(result, "weighting", "none") != "none":
+        lines.append("sigma_a is the ISO 2631-1 W_k-weighted body acceleration (--comfort iso2631)")
+    if result.model == "nonlinear":
         road = params.road
         b1, b2, _ = params.nonlinear.tyre_coeffs(params.vehicle)
         lines.append(f"tyre b1 = {b1:.0f} N/m, b2 = {b2:.0f} N/m^2")
@@ -46,11 +48,34 @@ def _header(params: Params, result: Any) -> str:
         )
     assumed = assumed_in_use(params)
     if assumed:
-        lines.append("assumed values in use (DESIGN.md section 5): " + ", ".join(assumed))
+        lines.append("assumed values in use (docs/model.md): " + ", ".join(assumed))
+    lines.append(_source_line(params))
     return "\n".join(lines)
 
 
+def _source_line(params: Params) -> str:
+    """Which parameters a run used, in one line (the paper case or a file)."""
+    from quartercar.parameters.assumed import case_name
+
+    if params.source is None:
+        return f"parameters: {case_name(params)}"
+    return (
+        f"parameters: {case_name(params)} from {params.source} "
+        f"(sha256 {params.source_sha256[:12]}...)"
+    )
+
+
 def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
+    """Print ``data`` as one JSON object (``--json``) or ``text``.
+
+    The JSON gains the run's ``provenance`` (parameters, their file, the
+    model options, versions, time) when the command loaded parameters.
+    """
+    params = getattr(args, "loaded_params", None)
+    if params is not None and "provenance" not in data:
+        from quartercar.parameters.provenance import provenance
+
+        data = {**data, "provenance": provenance(params, getattr(args, "model_options", None))}
     if args.json:
         sys.stdout.write(json.dumps(to_jsonable(data)) + "\n")
     else:

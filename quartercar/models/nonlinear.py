@@ -1,6 +1,6 @@
 r"""The non-linear quarter-car (paper eq. 5, figure 1b-c) as CasADi expressions.
 
-Equations of motion (DESIGN.md section 2), ``z1``, ``z2`` up positive from
+Equations of motion (docs/model.md), ``z1``, ``z2`` up positive from
 the static equilibrium on a flat road:
 
 .. math::

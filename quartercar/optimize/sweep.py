@@ -41,6 +41,8 @@ class SweepResult(Result):
         sigma_F [N], sigma_uz [m].
     friction : float
         Dry friction F_T [N] in the model (0 when off, and for the linear model).
+    weighting : str
+        ``"none"``, or ``"iso2631"``: sigma_a is W_k weighted.
 
     Examples
     --------
@@ -56,6 +58,7 @@ class SweepResult(Result):
     omega01: float
     sigma: np.ndarray
     friction: float = 0.0
+    weighting: str = "none"
 
     @property
     def c1(self) -> np.ndarray:
@@ -224,4 +227,5 @@ def sweep(
         omega01=float(natural_frequencies(veh.m1, veh.m2, veh.k1, veh.k2)[0]),
         sigma=sigma,
         friction=model.friction,
+        weighting=model.weighting,
     )

@@ -15,7 +15,7 @@ from quartercar.criteria import feasibility_pattern
 from quartercar.optimize.optimum import Optimum
 from quartercar.paper.study import PaperStudy, Variant
 
-#: What the paper reports (DESIGN.md section 5), only for the comparison in the
+#: What the paper reports (docs/model.md), only for the comparison in the
 #: report: never used to compute anything.
 PAPER_REPORTED: dict[str, Any] = {
     "linear_gamma": (0.31, 0.32),  # set 1, set 2; the same for roads B, C, D
@@ -192,7 +192,7 @@ def _linear_findings(c: _Context) -> list[Finding]:
                 run_txt,
                 ok_all,
                 (
-                    "k1 and k2 are assumed (DESIGN.md section 5), chosen to give this optimum; "
+                    "k1 and k2 are assumed (docs/model.md), chosen to give this optimum; "
                     if ps.is_paper_case
                     else f"a custom case (k1 = {ps.params.vehicle.k1:g} N/m, k2 = "
                     f"{ps.params.vehicle.k2:g} N/m): the paper's optimum need not apply; "

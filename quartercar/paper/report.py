@@ -9,7 +9,6 @@ import csv
 import io
 from collections.abc import Sequence
 from concurrent.futures import Executor
-from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +20,7 @@ from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_
 from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
 from quartercar.parameters.assumed import ASSUMED, assumed_in_use
 from quartercar.parameters.core import ISO_CLASSES, Params
+from quartercar.parameters.provenance import provenance
 
 #: Every output :func:`write_outputs` can write; figures as .png and .pdf.
 OUTPUTS: tuple[str, ...] = (
@@ -83,7 +83,8 @@ def results_json(ps: PaperStudy) -> dict[str, Any]:
         "tyre_b1": _tyre(ps)[0],
         "tyre_b2": _tyre(ps)[1],
         "case": ps.case,
-        "parameters": to_jsonable(asdict(ps.params)),
+        "parameters": provenance(ps.params)["parameters"],
+        "provenance": provenance(ps.params, ps.nonlinear_options),
         "assumed": assumed,
         "assumed_values": {k: ASSUMED[k] for k in assumed},
         "study": {
@@ -255,7 +256,7 @@ def _md_comparison(ps: PaperStudy) -> list[str]:
     lines: list[str] = []
     lines += ["## Comparison with the paper", ""]
     lines += [
-        "Each point sets a finding the paper reports (DESIGN.md section 5) beside this "
+        "Each point sets a finding the paper reports (docs/model.md) beside this "
         "run's numbers; the verdict is computed from them.",
         "",
     ]
@@ -312,11 +313,10 @@ def report_markdown(ps: PaperStudy) -> str:
         "",
         "## Assumed parameters",
         "",
-        "The paper's text lost these numbers; the values used are **assumed** "
-        "(DESIGN.md section 5):"
+        "The paper's text lost these numbers; the values used are **assumed** (docs/model.md):"
         if ps.is_paper_case
         else "A custom case: the values below are the paper case's **assumed** ones "
-        "that this run keeps (DESIGN.md section 5); every value is in results.json:",
+        "that this run keeps (docs/model.md); every value is in results.json:",
         "",
     ]
     lines += [f"- **assumed** `{k}`: {ASSUMED[k]}" for k in assumed_in_use(ps.params)]
@@ -461,7 +461,7 @@ def summary_json(ps: PaperStudy, files: Sequence[Path]) -> dict[str, Any]:
 
 
 def _tyre(ps: PaperStudy) -> tuple[float, float, float]:
-    """``(b1, b2, b3)`` of the non-linear tyre (DESIGN.md section 5)."""
+    """``(b1, b2, b3)`` of the non-linear tyre (docs/model.md)."""
     return ps.params.nonlinear.tyre_coeffs(ps.params.vehicle)
 
 
@@ -476,7 +476,7 @@ def summary_text(ps: PaperStudy, files: Sequence[Path]) -> str:
     )
     assumed = assumed_in_use(ps.params)
     if assumed:
-        lines.append("assumed values in use (DESIGN.md section 5): " + ", ".join(assumed))
+        lines.append("assumed values in use (docs/model.md): " + ", ".join(assumed))
     for n, e in enumerate(_c1_equations(ps), start=16):
         lines.append(
             f"eq. {n} {_set_name(ps, tuple(e['weights']))}: gamma = {e['gamma']:.3f}, "

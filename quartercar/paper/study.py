@@ -21,7 +21,7 @@ thin layers over it.
 :data:`QUICK_GAMMA_STEP`, non-linear roads of :data:`QUICK_ROAD_LENGTH` m);
 every output says so.
 
-The paper's reported findings (:data:`PAPER_REPORTED`, DESIGN.md section 5)
+The paper's reported findings (:data:`PAPER_REPORTED`, docs/model.md)
 are used only to set them beside this run's numbers in the report; every
 agree/differ verdict is computed from the run.
 """

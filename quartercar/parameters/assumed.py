@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from quartercar.parameters.core import ISO_CLASSES, NonlinearParams, Params, Road, Study, Vehicle
 
-#: The paper-case values that are assumed (DESIGN.md section 5), with a reason.
+#: The paper-case values that are assumed (docs/model.md), with a reason.
 ASSUMED: dict[str, str] = {
     "vehicle.k1": "40 000 N/m, chosen so the linear optimum matches the paper's 0.31/0.32",
     "vehicle.k2": "200 000 N/m, chosen with k1 to match the paper's linear optimum",
@@ -24,7 +24,7 @@ ASSUMED: dict[str, str] = {
 
 
 def paper_case() -> Params:
-    """The paper case: Isuzu D-Max front suspension (DESIGN.md section 5).
+    """The paper case: Isuzu D-Max front suspension (docs/model.md).
 
     m1 = 578 kg, m2 = 69.5 kg, c2 = 150 N s/m, r_zg = 0.12 m and g = 9.81 m/s^2
     are the paper's. The rest is **assumed** (see :data:`ASSUMED`): k1 =
@@ -66,7 +66,7 @@ def case_name(params: Params) -> str:
 
 
 def assumed_in_use(params: Params) -> list[str]:
-    """The assumed paper-case values (DESIGN.md section 5) that ``params`` uses.
+    """The assumed paper-case values (docs/model.md) that ``params`` uses.
 
     Parameters
     ----------

@@ -3,7 +3,7 @@
 All parameters are frozen dataclasses in SI units (speeds in km/h, as the
 paper), validated on construction. :func:`paper_case` returns the case of
 Lozia & Zdanowicz (2016), the front suspension of an Isuzu D-Max; the values
-that the paper's text lost and that DESIGN.md supplies are listed in
+that the paper's text lost and that quartercar assumes (docs/model.md) are listed in
 :data:`ASSUMED` and marked *assumed* wherever they are shown.
 """
 
@@ -200,7 +200,7 @@ class Vehicle:
 
 @dataclass(frozen=True)
 class NonlinearParams:
-    """Characteristics of the non-linear quarter-car (DESIGN.md section 2).
+    """Characteristics of the non-linear quarter-car (docs/model.md).
 
     Parameters
     ----------
@@ -528,12 +528,27 @@ def _as_tuple(obj: object, name: str, value: Any) -> tuple:
 
 @dataclass(frozen=True)
 class Params:
-    """Everything a run needs: vehicle, non-linear characteristics, road, study."""
+    """Everything a run needs: vehicle, non-linear characteristics, road, study.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    nonlinear : NonlinearParams
+    road : Road
+    study : Study
+    source : str or None
+        The parameter file the values came from (None: built in Python); not
+        part of equality.
+    source_sha256 : str or None
+        The SHA-256 of that file's bytes, recorded when it was read.
+    """
 
     vehicle: Vehicle
     nonlinear: NonlinearParams = field(default_factory=NonlinearParams)
     road: Road = field(default_factory=lambda: Road.iso("C"))
     study: Study = field(default_factory=Study)
+    source: str | None = field(default=None, compare=False)
+    source_sha256: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         for name, cls in (

@@ -1,4 +1,4 @@
-"""Parameter files (TOML, DESIGN.md section 6).
+"""Parameter files (TOML, docs/cli.md).
 
 A file may hold the tables ``[vehicle]``, ``[nonlinear]``, ``[road]`` and
 ``[study]``. A table that is absent keeps the paper case. Within
@@ -17,6 +17,7 @@ file, the key, its line, and what is expected.
 from __future__ import annotations
 
 import difflib
+import hashlib
 import math
 import re
 import tomllib
@@ -86,7 +87,9 @@ def load_params(path: str | Path) -> Params:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputFileError(f"{p}: invalid TOML: {exc}") from None
-    return params_from_dict(data, source=str(p), text=text, base_dir=p.parent)
+    params = params_from_dict(data, source=str(p), text=text, base_dir=p.parent)
+    digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    return replace(params, source=str(p), source_sha256=digest)
 
 
 def _line_of(text: str | None, table: str, key: str) -> str:

@@ -68,7 +68,7 @@ def _style_handle(linestyle: Any = "-", label: str = "", **kw: Any) -> Any:
 def _footer(fig: Figure, ps: PaperStudy) -> None:
     text = (
         f"quartercar {__version__}: paper case with assumed parameter values "
-        "(DESIGN.md section 5; listed in report.md)"
+        "(docs/model.md; listed in report.md)"
         if ps.is_paper_case
         else f"quartercar {__version__}: custom case (parameters in results.json)"
     )

@@ -1,6 +1,6 @@
 r"""Road realisations: random profiles from the ISO 8608 PSD, and measured ones.
 
-Random profile (DESIGN.md section 3, paper section 5)
+Random profile (docs/model.md, paper section 5)
 ------------------------------------------------------
 A profile periodic over its length ``L`` is the sum of harmonics at
 ``Omega_k = k dOmega``, ``dOmega = 2 pi / L``:

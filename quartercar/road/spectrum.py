@@ -1,6 +1,6 @@
 r"""Road excitation: ISO 8608 spectra, band limits and the tyre enveloping filter.
 
-Conventions (DESIGN.md section 3). All spectra are **one-sided**:
+Conventions (docs/model.md). All spectra are **one-sided**:
 
 * spatial PSD ``S_d(Omega) = sd0 (Omega / Omega0)^-w`` [m^3/rad] with
   ``Omega = 2 pi / L`` [rad/m], ``Omega0 = 1 rad/m``, such that the height

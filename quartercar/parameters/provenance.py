@@ -1,0 +1,60 @@
+"""Where a result came from: the parameters, their file, the options and the
+software, in one JSON-ready record that every output carries."""
+
+from __future__ import annotations
+
+import platform
+from dataclasses import asdict
+from datetime import UTC, datetime
+from typing import Any
+
+from quartercar.io import to_jsonable
+from quartercar.parameters.assumed import assumed_in_use, case_name
+from quartercar.parameters.core import Params
+
+__all__ = ["provenance"]
+
+
+def provenance(params: Params, options: Any = None) -> dict[str, Any]:
+    """The record of a run, for results.json and every ``--json`` output.
+
+    Parameters
+    ----------
+    params : Params
+        The parameters used (with the file they were read from, if any).
+    options : SimulationOptions, dict or None
+        The model options (friction, dt, length, seed, comfort weighting).
+
+    Returns
+    -------
+    dict
+        ``case`` (``"paper case"`` or ``"custom case"``), ``assumed`` (the
+        assumed values in use), ``parameters`` (the full set: vehicle,
+        nonlinear, road, study, SI units), ``parameter_file`` (``path`` and
+        ``sha256``, or None), ``model_options``, the quartercar, CasADi and
+        numpy versions, and ``time_utc`` (ISO 8601).
+    """
+    import casadi
+    import numpy
+
+    from quartercar import __version__
+
+    if options is not None and hasattr(options, "to_dict"):
+        options = options.to_dict()
+    record = asdict(params)
+    for key in ("source", "source_sha256"):
+        record.pop(key, None)
+    return {
+        "case": case_name(params),
+        "assumed": assumed_in_use(params),
+        "parameters": to_jsonable(record),
+        "parameter_file": None
+        if params.source is None
+        else {"path": params.source, "sha256": params.source_sha256},
+        "model_options": to_jsonable(options),
+        "quartercar_version": __version__,
+        "casadi_version": casadi.__version__,
+        "numpy_version": numpy.__version__,
+        "python_version": platform.python_version(),
+        "time_utc": datetime.now(UTC).isoformat(timespec="seconds"),
+    }
