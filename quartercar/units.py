@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["UNITS", "Result", "units_of"]
+__all__ = ["UNITS", "Result", "unit", "units_of"]
 
 #: The unit of every reported quantity, by its key (SI; speeds in km/h).
 UNITS: dict[str, str] = {
@@ -23,6 +23,7 @@ UNITS: dict[str, str] = {
     "dsigma_dgamma": "m/s^2, N, m",
     "gradient": "m/s^2, N, m (per unit gamma)",
     "feasible": "-",
+    "travel_ok": "-",
     # shock metrics (ISO 2631-1 section 6.3) and time histories
     "vdv": "m/s^1.75",
     "mtvv": "m/s^2",
@@ -90,9 +91,18 @@ UNITS: dict[str, str] = {
 }
 
 
+def unit(key: str) -> str | None:
+    """The unit of ``key`` (``Qz_1``, ``Qz_2``, ... are Qz of a weight set, in %)."""
+    if key in UNITS:
+        return UNITS[key]
+    if key.startswith("Qz_") and key[3:].isdigit():
+        return "%"
+    return None
+
+
 def units_of(keys: Any) -> dict[str, str]:
-    """The units of those ``keys`` that have one in :data:`UNITS`."""
-    return {k: UNITS[k] for k in keys if k in UNITS}
+    """The units of those ``keys`` that have one (:func:`unit`)."""
+    return {k: u for k in keys if (u := unit(k)) is not None}
 
 
 def _plain(value: Any) -> Any:

@@ -255,6 +255,12 @@ def _add_sweep(sub: Any) -> None:
     _profile_flags(sp)
     _gamma_grid(sp)
     _simulation_flags(sp)
+    sp.add_argument(
+        "--out",
+        metavar="DIR",
+        help="also write the table (.csv with a units row, .json) and the figure of sigma's "
+        "and Qz against gamma (.png, .pdf) into DIR",
+    )
     _common(sp)
 
 
@@ -280,6 +286,12 @@ def _add_optimize(sub: Any) -> None:
         type=_positive_float("--travel-limit"),
         metavar="M",
         help="suspension travel limit r_zg in m (default 0.12)",
+    )
+    op.add_argument(
+        "--out",
+        metavar="DIR",
+        help="also write the table (.csv with a units row, .json) and the figure of sigma's "
+        "and Qz against gamma (.png, .pdf) into DIR",
     )
     _common(op)
 

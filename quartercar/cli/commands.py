@@ -8,10 +8,19 @@ from pathlib import Path
 from typing import Any
 
 from quartercar.cli.inputs import _executor, _load, _model, _profile, _study
-from quartercar.cli.output import _emit, _header, _optimum_record, _optimum_rows, _table
+from quartercar.cli.output import (
+    _emit,
+    _files_line,
+    _header,
+    _optimum_record,
+    _optimum_rows,
+    _table,
+    _write_study,
+)
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
+from quartercar.units import units_of
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -24,27 +33,20 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     with _executor(args) as executor:
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile], study=study)
-    records = result.table()
     r_zg = study.travel_limit
+    records = result.table(study.weights, r_zg)
     data = {
         "model": result.model,
         "results": records,
+        "weights": [list(w) for w in study.weights],
         "omega01": result.omega01,
         "f01": result.f01,
         "c1kr": result.c1kr,
         "travel_limit": r_zg,
         "assumed": assumed_in_use(params),
-        "units": {
-            "sigma_a": "m/s^2",
-            "sigma_F": "N",
-            "sigma_uz": "m",
-            "c1": "N s/m",
-            "speed_kmh": "km/h",
-            "omega01": "rad/s",
-            "f01": "Hz",
-            "c1kr": "N s/m",
-        },
+        "units": units_of([*records[0], "omega01", "f01", "c1kr", "travel_limit"]),
     }
+    data["files"] = _write_study(args, "sweep", _sweep_figure(result, study), data, records)
     rows = [
         [
             r["road"],
@@ -54,22 +56,28 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             r["sigma_a"],
             r["sigma_F"],
             r["sigma_uz"],
-            6 * r["sigma_uz"] <= r_zg,
+            *(r[f"Qz_{n}"] for n in range(1, len(study.weights) + 1)),
+            r["travel_ok"],
         ]
         for r in records
     ]
-    text = f"{result.model} model sweep\n{_header(params, result)}\n" + _table(
-        [
-            "road",
-            "V km/h",
-            "gamma",
-            "c1 N s/m",
-            "sigma_a m/s2",
-            "sigma_F N",
-            "sigma_uz m",
-            "6sigma_uz<=r_zg",
-        ],
-        rows,
+    text = (
+        f"{result.model} model sweep\n{_header(params, result)}\n"
+        + _table(
+            [
+                "road",
+                "V km/h",
+                "gamma",
+                "c1 N s/m",
+                "sigma_a m/s2",
+                "sigma_F N",
+                "sigma_uz m",
+                *(f"Qz {w[0]:g}/{w[1]:g} %" for w in study.weights),
+                "6sigma_uz<=r_zg",
+            ],
+            rows,
+        )
+        + _files_line(data["files"])
     )
     _emit(args, data, text)
     return 0
@@ -87,14 +95,19 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile], study=study)
         optima = optimize(model, result, study.weights, study.travel_limit)
+    records = [_optimum_record(o) for o in optima]
     data = {
         "model": result.model,
-        "results": [_optimum_record(o) for o in optima],
+        "results": records,
         "omega01": result.omega01,
         "c1kr": result.c1kr,
         "travel_limit": study.travel_limit,
         "assumed": assumed_in_use(params),
+        "units": units_of([*records[0], "omega01", "c1kr", "travel_limit"]),
     }
+    data["files"] = _write_study(
+        args, "optimize", _sweep_figure(result, study, optima), data, records
+    )
     notes = []
     for o in optima:
         if not o.feasible:
@@ -136,9 +149,39 @@ def cmd_optimize(args: argparse.Namespace) -> int:
             _optimum_rows(optima),
         )
         + ("\n" + "\n".join(notes) if notes else "")
+        + _files_line(data["files"])
     )
     _emit(args, data, text)
     return 0
+
+
+def _sweep_figure(result: Any, study: Any, optima: Any = ()) -> Any:
+    """sigma_a, sigma_F, sigma_uz and Qz against gamma, one row per road."""
+    from quartercar.plotting.base import new_figure
+    from quartercar.plotting.sweep import plot_qz, plot_sigma
+
+    n = len(result.roads)
+    fig, axes = new_figure(figsize=(15.0, 3.4 * n), nrows=n, ncols=4, squeeze=False)
+    for i, road in enumerate(result.roads):
+        for column in range(3):
+            plot_sigma(axes[i][column], result, i, column)
+        mine = [o for o in optima if o.road == road.name]
+        plot_qz(axes[i][3], result, i, study.weights, study.travel_limit, mine)
+        axes[i][0].set_title(f"road {road.name}, {result.model} model", loc="left", fontsize=9)
+    from matplotlib.lines import Line2D
+
+    from quartercar.plotting.base import SPEED_COLOURS
+    from quartercar.plotting.sweep import SET_LINESTYLES
+
+    handles = [
+        Line2D([], [], color=SPEED_COLOURS[j % len(SPEED_COLOURS)], label=f"{v:g} km/h")
+        for j, v in enumerate(result.speeds_kmh)
+    ] + [
+        Line2D([], [], color="k", linestyle=style, label=f"Qz, w = {w[0]:g}/{w[1]:g}")
+        for style, w in zip(SET_LINESTYLES, study.weights, strict=False)
+    ]
+    axes[0][3].legend(handles=handles, fontsize=7, loc="lower right")
+    return fig
 
 
 def cmd_paper(args: argparse.Namespace) -> int:

@@ -82,20 +82,68 @@ def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
         sys.stdout.write(text + "\n")
 
 
-def _write_study(args: argparse.Namespace, stem: str, fig: Any, data: dict[str, Any]) -> list:
-    """Figure and JSON table of a design study into ``--out`` (all or nothing)."""
+def csv_with_units(rows: Sequence[dict[str, Any]]) -> bytes:
+    """A CSV of ``rows``: the header, then a row of units (``-`` where none), then the data."""
+    import csv
+    import io
+
+    from quartercar.units import unit
+
+    if not rows:
+        return b""
+    keys = list(rows[0])
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(keys)
+    writer.writerow([unit(k) or "" for k in keys])
+    for row in rows:
+        writer.writerow([_cell(row.get(k)) for k in keys])
+    return buf.getvalue().encode()
+
+
+def _cell(value: Any) -> Any:
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        return " ".join(str(v) for v in value)
+    return value
+
+
+def _write_study(
+    args: argparse.Namespace,
+    stem: str,
+    fig: Any,
+    data: dict[str, Any],
+    table: Sequence[dict[str, Any]] | None = None,
+) -> list:
+    """Figure, JSON (with provenance) and, given ``table``, CSV into ``--out``.
+
+    All or nothing (:func:`quartercar.io.write_files`); returns the paths.
+    """
     if not getattr(args, "out", None):
         return []
     from quartercar.io import write_files
     from quartercar.plotting.base import figure_bytes
 
+    params = getattr(args, "loaded_params", None)
+    if params is not None and "provenance" not in data:
+        from quartercar.parameters.provenance import provenance
+
+        data = {**data, "provenance": provenance(params, getattr(args, "model_options", None))}
     fig.tight_layout()
     files = {
         f"{stem}.png": figure_bytes(fig, "png"),
         f"{stem}.pdf": figure_bytes(fig, "pdf"),
         f"{stem}.json": (json.dumps(to_jsonable(data), indent=2) + "\n").encode(),
     }
+    if table:
+        files[f"{stem}.csv"] = csv_with_units(table)
     return [str(p) for p in write_files(args.out, files)]
+
+
+def _files_line(files: Sequence[str]) -> str:
+    """``wrote: a, b, ...`` (empty without files)."""
+    return ("\nwrote: " + ", ".join(files)) if files else ""
 
 
 def _optimum_rows(optima: Sequence[Any]) -> list[list[Any]]:

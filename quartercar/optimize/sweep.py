@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from quartercar.criteria import Normalisation, normalisation, qz_grid
+from quartercar.criteria import Normalisation, normalisation, qz_grid, travel_feasible
 from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.parameters.core import Params, Road, Study
@@ -154,24 +154,40 @@ class SweepResult(Result):
 
         return plot_sweep(self, road, ax)
 
-    def table(self) -> list[dict[str, Any]]:
-        """One dict per (road, speed, gamma), SI units, speeds in km/h."""
+    def table(
+        self,
+        weights: Sequence[Sequence[float]] = (),
+        travel_limit: float | None = None,
+    ) -> list[dict[str, Any]]:
+        """One dict per (road, speed, gamma), SI units, speeds in km/h.
+
+        Parameters
+        ----------
+        weights : sequence of (w_k, w_b)
+            Weight sets; each adds ``Qz_1``, ``Qz_2``, ... [%] (:meth:`qz`).
+        travel_limit : float, optional
+            ``r_zg`` [m]; adds ``travel_ok`` (``6 sigma_uz <= r_zg``).
+        """
+        qzs = [self.qz(w) for w in weights]
         out = []
         for i, road in enumerate(self.roads):
             for j, v in enumerate(self.speeds_kmh):
                 for k, g in enumerate(self.gammas):
                     sa, sf, su = self.sigma[i, j, k]
-                    out.append(
-                        {
-                            "road": road.name,
-                            "speed_kmh": v,
-                            "gamma": float(g),
-                            "c1": float(g * self.c1kr),
-                            "sigma_a": float(sa),
-                            "sigma_F": float(sf),
-                            "sigma_uz": float(su),
-                        }
-                    )
+                    row: dict[str, Any] = {
+                        "road": road.name,
+                        "speed_kmh": v,
+                        "gamma": float(g),
+                        "c1": float(g * self.c1kr),
+                        "sigma_a": float(sa),
+                        "sigma_F": float(sf),
+                        "sigma_uz": float(su),
+                    }
+                    for n, q in enumerate(qzs, start=1):
+                        row[f"Qz_{n}"] = float(q[i, j, k])
+                    if travel_limit is not None:
+                        row["travel_ok"] = bool(travel_feasible(su, travel_limit))
+                    out.append(row)
         return out
 
 

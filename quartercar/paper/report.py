@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from quartercar import __version__
-from quartercar.criteria import TRAVEL_FACTOR, feasibility_pattern
+from quartercar.criteria import feasibility_pattern
 from quartercar.errors import ParameterError
 from quartercar.io import Progress, signal_policy, to_jsonable, write_files
 from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_name, comparison
@@ -39,7 +39,7 @@ def _sigma_records(ps: PaperStudy) -> list[dict[str, Any]]:
     rows = []
     for var in ps.variants:
         res = ps.sweeps[var.key]
-        for rec in res.table():
+        for rec in res.table(ps.study.weights, r_zg):
             rows.append(
                 {
                     "variant": var.key,
@@ -47,7 +47,6 @@ def _sigma_records(ps: PaperStudy) -> list[dict[str, Any]]:
                     "friction": var.friction_n,
                     "has_friction": var.has_friction,
                     **rec,
-                    "travel_ok": bool(TRAVEL_FACTOR * rec["sigma_uz"] <= r_zg),
                 }
             )
     return rows
@@ -138,16 +137,22 @@ _CSV_COLUMNS = (
 
 def results_csv(ps: PaperStudy) -> str:
     """``results.csv``: the sigma table in long form (one row per variant, road,
-    speed and gamma), SI units, speeds in km/h; column ``quick`` marks a
-    reduced run."""
+    speed and gamma) with Qz of each weight set (``Qz_1``, ``Qz_2``, ...) and
+    ``travel_ok``; the second line gives each column's unit (SI, speeds in
+    km/h); column ``quick`` marks a reduced run."""
+    from quartercar.units import unit
+
+    columns = [*_CSV_COLUMNS[:-2], *(f"Qz_{n}" for n in range(1, len(ps.study.weights) + 1))]
+    columns += ["travel_ok", "quick"]
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=_CSV_COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
     writer.writeheader()
+    writer.writerow({k: unit(k) or "" for k in columns})
     for rec in _sigma_records(ps):
-        row = {k: rec.get(k) for k in _CSV_COLUMNS}
+        row = {k: rec.get(k) for k in columns}
         row["friction"] = f"{rec['friction']:g}"
         row["quick"] = ps.quick
-        for k in ("c1", "sigma_a", "sigma_F", "sigma_uz"):
+        for k in ("c1", "sigma_a", "sigma_F", "sigma_uz", *columns[len(_CSV_COLUMNS) - 2 : -2]):
             row[k] = repr(float(rec[k]))
         writer.writerow(row)
     return buf.getvalue()

@@ -114,3 +114,23 @@ def test_console_script_bad_params_file(tmp_path: Path) -> None:
     assert proc.returncode == 2
     assert "unknown key vehicle.mass (line 7)" in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_sweep_and_optimize_write_table_json_and_figure(tmp_path, capsys) -> None:
+    import csv as _csv
+
+    out = tmp_path / "sw"
+    assert main(["sweep", "--road", "C", "--speed", "60", "--out", str(out), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert {f.rsplit("/", 1)[-1] for f in data["files"]} == {
+        "sweep.csv", "sweep.json", "sweep.png", "sweep.pdf"
+    }  # fmt: skip
+    row = data["results"][0]
+    assert {"Qz_1", "Qz_2", "travel_ok"} <= set(row) and data["units"]["Qz_1"] == "%"
+    with (out / "sweep.csv").open() as fh:
+        header_units, *rows = list(_csv.DictReader(fh))
+    assert header_units["sigma_F"] == "N" and len(rows) == len(data["results"])
+    assert json.loads((out / "sweep.json").read_text())["provenance"]["case"] == "paper case"
+    assert main(["optimize", "--road", "B", "--speed", "60", "--out", str(tmp_path / "op")]) == 0
+    assert "wrote:" in capsys.readouterr().out
+    assert (tmp_path / "op" / "optimize.csv").exists()

@@ -163,12 +163,26 @@ def test_results_json_schema(quick_run) -> None:
 def test_results_csv_long_form(quick_run) -> None:
     *_, folder, _ = quick_run
     with (folder / "results.csv").open() as fh:
-        rows = list(csv.DictReader(fh))
+        units, *rows = list(csv.DictReader(fh))
+    assert units["sigma_a"] == "m/s^2" and units["Qz_1"] == "%" and units["speed_kmh"] == "km/h"
     data = json.loads((folder / "results.json").read_text())
     assert len(rows) == len(data["sigma"])
     assert {r["quick"] for r in rows} == {"True"}
     assert {r["variant"] for r in rows} == set(study.VARIANT_KEYS)
     assert float(rows[0]["sigma_uz"]) == pytest.approx(data["sigma"][0]["sigma_uz"], rel=1e-15)
+    # Qz of set 1 from the paper's definition, on the table's own sigma's: per speed
+    # the maxima, per road the WP offsets over all speeds
+    for variant in study.VARIANT_KEYS:
+        for road in ("B", "C", "D"):
+            mine = [r for r in rows if r["variant"] == variant and r["road"] == road]
+            sa, sf = (np.array([float(r[k]) for r in mine]) for k in ("sigma_a", "sigma_F"))
+            v = np.array([float(r["speed_kmh"]) for r in mine])
+            au = np.concatenate([100 * sa[v == s] / sa[v == s].max() for s in np.unique(v)])
+            fu = np.concatenate([100 * sf[v == s] / sf[v == s].max() for s in np.unique(v)])
+            q = 0.5 * (100 - au + au.min()) + 0.5 * (100 - fu + fu.min())
+            got = np.concatenate([[float(r["Qz_1"]) for r in mine if float(r["speed_kmh"]) == s]
+                                  for s in np.unique(v)])  # fmt: skip
+            np.testing.assert_allclose(got, q, rtol=1e-12)
 
 
 def test_report_contents(quick_run) -> None:
