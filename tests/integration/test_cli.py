@@ -37,7 +37,10 @@ def test_sweep_json(capsys) -> None:
     assert {"results", "omega01", "c1kr"} <= data.keys()
     assert len(data["results"]) == 2 * 26
     row = data["results"][0]
-    assert set(row) == {"road", "speed_kmh", "gamma", "c1", "sigma_a", "sigma_F", "sigma_uz"}
+    assert set(row) == {
+        *("road", "speed_kmh", "gamma", "c1", "sigma_a", "sigma_F", "sigma_uz"),
+        *("Qz_1", "Qz_2", "travel_ok"),  # one Qz per weight set of the study
+    }
     assert row["road"] == "C" and row["speed_kmh"] == 30
     assert row["c1"] == pytest.approx(row["gamma"] * data["c1kr"])
     assert data["omega01"] == pytest.approx(7.581, abs=5e-4)
