@@ -216,7 +216,12 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
     if model:
-        p.add_argument("--model", choices=["linear", "nonlinear"], default="linear")
+        p.add_argument(
+            "--model",
+            choices=["linear", "nonlinear"],
+            default="linear",
+            help="linear: spectral statistics (default); nonlinear: compiled simulation",
+        )
         p.add_argument(
             "--comfort",
             choices=["none", "iso2631"],
@@ -241,9 +246,24 @@ def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
 
 
 def _gamma_grid(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--gamma-min", type=_positive_float("--gamma-min"), metavar="G")
-    p.add_argument("--gamma-max", type=_positive_float("--gamma-max"), metavar="G")
-    p.add_argument("--gamma-step", type=_positive_float("--gamma-step"), metavar="G")
+    p.add_argument(
+        "--gamma-min",
+        type=_positive_float("--gamma-min"),
+        metavar="G",
+        help="lower bound of the gamma domain (default [study] gamma_min, 0.10)",
+    )
+    p.add_argument(
+        "--gamma-max",
+        type=_positive_float("--gamma-max"),
+        metavar="G",
+        help="upper bound of the gamma domain (default [study] gamma_max, 0.60)",
+    )
+    p.add_argument(
+        "--gamma-step",
+        type=_positive_float("--gamma-step"),
+        metavar="G",
+        help="step of the gamma grid (default [study] gamma_step, 0.02)",
+    )
 
 
 def _add_sweep(sub: Any) -> None:
@@ -299,7 +319,12 @@ def _add_optimize(sub: Any) -> None:
 def _add_simulate(sub: Any) -> None:
     """The ``simulate`` sub-command's flags."""
     sm = sub.add_parser("simulate", help="one time-domain simulation")
-    sm.add_argument("--model", choices=["nonlinear", "linear"], default="nonlinear")
+    sm.add_argument(
+        "--model",
+        choices=["nonlinear", "linear"],
+        default="nonlinear",
+        help="the model simulated (default nonlinear)",
+    )
     sm.add_argument(
         "--road",
         type=_road_class,
@@ -374,7 +399,12 @@ def _add_sensitivity(sub: Any) -> None:
     _profile_flags(sn)
     _gamma_grid(sn)
     _one_weight_pair(sn)
-    sn.add_argument("--travel-limit", type=_positive_float("--travel-limit"), metavar="M")
+    sn.add_argument(
+        "--travel-limit",
+        type=_positive_float("--travel-limit"),
+        metavar="M",
+        help="suspension travel limit r_zg in m (default 0.12)",
+    )
     sn.add_argument("--plot", metavar="FILE", help="write a tornado plot of the elasticities")
     _simulation_flags(sn, jobs=False)
     _study_output(sn)
@@ -495,7 +525,12 @@ def _add_design(sub: Any) -> None:
         "design", help="one design (c1 and more) for a usage profile of roads, speeds, loads"
     )
     p.add_argument("--usage", required=True, metavar="FILE", help="usage profile (TOML)")
-    p.add_argument("--model", choices=["linear", "nonlinear"], default="linear")
+    p.add_argument(
+        "--model",
+        choices=["linear", "nonlinear"],
+        default="linear",
+        help="linear: spectral statistics (default); nonlinear: compiled simulation",
+    )
     p.add_argument("--out", metavar="DIR", help="write design.json, design.csv and the figure")
     _simulation_flags(p, jobs=False)
     _common(p)

@@ -164,25 +164,6 @@ def _optimum_rows(optima: Sequence[Any]) -> list[list[Any]]:
 
 
 def _optimum_record(o: Any) -> dict[str, Any]:
-    rec = o.to_dict()
-    keys = [
-        "road",
-        "speed_kmh",
-        "weights",
-        "gamma",
-        "gamma_grid",
-        "c1",
-        "Qz",
-        "Qz_grid",
-        "feasible",
-        "sigma_a",
-        "sigma_F",
-        "sigma_uz",
-        "travel_margin",
-        "solver_status",
-        "agrees_with_grid",
-        "on_bound",
-        "model",
-        "friction",
-    ]
-    return {k: rec[k] for k in keys}
+    """An optimum as the JSON shows it: every field of :class:`~quartercar.optimize.Optimum`
+    (the same keys as the optima of results.json)."""
+    return o.to_dict()

@@ -48,7 +48,7 @@ def _optimum_entry(o: Optimum, var: Variant) -> dict[str, Any]:
         "Qz": o.Qz,
         "Qz_grid": o.Qz_grid,
         "feasible": o.feasible,
-        "travel_binding": o.travel_active,
+        "travel_active": o.travel_active,
         "sigma_a": o.sigma_a,
         "sigma_F": o.sigma_F,
         "sigma_uz": o.sigma_uz,
@@ -67,7 +67,7 @@ def _entries(ps: PaperStudy, key: str) -> list[dict[str, Any]]:
 def _c1_equations(ps: PaperStudy, key: str = "linear") -> list[dict[str, Any]]:
     """Eq. 16-17: the representative optimum per weight set and its c1."""
     out = []
-    entries = [e for e in _entries(ps, key) if e["feasible"] and not e["travel_binding"]]
+    entries = [e for e in _entries(ps, key) if e["feasible"] and not e["travel_active"]]
     for w in ps.study.weights:
         gs = np.array([e["gamma"] for e in entries if tuple(e["weights"]) == w])
         if gs.size == 0:
@@ -149,7 +149,7 @@ class _Context:
         return [
             e
             for e in entries
-            if tuple(e["weights"]) == tuple(w) and e["feasible"] and not e["travel_binding"]
+            if tuple(e["weights"]) == tuple(w) and e["feasible"] and not e["travel_active"]
         ]
 
 
@@ -178,7 +178,7 @@ def _linear_findings(c: _Context) -> list[Finding]:
                 {
                     (e["road"], e["speed_kmh"])
                     for e in lin
-                    if not e["feasible"] or e["travel_binding"]
+                    if not e["feasible"] or e["travel_active"]
                 }
             )
         ]
@@ -336,7 +336,7 @@ def _weight_set_findings(c: _Context) -> list[Finding]:
                 for v in ps.study.speeds_kmh
                 if (r, v, w_sets[0]) in c and (r, v, w_sets[1]) in c
             ]
-            pairs = [(a, b) for a, b in pairs if a["feasible"] and not a["travel_binding"]]
+            pairs = [(a, b) for a, b in pairs if a["feasible"] and not a["travel_active"]]
             higher = sum(b["gamma"] > a["gamma"] for a, b in pairs)
             ok_all &= higher == len(pairs)
             parts.append(f"{ps.variant(key).label}: higher in {higher} of {len(pairs)}")
@@ -375,7 +375,7 @@ def _no_friction_findings(c: _Context) -> list[Finding]:
             gs = [
                 nf_c[k]["gamma"]
                 for k in keep
-                if k[2] == tuple(w) and nf_c[k]["feasible"] and not nf_c[k]["travel_binding"]
+                if k[2] == tuple(w) and nf_c[k]["feasible"] and not nf_c[k]["travel_active"]
             ]
             med = float(np.median(gs)) if gs else float("nan")
             ok_all &= bool(gs) and abs(med - ref) <= AGREE_TOL

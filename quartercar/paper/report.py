@@ -217,7 +217,7 @@ def _md_optima(ps: PaperStudy) -> list[str]:
                 f"{e['gamma']:.3f}",
                 f"{e['c1']:.0f}",
                 f"{e['Qz']:.2f}",
-                ("binding" if e["travel_binding"] else "yes") if e["feasible"] else "**NO**",
+                ("binding" if e["travel_active"] else "yes") if e["feasible"] else "**NO**",
             ]
             for e in entries
         ]
