@@ -16,7 +16,7 @@ from quartercar.cli.inputs import (
     _study,
     _weight_pair,
 )
-from quartercar.cli.output import _emit, _table, _write_study
+from quartercar.cli.output import _emit, _files_line, _table, _write_study
 from quartercar.errors import ParameterError
 from quartercar.io import Progress, reporting
 from quartercar.parameters.assumed import assumed_in_use
@@ -64,7 +64,12 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
     rec = sens.to_dict()
     rec["model"] = model.name
     rec["assumed"] = assumed_in_use(params)
-    rec["files"] = _write_study(args, "sensitivity", fig, rec)
+    table = [
+        {"parameter": k, "theta": sens.theta.get(k, 0.0), "d_gamma_d": v,
+         "elasticity": sens.elasticity[k]}
+        for k, v in sens.d_gamma_d.items()
+    ]  # fmt: skip
+    rec["files"] = _write_study(args, "sensitivity", fig, rec, table)
     rows = [[k, sens.theta.get(k, 0.0), v, sens.elasticity[k]] for k, v in sens.d_gamma_d.items()]
     text = (
         f"{model.name} model, road {road.name}, {study.speeds_kmh[0]:g} km/h, "
@@ -72,7 +77,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         f"gamma* = {sens.gamma:.4f}, c1* = {sens.c1:.1f} N s/m ({sens.condition})\n"
         + _table(["parameter", "value", "d gamma*/d", "elasticity"], rows)
     )
-    _emit(args, rec, text)
+    _emit(args, rec, text + _files_line(rec["files"]))
     return 0
 
 
@@ -110,7 +115,15 @@ def cmd_friction(args: argparse.Namespace) -> int:
         "assumed": assumed_in_use(params),
         "units": {"friction": "N", "gamma": "-", "speeds_kmh": "km/h", "c1kr": "N s/m"},
     }
-    data["files"] = _write_study(args, "friction_sweep", fig, data)
+    table = [
+        {"friction": float(f), "road": road, "speed_kmh": float(v),
+         "gamma": float(fs.gamma[i, r, k]), "gamma_grid": float(fs.gamma_grid[i, r, k]),
+         "feasible": bool(fs.feasible[i, r, k])}
+        for i, f in enumerate(fs.friction)
+        for r, road in enumerate(fs.roads)
+        for k, v in enumerate(fs.speeds_kmh)
+    ]  # fmt: skip
+    data["files"] = _write_study(args, "friction_sweep", fig, data, table)
     rows = []
     for i, f in enumerate(fs.friction):
         for r, road in enumerate(fs.roads):
@@ -128,7 +141,7 @@ def cmd_friction(args: argparse.Namespace) -> int:
         f"roads of {params.road.length:g} m\n"
         + _table(["F_T N", "road", *[f"{v:g} km/h" for v in fs.speeds_kmh]], rows)
     )
-    _emit(args, data, text)
+    _emit(args, data, text + _files_line(data["files"]))
     return 0
 
 
@@ -151,7 +164,7 @@ def cmd_pareto(args: argparse.Namespace) -> int:
         "assumed": assumed_in_use(params),
         "units": {"sigma_a": "m/s^2", "sigma_F": "N", "gamma": "-", "speed_kmh": "km/h"},
     }
-    data["files"] = _write_study(args, "pareto", fig, data)
+    data["files"] = _write_study(args, "pareto", fig, data, [o.to_dict() for o in front.optima])
     rows = [
         [f"{o.weights[0]:g}/{o.weights[1]:g}", round(o.gamma, 4), o.sigma_a, o.sigma_F, o.feasible]
         for o in front.optima
@@ -160,7 +173,7 @@ def cmd_pareto(args: argparse.Namespace) -> int:
         f"{model.name} model, road {road_name}, {speed:g} km/h: optima along the Pareto front\n"
         + _table(["wk/wb", "gamma", "sigma_a m/s2", "sigma_F N", "feasible"], rows)
     )
-    _emit(args, data, text)
+    _emit(args, data, text + _files_line(data["files"]))
     return 0
 
 
@@ -206,7 +219,14 @@ def cmd_confidence(args: argparse.Namespace) -> int:
         "assumed": assumed_in_use(params),
         "units": {"lengths": "m", "gamma": "-", "speed_kmh": "km/h"},
     }
-    data["files"] = _write_study(args, "confidence", fig, data)
+    table = [
+        {"lengths": float(length), "mean": float(m), "std": float(sd),
+         "ci_mean": [float(lo), float(hi)], "interval": [float(a), float(b)]}
+        for length, m, sd, (lo, hi), (a, b) in zip(
+            spread.lengths, spread.mean, spread.std, spread.ci_mean, spread.interval, strict=True
+        )
+    ]  # fmt: skip
+    data["files"] = _write_study(args, "confidence", fig, data, table)
     rows = [
         [length, round(float(m), 4), float(sd), f"{lo:.3f}..{hi:.3f}", f"{a:.3f}..{b:.3f}"]
         for length, m, sd, (lo, hi), (a, b) in zip(
@@ -218,7 +238,7 @@ def cmd_confidence(args: argparse.Namespace) -> int:
         f"per length\n"
         + _table(["length m", "mean gamma*", "std", "95% CI of mean", "95% one road"], rows)
     )
-    _emit(args, data, text)
+    _emit(args, data, text + _files_line(data["files"]))
     return 0
 
 
@@ -263,7 +283,7 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
             "friction": "N",
         },
     }
-    data["files"] = _write_study(args, "asymmetric", fig, data)
+    data["files"] = _write_study(args, "asymmetric", fig, data, [opt.to_dict()])
     rows = [
         [
             "asymmetric (NLP)",
@@ -282,5 +302,5 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
         f"({'feasible' if opt.feasible else 'INFEASIBLE'}; {opt.solver_status})\n"
         + _table(["damper", "gamma", "r = kr/kc", "c1 comp N s/m", "c1 reb N s/m", "Qz %"], rows)
     )
-    _emit(args, data, text)
+    _emit(args, data, text + _files_line(data["files"]))
     return 0

@@ -137,3 +137,17 @@ def test_sweep_and_optimize_write_table_json_and_figure(tmp_path, capsys) -> Non
     assert main(["optimize", "--road", "B", "--speed", "60", "--out", str(tmp_path / "op")]) == 0
     assert "wrote:" in capsys.readouterr().out
     assert (tmp_path / "op" / "optimize.csv").exists()
+
+
+def test_design_commands_write_their_table_as_csv(tmp_path, capsys) -> None:
+    out = tmp_path / "o"
+    assert (
+        main(["pareto", "--road", "C", "--speed", "60", "--n-weights", "3", "--out", str(out)]) == 0
+    )
+    assert "wrote:" in capsys.readouterr().out
+    lines = (out / "pareto.csv").read_text().splitlines()
+    header, units = lines[0].split(","), lines[1].split(",")
+    assert units[header.index("gamma")] == "-" and units[header.index("sigma_F")] == "N"
+    assert len(lines) == 2 + 3  # header, units, one row per weight set
+    assert main(["sensitivity", "--road", "C", "--speed", "60", "--out", str(out)]) == 0
+    assert (out / "sensitivity.csv").read_text().startswith("parameter,theta,d_gamma_d,elasticity")
