@@ -14,7 +14,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from quartercar.errors import ParameterError
 
@@ -138,6 +137,8 @@ def fit_tyre(deflection: np.ndarray | list, force: np.ndarray | list, load: floa
     hi = float(d.max())
     if not (load > 0 and poly(hi) > 0):
         raise ParameterError("tyre fit: the static load lies outside the measured range")
+    from scipy.optimize import brentq  # scipy is slow to import: only when fitting
+
     d0 = brentq(poly, 0.0, hi, xtol=1e-14)
     k2 = b1 + 2 * b2 * d0 + 3 * b3 * d0 * d0
     return TyreFit(
