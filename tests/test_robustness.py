@@ -76,7 +76,9 @@ def test_sigterm_during_paper_leaves_no_partial_results(tmp_path: Path) -> None:
 
 def _flipped(profile: RoadProfile) -> RoadProfile:
     sp = profile.spline
-    return replace(profile, spline=type(sp)(sp.x, -sp.c), name="flipped")
+    flipped = type(sp)(sp.x, -sp.c)
+    flipped.harmonics = None if sp.harmonics is None else -sp.harmonics
+    return replace(profile, spline=flipped, name="flipped")
 
 
 def test_statistics_do_not_depend_on_the_sign_of_zeta(paper) -> None:

@@ -20,11 +20,19 @@ drawn for ``k = 1, 2, ...`` in order, so a seed gives the same road at every
 speed (only the band edge moves). The height variance is ``sum A_k^2 / 2``,
 the midpoint rule for the band integral of the filtered PSD.
 
-The sum is evaluated by one inverse real FFT on a uniform grid with at least
-:data:`POINTS_PER_WAVELENGTH` points per shortest wavelength in the band, and
-approximated by a periodic cubic spline (computed by FFT, see
-:func:`_periodic_spline`), so that ``zeta(t) = h(v t)`` and
-``zeta'(t) = v h'(v t)`` are smooth at any time.
+The integrator needs ``h`` and ``h'`` on a uniform grid of spacing
+``v dt / 2`` (:meth:`RoadProfile.samples`). When that spacing divides the
+period (``L / (v dt / 2)`` an integer, as for round speeds, steps and
+lengths), one inverse real FFT straight onto the grid gives both exactly
+(``h'`` from ``i Omega_k`` times the coefficients): the realisation is the
+Fourier series itself. Otherwise, and for heights at arbitrary distances
+(:meth:`RoadProfile.height`), the sum is evaluated by an inverse FFT on a
+uniform grid with at least :data:`POINTS_PER_WAVELENGTH` points per shortest
+wavelength in the band and approximated by a periodic cubic spline (computed
+by FFT, see :func:`_periodic_spline`, built on first use), so that
+``zeta(t) = h(v t)`` and ``zeta'(t) = v h'(v t)`` are smooth at any time.
+The two differ by the spline's interpolation error (a few 1e-5 of the
+sigma's on the paper case, far below their statistical error).
 
 Measured profile
 ----------------
@@ -130,6 +138,11 @@ class RoadProfile:
             Shape ``(2 n_steps + 1, 2)``, C order: ``zeta`` [m] and ``zeta'``
             [m/s].
         """
+        if isinstance(self.spline, PeriodicCubic) and self.spline.harmonics is not None:
+            exact = self.spline.on_grid(self.start + speed * t0, 0.5 * speed * dt, 2 * n_steps + 1)
+            if exact is not None:
+                exact[:, 1] *= speed
+                return exact
         t = t0 + 0.5 * dt * np.arange(2 * n_steps + 1)
         out = np.empty((t.size, 2))
         if isinstance(self.spline, PeriodicCubic):  # wraps by itself
@@ -253,9 +266,9 @@ def _harmonic_spline(road: Road, amp: np.ndarray) -> PeriodicCubic:
     # grid: >= POINTS_PER_WAVELENGTH points per shortest wavelength in the band
     n = _fast_len(max(POINTS_PER_WAVELENGTH * k_max, 2 * k_max + 2))
     n += n % 2
-    coef = np.zeros(n // 2 + 1, dtype=complex)
-    coef[1 : k_max + 1] = 0.5 * n * amp[1:] * np.exp(1j * phases)
-    return _periodic_spline(coef, n, road.length)
+    harm = np.zeros(k_max + 1, dtype=complex)
+    harm[1:] = amp[1:] * np.exp(1j * phases)
+    return PeriodicCubic.from_harmonics(harm, n, road.length)
 
 
 #: Parameters :func:`profile_derivative` differentiates the random profile by.
@@ -371,12 +384,64 @@ class PeriodicCubic:
         ``n + 1`` uniform knots [m], first to last = one period.
     c : numpy.ndarray
         Shape ``(4, n)``: coefficients per interval.
+
+    Attributes
+    ----------
+    harmonics : numpy.ndarray or None
+        For a spline of a Fourier series (:meth:`from_harmonics`), its
+        complex amplitudes ``a_k`` [m], ``h(x) = sum_k Re(a_k exp(i Omega_k
+        x))``; then :meth:`on_grid` evaluates the series itself.
     """
 
-    def __init__(self, x: np.ndarray, c: np.ndarray) -> None:
+    def __init__(self, x: np.ndarray, c: np.ndarray | None) -> None:
         self.x = np.asarray(x, dtype=float)
-        self.c = np.asarray(c, dtype=float)
+        self._c = None if c is None else np.asarray(c, dtype=float)
         self._h = (self.x[-1] - self.x[0]) / (self.x.size - 1)
+        self.harmonics: np.ndarray | None = None
+
+    @classmethod
+    def from_harmonics(cls, harmonics: np.ndarray, n: int, length: float) -> PeriodicCubic:
+        """The spline on ``n`` knots over ``length`` [m] of a Fourier series.
+
+        ``harmonics[k]`` is the complex amplitude [m] at ``Omega_k = 2 pi k /
+        length``; the spline's coefficients are computed on first use.
+        """
+        out = cls(np.linspace(0.0, length, n + 1), None)
+        out.harmonics = np.asarray(harmonics, dtype=complex)
+        return out
+
+    @property
+    def c(self) -> np.ndarray:
+        """Coefficients, shape ``(4, n)`` (built from the harmonics on first use)."""
+        if self._c is None:
+            n = self.x.size - 1
+            coef = np.zeros(n // 2 + 1, dtype=complex)
+            coef[: self.harmonics.size] = 0.5 * n * self.harmonics
+            self._c = _periodic_spline(coef, n, self.x[-1] - self.x[0]).c
+        return self._c
+
+    def on_grid(self, x0: float, dx: float, m: int) -> np.ndarray | None:
+        """Height and slope of the Fourier series at ``x0 + j dx``, ``j < m``, exactly.
+
+        One inverse FFT onto the grid; possible when ``dx`` [m] divides the
+        period into at least ``2 k_max + 2`` points. Returns an ``(m, 2)``
+        array ``[h, h']`` [m, -], or None (no harmonics, or ``dx`` does not
+        divide the period: use the spline).
+        """
+        if self.harmonics is None:
+            return None
+        period = self.x[-1] - self.x[0]
+        n = round(period / dx)
+        k_max = self.harmonics.size - 1
+        if n < 2 * k_max + 2 or abs(n * dx - period) > 1e-9 * period:
+            return None
+        om = (2 * math.pi / period) * np.arange(k_max + 1)
+        coef = np.zeros((2, n // 2 + 1), dtype=complex)
+        coef[0, : k_max + 1] = (0.5 * n) * self.harmonics * np.exp(1j * (om * (x0 % period)))
+        coef[1, : k_max + 1] = 1j * om * coef[0, : k_max + 1]
+        one = irfft(coef, n, axis=1)  # one period from x0: h, h'
+        reps = -(-m // n)
+        return np.ascontiguousarray(np.tile(one, reps)[:, :m].T)
 
     def _locate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         period = self.x[-1] - self.x[0]
@@ -387,7 +452,8 @@ class PeriodicCubic:
     def value_and_slope(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Height and slope at ``x`` in one pass."""
         i, d = self._locate(x)
-        c0, c1, c2, c3 = self.c[0, i], self.c[1, i], self.c[2, i], self.c[3, i]
+        c = self.c
+        c0, c1, c2, c3 = c[0, i], c[1, i], c[2, i], c[3, i]
         return ((c0 * d + c1) * d + c2) * d + c3, (3 * c0 * d + 2 * c1) * d + c2
 
     def __call__(self, x: np.ndarray, nu: int = 0) -> np.ndarray:
