@@ -13,10 +13,11 @@ The NLP maximises the same Qz over the continuous gamma domain,
 
 with the normalisation constants taken from the sweep, solved by Ipopt
 through ``casadi.nlpsol`` with exact derivatives, started from the grid
-optimum. Every NLP optimum is checked against the grid: it must lie within
-one grid step of the grid optimum and its Qz must not fall below the best grid
-Qz. A case where no gamma of the domain meets the travel constraint is
-reported as infeasible, with the gamma that comes closest.
+optimum (or, for a simulated model, warm from :func:`interpolated_start`).
+Every NLP optimum is checked against the grid: it must lie within one grid
+step of the grid optimum and its Qz must not fall below the best grid Qz. A
+case where no gamma of the domain meets the travel constraint is reported as
+infeasible, with the gamma that comes closest.
 """
 
 from __future__ import annotations
@@ -81,9 +82,15 @@ class IpoptSettings:
                 "IpoptSettings.hessian_approximation must be 'exact', 'limited-memory' or None"
             )
 
-    def options(self, default_hessian: str) -> dict[str, Any]:
-        """The ``opts`` dictionary given to ``casadi.nlpsol``."""
-        return {
+    def options(self, default_hessian: str, warm: bool = False) -> dict[str, Any]:
+        """The ``opts`` dictionary given to ``casadi.nlpsol``.
+
+        ``warm``: the start is next to an interior optimum with the travel
+        constraint inactive, so Ipopt starts with a negligible barrier and
+        multipliers (:data:`WARM_START`) and takes Newton steps from it.
+        """
+        extra = WARM_START if warm else {}
+        return extra | {
             "ipopt.tol": float(self.tol),
             "ipopt.max_iter": int(self.max_iter),
             "ipopt.print_level": int(self.print_level),
@@ -93,6 +100,18 @@ class IpoptSettings:
             "print_time": False,
             "calc_lam_p": False,
         }
+
+
+#: Ipopt options of a warm start (see :meth:`IpoptSettings.options`).
+WARM_START: dict[str, Any] = {
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.mu_init": 1e-11,
+    "ipopt.warm_start_bound_push": 1e-11,
+    "ipopt.warm_start_bound_frac": 1e-11,
+    "ipopt.warm_start_mult_bound_push": 1e-11,
+    "ipopt.warm_start_slack_bound_push": 1e-11,
+    "ipopt.warm_start_slack_bound_frac": 1e-11,
+}
 
 
 @lru_cache(maxsize=16)
@@ -141,6 +160,7 @@ def _nlp_solver(fn: ca.Function, opts_key: tuple, jet: ca.Function | None = None
         chain += [expr, ca.dot(grad, s1), ca.dot(grad, s2) + ca.bilin(hess, s1, s1)]
     rule = ca.Function("nlp_chain_rule", [s0, s1, s2, par], chain)
     f, df, d2f, g, dg, d2g = rule(*jet(gamma, p), par)
+    nlp_f, nlp_g = (f, g) if jet.is_a("SXFunction") else objective(fn(gamma, p))
     lam_f, lam_g = sym.sym("lam_f"), sym.sym("lam_g")
     opts["grad_f"] = ca.Function("nlp_grad_f", [gamma, par], [f, df], ["x", "p"], ["f", "grad"])
     opts["jac_g"] = ca.Function("nlp_jac_g", [gamma, par], [g, dg], ["x", "p"], ["g", "jac"])
@@ -151,7 +171,10 @@ def _nlp_solver(fn: ca.Function, opts_key: tuple, jet: ca.Function | None = None
         ["x", "p", "lam_f", "lam_g"],
         ["hess"],
     )
-    return ca.nlpsol("quartercar_nlp", "ipopt", {"x": gamma, "p": par, "f": f, "g": g}, opts)
+    # (a jet of callbacks is not differentiable itself: CasADi's own derivatives of
+    # the NLP, which Ipopt does not call, then come from fn)
+    nlp = {"x": gamma, "p": par, "f": nlp_f, "g": nlp_g}
+    return ca.nlpsol("quartercar_nlp", "ipopt", nlp, opts)
 
 
 def solve_nlp(
@@ -167,6 +190,7 @@ def solve_nlp(
     settings: IpoptSettings = IpoptSettings(),
     objective: str = "qz",
     jet: ca.Function | None = None,
+    warm: bool = False,
 ) -> tuple[np.ndarray, str]:
     """Solve the NLP for one case; return ``(x*, Ipopt return status)``.
 
@@ -176,7 +200,9 @@ def solve_nlp(
     (for infeasible cases, see :func:`grid_start`). ``lbx``, ``ubx`` and
     ``x0`` are the bounds and start of ``x`` (scalars or sequences). ``jet``,
     when the model has one, gives Ipopt the exact derivatives of a
-    one-variable problem by the chain rule (see :func:`_nlp_solver`).
+    one-variable problem by the chain rule (see :func:`_nlp_solver`);
+    ``warm`` starts Ipopt as next to an interior optimum
+    (:meth:`IpoptSettings.options`).
 
     Raises
     ------
@@ -185,7 +211,7 @@ def solve_nlp(
     """
     if objective not in ("qz", "travel"):
         raise ParameterError(f"objective must be 'qz' or 'travel', got {objective!r}")
-    solver = _nlp_solver(fn, tuple(sorted(settings.options(hessian).items())), jet)
+    solver = _nlp_solver(fn, tuple(sorted(settings.options(hessian, warm).items())), jet)
     mode = 1.0 if objective == "qz" else 0.0
     par = np.concatenate(
         [
@@ -218,6 +244,64 @@ def grid_start(q: np.ndarray, feasible: np.ndarray, sigma_uz: np.ndarray) -> tup
     if ok.any():
         return int(np.argmax(np.where(ok, q, -np.inf))), "qz"
     return int(np.argmin(su)), "travel"
+
+
+def interpolated_start(
+    gammas: np.ndarray,
+    sigma: np.ndarray,
+    k: int,
+    norm: Normalisation,
+    weights: tuple[float, float],
+    travel_limit: float,
+    objective: str = "qz",
+) -> float:
+    """A start for the NLP next to its optimum, from the grid alone.
+
+    The sigma's are interpolated by the quartic through the 5 grid points
+    nearest the grid optimum ``k`` (of :func:`grid_start`); the start is the
+    best point of that interpolant (largest Qz meeting the travel limit, or
+    smallest sigma_uz for ``objective="travel"``) within one grid step of
+    ``gammas[k]``: a stationary point, or the best of a fine grid (where the
+    travel limit cuts), or ``gammas[k]`` if none meets the limit.
+
+    Parameters
+    ----------
+    gammas : numpy.ndarray
+        The gamma grid [-], increasing.
+    sigma : numpy.ndarray
+        Shape ``(n_gamma, 3)``: sigma_a [m/s^2], sigma_F [N], sigma_uz [m].
+    k : int
+        Index of the grid optimum.
+    norm, weights, travel_limit
+        As for :func:`solve_nlp` (``travel_limit`` in m).
+    objective : {"qz", "travel"}
+
+    Returns
+    -------
+    float
+        The start gamma [-].
+    """
+    g = np.asarray(gammas, dtype=float)
+    if g.size < 5:
+        return float(g[k])
+    lo = min(max(k - 2, 0), g.size - 5)
+    h = g[1] - g[0]
+    x = (g[lo : lo + 5] - g[k]) / h  # scaled for a well-conditioned fit
+    polys = [np.polyfit(x, sigma[lo : lo + 5, i], 4) for i in range(3)]
+    if objective == "travel":
+        target = -polys[2]
+    else:  # Qz up to a constant (it is linear in sigma_a, sigma_F)
+        a_max, f_max = norm.as_array()[:2]
+        target = -100.0 * (weights[0] * polys[0] / a_max + weights[1] * polys[1] / f_max)
+    x_lo, x_hi = (g[max(k - 1, 0)] - g[k]) / h, (g[min(k + 1, g.size - 1)] - g[k]) / h
+    roots = np.roots(np.polyder(target))
+    roots = roots.real[(np.abs(roots.imag) < 1e-12) & (roots.real > x_lo) & (roots.real < x_hi)]
+    cand = np.concatenate([np.linspace(x_lo, x_hi, 401), roots])
+    score = np.polyval(target, cand)
+    if objective == "qz":
+        score[TRAVEL_FACTOR * np.polyval(polys[2], cand) > travel_limit] = -np.inf
+    best = int(np.argmax(score))
+    return float(g[k] + h * cand[best]) if np.isfinite(score[best]) else float(g[k])
 
 
 def agrees_with_grid(

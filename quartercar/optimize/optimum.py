@@ -16,10 +16,12 @@ from quartercar.optimize.nlp import (
     IpoptSettings,
     agrees_with_grid,
     grid_start,
+    interpolated_start,
     resolve_travel_limit,
     solve_nlp,
 )
 from quartercar.optimize.sweep import SweepResult
+from quartercar.parallel import run_all
 from quartercar.parameters.core import Study
 from quartercar.response.base import ResponseModel
 from quartercar.units import Result
@@ -138,66 +140,124 @@ def optimize(
     weights = tuple(tuple(w) for w in (weights or params.study.weights))
     Study(weights=weights)  # validates the weight sets
     r_zg = resolve_travel_limit(params.study, travel_limit)
+    cases = list(np.ndindex(len(result.roads), len(result.speeds_kmh)))
+    executor = getattr(model, "executor", None)
+    if executor is not None and hasattr(model, "detached") and len(cases) > 1:
+        # the cases' NLPs run where the sweep ran, each on its own simulations
+        worker = model.detached()
+        tasks = [(worker, result, i, j, weights, r_zg, settings) for i, j in cases]
+        parts = run_all(_case_task, tasks, executor)
+    else:
+        parts = [_case_optima(model, result, i, j, weights, r_zg, settings) for i, j in cases]
+    return [o for part in parts for o in part]
+
+
+def _case_task(task: tuple) -> list[Optimum]:
+    return _case_optima(*task)
+
+
+def _case_optima(
+    model: ResponseModel,
+    result: SweepResult,
+    i: int,
+    j: int,
+    weights: tuple[tuple[float, float], ...],
+    r_zg: float,
+    settings: IpoptSettings,
+) -> list[Optimum]:
+    """The optima of road ``i`` at speed ``j`` of ``result``, one per weight set."""
     g = result.gammas
     step = float(np.max(np.diff(g))) if len(g) > 1 else 0.0
     bounds = (float(g[0]), float(g[-1]))
+    road, v = result.roads[i], result.speeds_kmh[j]
+    norm = result.normalisations(i)[j]
+    s = result.sigma[i, j]
+    fn, p, hess = model.function(road, v)
+    jet = model.jet_function()
+    warm = False
+    if jet is None and hasattr(model, "case_jet_function"):  # simulation, once swept
+        jet = model.case_jet_function(road, v)
+        hess = "exact" if jet is not None else hess
+        warm = jet is not None
+    feasible_grid = TRAVEL_FACTOR * s[:, 2] <= r_zg
     out: list[Optimum] = []
-    for i, road in enumerate(result.roads):
-        norms = result.normalisations(i)
-        for j, v in enumerate(result.speeds_kmh):
-            s = result.sigma[i, j]
-            fn, p, hess = model.function(road, v)
-            jet = model.jet_function()
-            feasible_grid = TRAVEL_FACTOR * s[:, 2] <= r_zg
-            for w in weights:
-                q_grid = qz(s[:, 0], s[:, 1], norms[j], w)
-                k, objective = grid_start(q_grid, feasible_grid, s[:, 2])
-                try:
-                    x, status = solve_nlp(
-                        fn,
-                        p,
-                        norms[j],
-                        w,
-                        r_zg,
-                        bounds[0],
-                        bounds[1],
-                        float(g[k]),
-                        hess,
-                        settings,
-                        objective,
-                        jet,
-                    )
-                except SolverError as exc:
-                    raise SolverError(
-                        f"{exc} (road {road.name}, {v:g} km/h, weights {w}); "
-                        f"grid optimum gamma = {g[k]:.3f}"
-                    ) from None
-                gamma = float(x[0])
-                sig = np.asarray(fn(gamma, p)).ravel()
-                q = float(qz(sig[0], sig[1], norms[j], w))
-                margin = r_zg - TRAVEL_FACTOR * sig[2]
-                feasible = objective == "qz"
-                agrees = agrees_with_grid(gamma, g[k], step, q, float(q_grid[k]), feasible)
-                out.append(
-                    Optimum(
-                        road=road.name,
-                        speed_kmh=v,
-                        weights=(float(w[0]), float(w[1])),
-                        gamma=gamma,
-                        gamma_grid=float(g[k]),
-                        c1=gamma * result.c1kr,
-                        Qz=q,
-                        Qz_grid=float(q_grid[k]),
-                        feasible=feasible,
-                        sigma_a=float(sig[0]),
-                        sigma_F=float(sig[1]),
-                        sigma_uz=float(sig[2]),
-                        travel_margin=float(margin),
-                        solver_status=status,
-                        agrees_with_grid=bool(agrees),
-                        model=result.model,
-                        friction=result.friction,
-                        on_bound=bool(min(gamma - bounds[0], bounds[1] - gamma) <= BOUND_TOL),
-                    )
-                )
+    for w in weights:
+        q_grid = qz(s[:, 0], s[:, 1], norm, w)
+        k, objective = grid_start(q_grid, feasible_grid, s[:, 2])
+        try:
+            x, status = _solve(
+                (fn, p, norm, w, r_zg, *bounds), g, s, k, objective, hess, settings, jet, warm
+            )
+        except SolverError as exc:
+            raise SolverError(
+                f"{exc} (road {road.name}, {v:g} km/h, weights {w}); "
+                f"grid optimum gamma = {g[k]:.3f}"
+            ) from None
+        gamma = float(x[0])
+        sig = np.asarray(fn(gamma, p)).ravel()
+        q = float(qz(sig[0], sig[1], norm, w))
+        margin = r_zg - TRAVEL_FACTOR * sig[2]
+        feasible = objective == "qz"
+        agrees = agrees_with_grid(gamma, g[k], step, q, float(q_grid[k]), feasible)
+        out.append(
+            Optimum(
+                road=road.name,
+                speed_kmh=v,
+                weights=(float(w[0]), float(w[1])),
+                gamma=gamma,
+                gamma_grid=float(g[k]),
+                c1=gamma * result.c1kr,
+                Qz=q,
+                Qz_grid=float(q_grid[k]),
+                feasible=feasible,
+                sigma_a=float(sig[0]),
+                sigma_F=float(sig[1]),
+                sigma_uz=float(sig[2]),
+                travel_margin=float(margin),
+                solver_status=status,
+                agrees_with_grid=bool(agrees),
+                model=result.model,
+                friction=result.friction,
+                on_bound=bool(min(gamma - bounds[0], bounds[1] - gamma) <= BOUND_TOL),
+            )
+        )
     return out
+
+
+def _solve(
+    problem: tuple,
+    g: np.ndarray,
+    s: np.ndarray,
+    k: int,
+    objective: str,
+    hess: str,
+    settings: IpoptSettings,
+    jet: Any,
+    warm: bool,
+) -> tuple[np.ndarray, str]:
+    """Ipopt for one case: warm from the interpolated start, else cold from the grid.
+
+    ``problem`` is ``(fn, p, norm, weights, r_zg, gamma_min, gamma_max)`` of
+    :func:`solve_nlp`. With ``warm`` (a simulated model's case jet: exact
+    gradient, a Hessian from the grid), an optimum more than a quarter grid
+    step inside the domain and the travel constraint inactive around the grid
+    optimum, Ipopt starts warm next to it (:func:`interpolated_start`: a few
+    Newton steps, one simulation each); otherwise, or if that fails, it starts
+    from the grid optimum as a cold interior-point solve.
+    """
+    norm, w, r_zg, lo, hi = problem[2:]
+    x0 = interpolated_start(g, s, k, norm, w, r_zg, objective)
+    step = float(g[1] - g[0]) if len(g) > 1 else 0.0
+    near = s[max(k - 1, 0) : k + 2, 2]
+    warm = (
+        warm
+        and objective == "qz"
+        and min(x0 - lo, hi - x0) > 0.25 * step
+        and TRAVEL_FACTOR * float(np.max(near)) < (1 - 1e-3) * r_zg
+    )
+    if warm:
+        try:
+            return solve_nlp(*problem, x0, hess, settings, objective, jet, warm=True)
+        except SolverError:
+            pass
+    return solve_nlp(*problem, float(g[k]), hess, settings, objective, jet)

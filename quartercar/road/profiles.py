@@ -31,8 +31,8 @@ uniform grid with at least :data:`POINTS_PER_WAVELENGTH` points per shortest
 wavelength in the band and approximated by a periodic cubic spline (computed
 by FFT, see :func:`_periodic_spline`, built on first use), so that
 ``zeta(t) = h(v t)`` and ``zeta'(t) = v h'(v t)`` are smooth at any time.
-The two differ by the spline's interpolation error (a few 1e-5 of the
-sigma's on the paper case, far below their statistical error).
+The two differ by the spline's interpolation error (at most 2e-6 of a
+sigma on the paper case, far below its statistical error).
 
 Measured profile
 ----------------

@@ -5,11 +5,15 @@ the non-linear model (or from the linear one simulated, as a check): the
 sigma's on the gamma grid, from :func:`quartercar.simulate.simulate_sweep`
 (one road realisation per road and speed, shared by every gamma: common
 random numbers), and a CasADi Function ``(gamma, p) -> sigma's`` for Ipopt
-whose gradient is forward/reverse AD through the compiled simulation (Ipopt
-then uses a limited-memory Hessian).
+whose gradient is forward/reverse AD through the compiled simulation. Once
+a case is swept, :meth:`SimulatedModel.case_jet_function` adds a Hessian
+from the grid (the curvature of the cubic spline through the sigma's), so
+Ipopt takes Newton steps from a start next to the optimum: a few tangent
+runs per NLP.
 
-Cases (road, speed) of the sweep run on a ``concurrent.futures.Executor``
-when one is given; results do not depend on it.
+Cases (road, speed) of the sweep, and the NLPs of :func:`quartercar.optimize`
+(on a copy of the model, :meth:`SimulatedModel.detached`), run on a
+``concurrent.futures.Executor`` when one is given; results do not depend on it.
 
 Sensitivities (:meth:`SimulatedModel.sensitivity_function`)
 ------------------------------------------------------------
@@ -117,12 +121,48 @@ class SimulatedModel:
         self.weighting = opts.weighting
         self.executor = executor
         self._functions: dict[tuple[Road, float], tuple[ca.Function, ca.Function]] = {}
+        self._grids: dict[tuple[Road, float], tuple[np.ndarray, np.ndarray]] = {}
+        self._jets: dict[tuple[Road, float], ca.Function] = {}
 
     time_domain = True
 
+    def detached(self) -> SimulatedModel:
+        """A copy without the executor and the callbacks (to send to a worker
+        process), with the grids swept so far (for :meth:`case_jet_function`)."""
+        out = SimulatedModel(self.params, self.name, self.options)
+        out._grids = dict(self._grids)
+        return out
+
     def jet_function(self) -> None:
-        """None: Ipopt differentiates :meth:`function` (exact gradients by forward AD)."""
+        """None: no jet for every case (see :meth:`case_jet_function`)."""
         return None
+
+    def case_jet_function(self, road: Road, speed_kmh: float) -> ca.Function | None:
+        """``(gamma, p) -> (sigma, sigma', sigma'')`` for the NLP of one case, or None.
+
+        ``sigma`` and ``sigma'`` are exact (one tangent run, memoised);
+        ``sigma''`` is that of the cubic spline through this model's last grid
+        of the case (:meth:`grid`), a Hessian accurate enough for Newton steps
+        next to the optimum. None when the case was not swept (Ipopt then
+        differentiates :meth:`function` with a limited-memory Hessian).
+        """
+        key = (road, float(speed_kmh))
+        if key not in self._grids:
+            return None
+        if key not in self._jets:
+            from scipy.interpolate import CubicSpline  # scipy only when optimising
+
+            g, sig = self._grids[key]
+            curv = CubicSpline(g, sig, axis=0)(g, 2)  # (n_gamma, 3), linear between
+            table = ca.interpolant("sigma_curvature", "linear", [g.tolist()], curv.ravel().tolist())
+            fn = self.function(road, key[1])[0]
+            gamma = ca.MX.sym("gamma")
+            p = ca.MX.sym("p", 0)
+            s = fn(gamma, p)
+            self._jets[key] = ca.Function(
+                "sigma_jet_sim", [gamma, p], [s, ca.jacobian(s, gamma), table(gamma)]
+            )
+        return self._jets[key]
 
     def grid(
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
@@ -137,7 +177,12 @@ class SimulatedModel:
         chunks = np.array_split(g, pieces)
         tasks = [(self.params, r, v, c, self.name, self.options) for r, v in cases for c in chunks]
         out = run_all(_sweep_case, tasks, self.executor)
-        return np.concatenate(out).reshape(len(roads), len(speeds_kmh), len(g), 3)
+        sigma = np.concatenate(out).reshape(len(roads), len(speeds_kmh), len(g), 3)
+        if g.size >= 4 and np.all(np.diff(g) > 0):  # for the NLP's Hessian (case_jet_function)
+            for i, j in np.ndindex(sigma.shape[:2]):
+                self._grids[(roads[i], float(speeds_kmh[j]))] = (g.copy(), sigma[i, j].copy())
+                self._jets.pop((roads[i], float(speeds_kmh[j])), None)
+        return sigma
 
     def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:
         """``(gamma, p) -> sigma's`` with the road bound (``p`` is empty)."""
