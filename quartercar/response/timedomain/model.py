@@ -67,10 +67,21 @@ from quartercar.response.timedomain.options import SimulationOptions, resolve_op
 from quartercar.response.timedomain.run import simulate_sweep
 from quartercar.road.profiles import profile_derivative
 
+#: Tasks per worker of a sweep with many cases: cases are batched into this
+#: many tasks per worker, so the per-task overhead of an executor (a few ms
+#: on a distributed one) stays small against the simulations.
+TASKS_PER_WORKER = 8
 
-def _sweep_case(task: tuple) -> np.ndarray:
-    params, road, speed, gammas, model, options = task
-    return simulate_sweep(params, road, speed, gammas, model=model, options=options)
+
+def _sweep_cases(task: tuple) -> np.ndarray:
+    """Sigma's of a batch of ``(road, speed, gammas)`` pieces, stacked."""
+    params, pieces, model, options = task
+    return np.concatenate(
+        [
+            simulate_sweep(params, road, speed, gammas, model=model, options=options)
+            for road, speed, gammas in pieces
+        ]
+    )
 
 
 def _workers(executor: Executor | None) -> int:
@@ -175,8 +186,11 @@ class SimulatedModel:
         workers = _workers(self.executor)
         pieces = max(1, min(len(g), -(-2 * workers // len(cases)))) if workers > 1 else 1
         chunks = np.array_split(g, pieces)
-        tasks = [(self.params, r, v, c, self.name, self.options) for r, v in cases for c in chunks]
-        out = run_all(_sweep_case, tasks, self.executor)
+        work = [(r, v, c) for r, v in cases for c in chunks]
+        n_tasks = min(len(work), TASKS_PER_WORKER * workers)
+        batches = [work[a[0] : a[-1] + 1] for a in np.array_split(np.arange(len(work)), n_tasks)]
+        tasks = [(self.params, b, self.name, self.options) for b in batches]
+        out = run_all(_sweep_cases, tasks, self.executor)
         sigma = np.concatenate(out).reshape(len(roads), len(speeds_kmh), len(g), 3)
         if g.size >= 4 and np.all(np.diff(g) > 0):  # for the NLP's Hessian (case_jet_function)
             for i, j in np.ndindex(sigma.shape[:2]):
