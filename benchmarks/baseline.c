@@ -9,6 +9,8 @@
  * reads a grid value (no spline); zeta' comes from the spectral derivative.
  *
  * Build: cc -O3 -o baseline baseline.c -lm      Run: ./baseline
+ * Other cases: ./baseline SPEED_KMH SD0 FRICTION (default 30 4e-6 150: road B,
+ * 30 km/h, F_T = 150 N), as in each case of `quartercar paper`.
  */
 #include <math.h>
 #include <stdio.h>
@@ -61,13 +63,15 @@ static void rhs(const double *x, double zeta, double zdot, double c1, double *dx
     *fz_out = fz;
 }
 
-int main(void) {
+int main(int argc, char **argv) {
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     double load = (m1 + m2) * g, k2 = 200000;
     b2 = (k2 * d0 - load - 2 * b3 * d0 * d0 * d0) / (d0 * d0);
     b1 = k2 - 2 * b2 * d0 - 3 * b3 * d0 * d0;
-    double v = 30 / 3.6, dt = 0.002, sd0 = 4e-6, lop = 0.1, length = 2000, settle = 10;
+    double v = (argc > 1 ? atof(argv[1]) : 30) / 3.6, sd0 = argc > 2 ? atof(argv[2]) : 4e-6;
+    if (argc > 3) ft = atof(argv[3]);
+    double dt = 0.002, lop = 0.1, length = 2000, settle = 10;
     double dx = v * dt / 2;
     long n = 1;
     while (n * dx < length) n <<= 1;

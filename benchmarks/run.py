@@ -1,26 +1,42 @@
 """Benchmarks: ``python benchmarks/run.py`` prints one table.
 
 Wall-clock timings on this machine; nothing here is a test, and CI times
-nothing. Rows:
+nothing. Every timing is the best of ``--repeat`` runs (default 3), and the
+figures that matter are ratios measured in one run (the machine may be
+shared). Rows (``--rows NAME[,NAME]`` runs some, ``--list`` names them):
 
-* the whole linear study (3 roads x 4 speeds x 26 gamma + 24 NLPs);
-* non-linear RK4 steps per second on one core, all overheads counted
-  (road generation and sampling, call overhead, statistics);
-* the 26-gamma non-linear sweep (road B, 30 km/h, 2 km) with 1 and 2 jobs;
-* that sweep as a whole command run twice (process start included, the
-  second run compile-free) against a plain C pipeline doing the same
+* ``linear``: the whole linear study (3 roads x 4 speeds x 26 gamma + 24 NLPs);
+* ``steps``: non-linear RK4 steps per second on one core, all overheads
+  counted (road generation and sampling, call overhead, statistics), on a new
+  road and with the road shared, and the run with d sigma / d gamma;
+* ``sweep``: the 26-gamma non-linear sweep (road B, 30 km/h, 2 km) with 1 and
+  2 jobs;
+* ``command``: that sweep as a whole command (process start included,
+  compile-free) against a plain C pipeline doing the same
   (``benchmarks/baseline.c``, built here with ``cc -O3``);
-* ``quartercar paper`` wall time (compiled code cached);
-* compile times of the plain, tangent and jet chunks in an empty cache, and
-  the cost of a tangent and a jet run against a plain one;
-* the time-step convergence behind the default dt (2 ms -> 1 ms);
-* the same simulation through ``scipy.integrate.solve_ivp`` (RK45, a Python
-  right-hand side, rtol 1e-6, max_step = dt) on a short road, and the
-  speed-up per simulated second.
+* ``paper``: ``quartercar paper`` wall time (compiled code cached) against
+  the plain C time of its 624 simulations (3 roads x 4 speeds x 26 gamma,
+  with and without friction; one core);
+* ``compile``: compile times of the plain, tangent and jet chunks in an empty
+  cache (the jet chunk is compiled only when first used: sensitivities and
+  the asymmetric damper);
+* ``derivatives``: the cost of a tangent and a jet run against a plain one;
+* ``dt``: the time-step convergence behind the default dt (2 ms -> 1 ms);
+* ``dask``: a 9984-simulation sweep (26 gamma x 12 cases x 32 seeds, roads
+  shortened to 100 m) on a Dask LocalCluster of 2 workers against a local
+  pool of 2 processes (the per-task overhead of the distributed path);
+* ``solve_ivp``: the same simulation through ``scipy.integrate.solve_ivp``
+  (RK45, a Python right-hand side, rtol 1e-6, max_step = dt) on a short
+  road, and the speed-up per simulated second.
+
+``--quick`` takes one run per timing, 4 seeds for ``dask`` and the quick
+paper study. The closing note sets each row beside the figure measured with
+this script on the code before issue 12 (:data:`BEFORE`).
 """
 
 from __future__ import annotations
 
+import argparse
 import math
 import os
 import shutil
@@ -28,16 +44,46 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROWS: list[tuple[str, str, str]] = []
+REPEAT = 3
+QUICK = False
+
+#: Figures of the code before issue 12 (commit 0638b83), measured with this
+#: script on the same 2-core machine, shared with other work: row -> value.
+BEFORE: dict[str, str] = {}
+
+#: The quartercar command line, run with this interpreter (and its PYTHONPATH).
+CLI = [sys.executable, "-m", "quartercar.cli"]
 
 
 def row(name: str, value: str, note: str = "") -> None:
     ROWS.append((name, value, note))
     print(f"  {name}: {value} {note}", file=sys.stderr)
+
+
+def best(call: Callable[[], object], repeat: int | None = None) -> float:
+    """Best wall time [s] of ``repeat`` calls (default :data:`REPEAT`)."""
+    times = []
+    for _ in range(repeat or REPEAT):
+        t0 = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def best_pair(a: Callable[[], object], b: Callable[[], object], repeat: int | None = None):
+    """Best wall times [s] of ``a`` and ``b``, run alternately (for a ratio on a
+    shared machine: a change of load hits both)."""
+    ta, tb = [], []
+    for _ in range(repeat or REPEAT):
+        ta.append(best(a, 1))
+        tb.append(best(b, 1))
+    return min(ta), min(tb)
 
 
 def linear_study() -> None:
@@ -50,9 +96,7 @@ def linear_study() -> None:
     model = LinearSpectral(params)
     optima = optimize(model, sweep(model))
     first = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    optimize(model, sweep(model))
-    again = time.perf_counter() - t0
+    again = best(lambda: optimize(model, sweep(model)))
     row("linear full study", f"{first:.3f} s", f"({again:.3f} s repeated; {len(optima)} NLPs)")
 
 
@@ -62,14 +106,11 @@ def nonlinear_steps() -> None:
 
     params = paper_case()
     simulate(params, Road.iso("B", seed=99), 30.0, 0.3)  # load the compiled code
-    t0 = time.perf_counter()
-    res = simulate(params, Road.iso("B", seed=12345), 30.0, 0.3)  # a road never seen
-    new_road = time.perf_counter() - t0
-    reps = 20
-    t0 = time.perf_counter()
-    for _ in range(reps):
-        res = simulate(params, Road.iso("B", seed=12345), 30.0, 0.3)
-    shared = (time.perf_counter() - t0) / reps
+    seeds = iter(range(12345, 12445))  # a road never seen on every call
+    new_road = best(lambda: simulate(params, Road.iso("B", seed=next(seeds)), 30.0, 0.3))
+    road = Road.iso("B", seed=12345)
+    res = simulate(params, road, 30.0, 0.3)
+    shared = best(lambda: [simulate(params, road, 30.0, 0.3) for _ in range(5)]) / 5
     row(
         "non-linear steps/s, one core (new road)",
         f"{res.steps / new_road / 1e6:.2f} M",
@@ -80,9 +121,8 @@ def nonlinear_steps() -> None:
         f"{res.steps / shared / 1e6:.2f} M",
         f"({shared * 1e3:.1f} ms per simulation)",
     )
-    t0 = time.perf_counter()
-    simulate(params, Road.iso("B", seed=12345), 30.0, 0.3, gradient=True)
-    row("  with d sigma/d gamma (forward AD)", f"{time.perf_counter() - t0:.3f} s", "")
+    grad = best(lambda: simulate(params, road, 30.0, 0.3, gradient=True))
+    row("  with d sigma/d gamma (forward AD)", f"{grad:.3f} s", "")
 
 
 def nonlinear_sweep() -> None:
@@ -91,74 +131,100 @@ def nonlinear_sweep() -> None:
     from quartercar.response import make_model
 
     params = paper_case()
-    roads = [Road.iso("B", seed=777)]
-    t0 = time.perf_counter()
-    sweep(make_model("nonlinear", params), roads=roads, speeds_kmh=[30.0])
-    one = time.perf_counter() - t0
-    with ProcessPoolExecutor(2) as ex:
-        ex.submit(math.sqrt, 1.0).result()  # start the workers
-        t0 = time.perf_counter()
-        sweep(
-            make_model("nonlinear", params, executor=ex),
-            roads=[Road.iso("B", seed=778)],
+    seeds = iter(range(777, 877))
+    one = best(
+        lambda: sweep(
+            make_model("nonlinear", params),
+            roads=[Road.iso("B", seed=next(seeds))],
             speeds_kmh=[30.0],
         )
-        two = time.perf_counter() - t0
-    row("26-gamma non-linear sweep, 1 job", f"{one:.3f} s", "(road B, 30 km/h, 2 km)")
-    row("26-gamma non-linear sweep, 2 jobs", f"{two:.3f} s", "")
+    )
+    with ProcessPoolExecutor(2) as ex:
+        ex.submit(math.sqrt, 1.0).result()  # start the workers
+        two = best(
+            lambda: sweep(
+                make_model("nonlinear", params, executor=ex),
+                roads=[Road.iso("B", seed=next(seeds))],
+                speeds_kmh=[30.0],
+            )
+        )
+    row("26-gamma non-linear sweep, 1 job", f"{one:.3f} s", "(road B, 30 km/h, 2 km, new road)")
+    row("26-gamma non-linear sweep, 2 jobs", f"{two:.3f} s", f"({one / two:.2f}x the 1-job speed)")
+
+
+def _baseline(tmp: str) -> Path | None:
+    """The plain C pipeline built in ``tmp`` (None without a C compiler)."""
+    cc = shutil.which(os.environ.get("CC") or "gcc")
+    if not cc:
+        return None
+    binary = Path(tmp) / "baseline"
+    subprocess.run([cc, "-O3", "-o", str(binary), str(HERE / "baseline.c"), "-lm"], check=True)
+    return binary
 
 
 def whole_command() -> None:
-    exe = shutil.which("quartercar") or ""
-    cmd = ([exe] if exe else [sys.executable, "-m", "quartercar.cli"]) + [
-        "sweep",
-        "--model",
-        "nonlinear",
-        "--road",
-        "B",
-        "--speed",
-        "30",
-        "--jobs",
-        "1",
-        "--json",
-    ]
+    cmd = [*CLI, "sweep", "--model", "nonlinear", "--road", "B", "--speed", "30"]
+    cmd += ["--jobs", "1", "--json"]
     subprocess.run(cmd, check=True, capture_output=True)  # compile-free after this
-    t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, capture_output=True)
-    ours = time.perf_counter() - t0
-    cc = shutil.which(os.environ.get("CC") or "gcc")
-    if not cc:
-        row("sweep command vs plain C", f"{ours:.3f} s", "(no C compiler for the baseline)")
-        return
     with tempfile.TemporaryDirectory() as tmp:
-        binary = Path(tmp) / "baseline"
-        subprocess.run([cc, "-O3", "-o", str(binary), str(HERE / "baseline.c"), "-lm"], check=True)
-        t0 = time.perf_counter()
-        subprocess.run([str(binary)], check=True, capture_output=True)
-        plain = time.perf_counter() - t0
+        binary = _baseline(tmp)
+        if binary is None:
+            ours = best(lambda: subprocess.run(cmd, check=True, capture_output=True))
+            row("sweep command vs plain C", f"{ours:.3f} s", "(no C compiler for the baseline)")
+            return
+        ours, plain = best_pair(
+            lambda: subprocess.run(cmd, check=True, capture_output=True),
+            lambda: subprocess.run([str(binary)], check=True, capture_output=True),
+        )
     row(
-        "sweep command (2nd run) / plain C",
+        "sweep command / plain C",
         f"{ours / plain:.2f} x",
-        f"({ours:.3f} s vs {plain:.3f} s)",
+        f"({ours:.3f} s vs {plain:.3f} s; 26 runs of 125000 steps, 1 core)",
     )
 
 
 def paper() -> None:
-    exe = shutil.which("quartercar") or ""
-    cmd = [exe] if exe else [sys.executable, "-m", "quartercar.cli"]
+    from quartercar.parameters import paper_case
+
+    params = paper_case()
+    study = params.study
+    quick = ["--quick"] if QUICK else []
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run(
-            [*cmd, "paper", "--quick", "--out", tmp], check=False, capture_output=True
+            [*CLI, "paper", "--quick", "--out", tmp], check=False, capture_output=True
         )  # warm the compile cache
-        t0 = time.perf_counter()
-        proc = subprocess.run(
-            [*cmd, "paper", "--out", tmp], capture_output=True, text=True, check=False
-        )
-        wall = time.perf_counter() - t0
+        proc = None
+
+        def once() -> None:
+            nonlocal proc
+            proc = subprocess.run(
+                [*CLI, "paper", *quick, "--out", tmp], capture_output=True, text=True, check=False
+            )
+
+        wall = best(once, 1 if QUICK else 2)
+        binary = _baseline(tmp)
+        plain = 0.0
+        if binary is not None and not QUICK:
+            sd0 = {"B": 4e-6, "C": 16e-6, "D": 64e-6}
+            for cls in study.roads:
+                for v in study.speeds_kmh:
+                    for ft in (params.nonlinear.friction, 0.0):
+                        args = [str(binary), str(v), str(sd0[cls]), str(ft)]
+                        t0 = time.perf_counter()
+                        subprocess.run(args, check=True, capture_output=True)
+                        plain += time.perf_counter() - t0
+    if proc is None or proc.returncode != 0:
+        row("quartercar paper", f"{wall:.1f} s", f"(failed: {proc.stderr.strip()[-80:]})")
+        return
     note = (
-        "(2 cores, compiled code cached)"
-        if proc.returncode == 0
-        else (f"(failed: {proc.stderr.strip()[:80]})")
+        "(quick study)"
+        if QUICK
+        else (
+            f"(2 cores, compiled code cached; plain C, 1 core: {plain:.1f} s for the "
+            f"624 simulations, {wall / plain:.2f}x)"
+            if plain
+            else "(2 cores, compiled code cached)"
+        )
     )
     row("quartercar paper", f"{wall:.1f} s", note)
 
@@ -205,10 +271,9 @@ def solve_ivp_baseline() -> None:
     t0 = time.perf_counter()
     solve_ivp(rhs, (0.0, t_end), np.zeros(4), method="RK45", rtol=1e-6, max_step=DEFAULT_DT)
     ivp = (time.perf_counter() - t0) / t_end
-    res = simulate(params, Road.iso("B", length=2000.0, seed=5), 30.0, 0.3)
-    t0 = time.perf_counter()
-    res = simulate(params, Road.iso("B", length=2000.0, seed=5), 30.0, 0.3)
-    ours = (time.perf_counter() - t0) / (res.steps * res.dt)
+    long_road = Road.iso("B", length=2000.0, seed=5)
+    res = simulate(params, long_road, 30.0, 0.3)
+    ours = best(lambda: simulate(params, long_road, 30.0, 0.3)) / (res.steps * res.dt)
     row(
         "solve_ivp (RK45, Python rhs) per simulated s",
         f"{ivp * 1e3:.1f} ms",
@@ -245,9 +310,10 @@ def compile_times() -> None:
         ).stdout.split()
     secs = dict(zip(out[::2], (float(x) for x in out[1::2]), strict=True))
     row(
-        "compile, empty cache (plain / tangent / jet)",
-        f"{secs['plain']:.1f} s",
-        f"/ {secs['tangent']:.1f} s / {secs['jet']:.1f} s (once)",
+        "compile, empty cache (plain + tangent + jet)",
+        f"{sum(secs.values()):.1f} s",
+        f"({secs['plain']:.1f} + {secs['tangent']:.1f} + {secs['jet']:.1f} s, once; the jet "
+        "only when sensitivities or the asymmetric damper first need it)",
     )
 
 
@@ -260,17 +326,14 @@ def derivative_costs() -> None:
     jet = SigmaJet(params, road, 30.0)
     simulate(params, road, 30.0, 0.3, gradient=True)
     jet.evaluate(0.3)
-    timings = []
-    for call in (
-        lambda: simulate(params, road, 30.0, 0.3),
-        lambda: simulate(params, road, 30.0, 0.3, gradient=True),
-        lambda: jet.evaluate(0.3),
-    ):
-        t0 = time.perf_counter()
-        for _ in range(5):
-            call()
-        timings.append((time.perf_counter() - t0) / 5)
-    plain, tangent, second = timings
+    plain, tangent, second = (
+        best(call)
+        for call in (
+            lambda: simulate(params, road, 30.0, 0.3),
+            lambda: simulate(params, road, 30.0, 0.3, gradient=True),
+            lambda: jet.evaluate(0.3),
+        )
+    )
     row(
         "tangent / jet run vs plain run",
         f"{tangent / plain:.1f} x",
@@ -298,23 +361,81 @@ def dt_convergence() -> None:
     )
 
 
-def main() -> None:
-    print("running benchmarks ...", file=sys.stderr)
-    for bench in (
-        linear_study,
-        nonlinear_steps,
-        nonlinear_sweep,
-        whole_command,
-        solve_ivp_baseline,
-        paper,
+def dask_sweep() -> None:
+    from quartercar.optimize import sweep
+    from quartercar.parameters import Road, paper_case
+    from quartercar.response import make_model
+
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        row("10 000-run sweep, Dask / local pool", "-", "(dask.distributed not installed)")
+        return
+    params = paper_case()
+    seeds = 4 if QUICK else 32
+    roads = [Road.iso(c, length=100.0, seed=s) for c in "BCD" for s in range(seeds)]
+
+    def run(ex: object) -> None:
+        sweep(make_model("nonlinear", params, executor=ex), roads=roads)
+
+    with (
+        ProcessPoolExecutor(2) as pool,
+        LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster,
+        Client(cluster) as client,
     ):
-        bench()
+        ex = client.get_executor()
+        for warm in (pool, ex):
+            sweep(make_model("nonlinear", params, executor=warm), roads=roads[:2])
+        local, dask = best_pair(lambda: run(pool), lambda: run(ex), 1 if QUICK else 2)
+    n = 26 * len(roads) * 4
+    row(
+        "10 000-run sweep, Dask / local pool",
+        f"{dask / local:.2f} x",
+        f"({dask:.1f} s vs {local:.1f} s for {n} runs, 2 workers each; roads of 100 m, "
+        f"{len(roads) * 4} cases of 26 runs)",
+    )
+
+
+BENCHES: dict[str, Callable[[], None]] = {
+    "linear": linear_study,
+    "steps": nonlinear_steps,
+    "sweep": nonlinear_sweep,
+    "command": whole_command,
+    "compile": compile_times,
+    "derivatives": derivative_costs,
+    "dt": dt_convergence,
+    "solve_ivp": solve_ivp_baseline,
+    "dask": dask_sweep,
+    "paper": paper,
+}
+
+
+def main(argv: list[str] | None = None) -> None:
+    global REPEAT, QUICK
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rows", help="comma-separated rows to run (default: all)")
+    ap.add_argument("--list", action="store_true", help="name the rows and exit")
+    ap.add_argument("--quick", action="store_true", help="one run per timing, smaller sweeps")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per timing (the best counts)")
+    args = ap.parse_args(argv)
+    if args.list:
+        print("\n".join(BENCHES))
+        return
+    QUICK = args.quick
+    REPEAT = 1 if args.quick else max(1, args.repeat)
+    names = args.rows.split(",") if args.rows else list(BENCHES)
+    unknown = [n for n in names if n not in BENCHES]
+    if unknown:
+        ap.error(f"unknown rows {', '.join(unknown)}; --list names them")
+    print("running benchmarks ...", file=sys.stderr)
+    for name in names:
+        BENCHES[name]()
     width = max(len(r[0]) for r in ROWS)
     vwidth = max(len(r[1]) for r in ROWS)
-    print(f"{'benchmark':<{width}}  {'result':>{vwidth}}  note")
-    print(f"{'-' * width}  {'-' * vwidth}  ----")
+    print(f"{'benchmark':<{width}}  {'result':>{vwidth}}  {'before':>8}  note")
+    print(f"{'-' * width}  {'-' * vwidth}  {'-' * 8}  ----")
     for name, value, note in ROWS:
-        print(f"{name:<{width}}  {value:>{vwidth}}  {note}")
+        print(f"{name:<{width}}  {value:>{vwidth}}  {BEFORE.get(name, '-'):>8}  {note}")
 
 
 if __name__ == "__main__":
