@@ -112,6 +112,17 @@ def smooth_relu(x: Any, eps: Any) -> Any:
     return ca.if_else(x >= eps, x, ca.if_else(x <= -eps, 0.0, blend))
 
 
+def fast_tanh(x: Any) -> Any:
+    """``tanh(x)`` as ``2 / (1 + exp(-2 x)) - 1``, ``x`` clipped to ``[-20, 20]``.
+
+    One ``exp`` instead of ``tanh`` (about half the cost in the compiled
+    simulation); equal to ``tanh`` within 2e-16 in absolute value (``tanh(20)``
+    is 1 in double precision), and so are its derivatives (0 beyond the clip).
+    """
+    xc = ca.fmin(ca.fmax(x, -20.0), 20.0)
+    return 2.0 / (1.0 + ca.exp(-2.0 * xc)) - 1.0
+
+
 class NonlinearQuarterCar:
     """The non-linear 2-DoF quarter-car, built once.
 
@@ -158,7 +169,7 @@ class NonlinearQuarterCar:
             smooth_step(gv, eps_d)
         )
         damper = c1 * kappa * gv
-        friction = P["friction"] * ca.tanh(v / P["friction_smoothing"])
+        friction = P["friction"] * fast_tanh(v / P["friction_smoothing"])
         susp_dyn = spring_dyn + damper + friction  # Fs1 + Ft1 + Fts1 - m1 g
 
         # tyre
