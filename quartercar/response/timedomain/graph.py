@@ -282,6 +282,11 @@ def _chunk(
     return compiled(chunk, derivatives), n_p
 
 
+#: Steps inlined into one SX block of the tangent chunk (fewer than
+#: :data:`STEPS_PER_BLOCK`: its C compiles in a fraction of the time).
+TANGENT_STEPS_PER_BLOCK = 5
+
+
 @cache
 def _tangent_chunk(model: str, weighting: str = "none") -> ca.Function:
     """Compiled chunk of the state and its tangent with respect to ``c1``.
@@ -290,12 +295,13 @@ def _tangent_chunk(model: str, weighting: str = "none") -> ca.Function:
     block (a Jacobian-vector product generated in SX), so one pass gives the
     statistics and their derivative, about twice the cost of a plain run.
     """
-    a, (acc, cols, c1, p, q), n_p = _block(model, weighting)
+    steps = TANGENT_STEPS_PER_BLOCK
+    a, (acc, cols, c1, p, q), n_p = _block(model, weighting, steps)
     n_acc = _n_acc(weighting)
     dacc = ca.SX.sym("dacc", n_acc)
     da = ca.jtimes(a, ca.vertcat(acc, c1), ca.vertcat(dacc, 1.0))
     block = ca.Function("block_t", [acc, dacc, cols, c1, p, q], [a, da])
-    chain = block.mapaccum("chain_t", BLOCKS_PER_CHUNK, 2)
+    chain = block.mapaccum("chain_t", CHUNK_STEPS // steps, 2)
     acc_m = ca.MX.sym("acc", n_acc)
     dacc_m = ca.MX.sym("dacc", n_acc)
     u_m = ca.MX.sym("U", 4, CHUNK_STEPS)
