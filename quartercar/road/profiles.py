@@ -46,8 +46,10 @@ road under the tyre).
 Integrator samples
 ------------------
 :meth:`RoadProfile.samples` gives ``[zeta, zeta']`` at ``t0 + j dt/2``,
-``j = 0 .. 2 n``: the start, middle and end of every RK4 step. They are
-produced once per road and speed and shared by every damping value.
+``j = 0 .. 2 n``: the start, middle and end of every RK4 step (for a random
+road by one inverse FFT onto that grid when ``v dt / 2`` divides its length,
+see above). They are produced once per road and speed and shared by every
+damping value.
 """
 
 from __future__ import annotations

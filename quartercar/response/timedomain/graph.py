@@ -2,10 +2,11 @@
 
 Method
 ------
-Fixed-step classical RK4. The road input ``[zeta, zeta']`` is sampled from
-the road's cubic spline (:mod:`quartercar.realisation`) at the start, middle
-and end of every step, once per road and speed, and shared by every damping
-value of a sweep (common random numbers).
+Fixed-step classical RK4. The road input ``[zeta, zeta']`` is sampled
+(:meth:`quartercar.road.RoadProfile.samples`: a random road's Fourier series
+itself, or a spline) at the start, middle and end of every step, once per
+road and speed, and shared by every damping value of a sweep (common random
+numbers).
 
 The step is a CasADi SX expression; :data:`STEPS_PER_BLOCK` steps are
 inlined into one SX block, and :data:`BLOCKS_PER_CHUNK` blocks are chained by
