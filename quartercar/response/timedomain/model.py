@@ -181,10 +181,11 @@ class SimulatedModel:
         """Sigma's, shape ``(n_roads, n_speeds, n_gamma, 3)``."""
         g = np.asarray(gammas, dtype=float)
         cases = [(r, float(v)) for r in roads for v in speeds_kmh]
-        # with fewer cases than workers, split each case's gamma grid too
-        # (each piece realises the same road: identical numbers either way)
+        # with few cases per worker, split each case's gamma grid too, so that
+        # cases of unequal length balance (each piece realises the same road:
+        # identical numbers either way)
         workers = _workers(self.executor)
-        pieces = max(1, min(len(g), -(-2 * workers // len(cases)))) if workers > 1 else 1
+        pieces = max(1, min(len(g), -(-4 * workers // len(cases)))) if workers > 1 else 1
         chunks = np.array_split(g, pieces)
         work = [(r, v, c) for r, v in cases for c in chunks]
         n_tasks = min(len(work), TASKS_PER_WORKER * workers)
