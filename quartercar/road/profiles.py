@@ -442,8 +442,11 @@ class PeriodicCubic:
         coef[0, : k_max + 1] = (0.5 * n) * self.harmonics * np.exp(1j * (om * (x0 % period)))
         coef[1, : k_max + 1] = 1j * om * coef[0, : k_max + 1]
         one = irfft(coef, n, axis=1)  # one period from x0: h, h'
-        reps = -(-m // n)
-        return np.ascontiguousarray(np.tile(one, reps)[:, :m].T)
+        out = np.empty((m, 2))
+        for start in range(0, m, n):  # the periods the grid spans (not a loop per step)
+            stop = min(start + n, m)
+            out[start:stop] = one[:, : stop - start].T
+        return out
 
     def _locate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         period = self.x[-1] - self.x[0]
