@@ -85,9 +85,9 @@ class IpoptSettings:
     def options(self, default_hessian: str, warm: bool = False) -> dict[str, Any]:
         """The ``opts`` dictionary given to ``casadi.nlpsol``.
 
-        ``warm``: the start is next to an interior optimum with the travel
-        constraint inactive, so Ipopt starts with a negligible barrier and
-        multipliers (:data:`WARM_START`) and takes Newton steps from it.
+        ``warm``: the start is next to the optimum (inside the bounds), so
+        Ipopt starts with a negligible barrier and the given multipliers
+        (:data:`WARM_START`) and takes Newton steps from it.
         """
         extra = WARM_START if warm else {}
         return extra | {
@@ -191,6 +191,7 @@ def solve_nlp(
     objective: str = "qz",
     jet: ca.Function | None = None,
     warm: bool = False,
+    lam_g0: float = 0.0,
 ) -> tuple[np.ndarray, str]:
     """Solve the NLP for one case; return ``(x*, Ipopt return status)``.
 
@@ -201,8 +202,8 @@ def solve_nlp(
     ``x0`` are the bounds and start of ``x`` (scalars or sequences). ``jet``,
     when the model has one, gives Ipopt the exact derivatives of a
     one-variable problem by the chain rule (see :func:`_nlp_solver`);
-    ``warm`` starts Ipopt as next to an interior optimum
-    (:meth:`IpoptSettings.options`).
+    ``warm`` starts Ipopt as next to the optimum (:meth:`IpoptSettings.options`),
+    with ``lam_g0`` the travel constraint's multiplier there.
 
     Raises
     ------
@@ -228,6 +229,7 @@ def solve_nlp(
         ubx=ubx,
         p=par,
         ubg=0.0 if objective == "qz" else math.inf,
+        lam_g0=lam_g0,
     )
     return np.asarray(sol["x"], dtype=float).ravel(), status
 

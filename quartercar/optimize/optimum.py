@@ -239,25 +239,31 @@ def _solve(
 
     ``problem`` is ``(fn, p, norm, weights, r_zg, gamma_min, gamma_max)`` of
     :func:`solve_nlp`. With ``warm`` (a simulated model's case jet: exact
-    gradient, a Hessian from the grid), an optimum more than a quarter grid
-    step inside the domain and the travel constraint inactive around the grid
-    optimum, Ipopt starts warm next to it (:func:`interpolated_start`: a few
-    Newton steps, one simulation each); otherwise, or if that fails, it starts
-    from the grid optimum as a cold interior-point solve.
+    gradient, a Hessian from the grid) and an optimum more than a quarter grid
+    step inside the domain, Ipopt starts warm next to it
+    (:func:`interpolated_start`; where the travel limit is active around the
+    grid optimum, with its multiplier estimated from the grid): a few Newton
+    steps, one simulation each. Otherwise, or if that fails, it starts from
+    the grid optimum as a cold interior-point solve.
     """
     norm, w, r_zg, lo, hi = problem[2:]
     x0 = interpolated_start(g, s, k, norm, w, r_zg, objective)
     step = float(g[1] - g[0]) if len(g) > 1 else 0.0
     near = s[max(k - 1, 0) : k + 2, 2]
-    warm = (
-        warm
-        and objective == "qz"
-        and min(x0 - lo, hi - x0) > 0.25 * step
-        and TRAVEL_FACTOR * float(np.max(near)) < (1 - 1e-3) * r_zg
-    )
+    inactive = TRAVEL_FACTOR * float(np.max(near)) < (1 - 1e-3) * r_zg
+    warm = warm and objective == "qz" and min(x0 - lo, hi - x0) > 0.25 * step
+    lam = 0.0
+    if warm and not inactive and 0 < k < len(g) - 1:
+        # travel limit active: its multiplier from the grid, -f' / g'
+        q = qz(s[:, 0], s[:, 1], norm, w) / 100.0
+        dq = (q[k + 1] - q[k - 1]) / (2 * step)
+        dg = TRAVEL_FACTOR * (s[k + 1, 2] - s[k - 1, 2]) / (2 * step) / r_zg
+        lam = float(dq / dg) if dg != 0 else 0.0
     if warm:
         try:
-            return solve_nlp(*problem, x0, hess, settings, objective, jet, warm=True)
+            return solve_nlp(
+                *problem, x0, hess, settings, objective, jet, warm=True, lam_g0=max(lam, 0.0)
+            )
         except SolverError:
             pass
     return solve_nlp(*problem, float(g[k]), hess, settings, objective, jet)
