@@ -54,8 +54,23 @@ REPEAT = 3
 QUICK = False
 
 #: Figures of the code before issue 12 (commit 0638b83), measured with this
-#: script on the same 2-core machine, shared with other work: row -> value.
-BEFORE: dict[str, str] = {}
+#: script row by row alternately with the code after it, on the same 2-core
+#: machine while it was shared with other work (load 2-5): row -> value.
+BEFORE: dict[str, str] = {
+    "linear full study": "1.026 s",
+    "non-linear steps/s, one core (new road)": "1.22 M",
+    "non-linear steps/s, one core (road shared)": "3.38 M",
+    "  with d sigma/d gamma (forward AD)": "0.067 s",
+    "26-gamma non-linear sweep, 1 job": "1.225 s",
+    "26-gamma non-linear sweep, 2 jobs": "0.667 s",
+    "sweep command / plain C": "2.65 x",
+    "compile, empty cache (plain + tangent + jet)": "18.9 s",
+    "tangent / jet run vs plain run": "1.8 x",
+    "dt 2 ms -> 1 ms, largest change of a sigma": "2.5e-05",
+    "solve_ivp (RK45, Python rhs) per simulated s": "94.9 ms",
+    "10 000-run sweep, Dask / local pool": "1.29 x",
+    "quartercar paper": "32.5 s",
+}
 
 #: The quartercar command line, run with this interpreter (and its PYTHONPATH).
 CLI = [sys.executable, "-m", "quartercar.cli"]
@@ -436,6 +451,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f"{'-' * width}  {'-' * vwidth}  {'-' * 8}  ----")
     for name, value, note in ROWS:
         print(f"{name:<{width}}  {value:>{vwidth}}  {BEFORE.get(name, '-'):>8}  {note}")
+    print("before: the code before issue 12, measured with this script (see BEFORE)")
 
 
 if __name__ == "__main__":
