@@ -122,8 +122,6 @@ def optimum_sensitivity(
     travel_limit : float, optional
         ``r_zg`` [m] (default ``params.study.travel_limit``).
     """
-    if not hasattr(model, "sensitivity_function"):
-        raise ParameterError(f"the {model.name} model does not provide sensitivities")
     params = model.params
     study = study or params.study
     r_zg = resolve_travel_limit(study, travel_limit)

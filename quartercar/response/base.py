@@ -30,6 +30,8 @@ class ResponseModel(Protocol):
     time_domain : bool
         Whether the statistics come from simulation (True) or from the
         spectral quadrature (False).
+    executor : concurrent.futures.Executor or None
+        Where the model's sweeps and NLPs run (None: in this process).
     """
 
     name: str
@@ -37,6 +39,7 @@ class ResponseModel(Protocol):
     friction: float
     weighting: str
     time_domain: bool
+    executor: Any
 
     def grid(
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
@@ -57,6 +60,15 @@ class ResponseModel(Protocol):
     def jet_function(self) -> ca.Function | None:
         """``(gamma, p) -> (sigma, sigma', sigma'')`` for exact NLP derivatives,
         or None when the model has none (Ipopt then differentiates ``function``)."""
+        ...
+
+    def case_jet_function(self, road: Road, speed_kmh: float) -> ca.Function | None:
+        """A jet like :meth:`jet_function` for one swept case (a simulated model's
+        Hessian from its grid), or None."""
+        ...
+
+    def detached(self) -> ResponseModel:
+        """A copy that can be sent to a worker process (no executor, no callbacks)."""
         ...
 
     def sensitivity_function(

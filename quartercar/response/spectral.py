@@ -307,6 +307,7 @@ class LinearSpectral:
     name = "linear"
     friction = 0.0
     time_domain = False
+    executor = None
 
     def __init__(
         self,
@@ -318,6 +319,14 @@ class LinearSpectral:
         self.settings = settings
         self.weighting = weighting
         self._fn = spectral_sigma_function(settings, weighting)
+
+    def case_jet_function(self, road: Road, speed_kmh: float) -> None:
+        """None: :meth:`jet_function` serves every case."""
+        return None
+
+    def detached(self) -> LinearSpectral:
+        """This model (it holds no callbacks or executor)."""
+        return self
 
     def with_params(self, params: Params) -> LinearSpectral:
         """The same model (quadrature, weighting) for other parameters.

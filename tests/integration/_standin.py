@@ -22,9 +22,16 @@ class StandInNonlinear:
     name = "nonlinear"
     time_domain = True
     weighting = "none"
+    executor = None
 
     def jet_function(self):
         return None
+
+    def case_jet_function(self, road, speed_kmh):
+        return None
+
+    def detached(self):
+        return self
 
     def __init__(self, params, friction=None, **options):
         self.params = params

@@ -40,14 +40,14 @@ DESIGN = {
             "--jobs",
             "1",
         ],
-        {"friction_sweep.png", "friction_sweep.pdf", "friction_sweep.json"},
+        {"friction_sweep.png", "friction_sweep.pdf", "friction_sweep.json", "friction_sweep.csv"},
     ),
-    "pareto_front.py": (["--n-weights", "3"], {"pareto.png", "pareto.pdf", "pareto.json"}),
+    "pareto_front.py": (["--n-weights", "3"], {"pareto.png", "pareto.pdf", "pareto.json", "pareto.csv"}),
     "optimum_spread.py": (
         ["--realisations", "2", "--lengths", "150", "300", "--gamma-step", "0.1", "--jobs", "1"],
-        {"confidence.png", "confidence.pdf", "confidence.json"},
+        {"confidence.png", "confidence.pdf", "confidence.json", "confidence.csv"},
     ),
-    "sensitivity_tornado.py": ([], {"sensitivity.png", "sensitivity.pdf", "sensitivity.json"}),
+    "sensitivity_tornado.py": ([], {"sensitivity.png", "sensitivity.pdf", "sensitivity.json", "sensitivity.csv"}),
 }
 
 
@@ -66,7 +66,7 @@ def test_design_driver_writes_its_files(name, tmp_path, monkeypatch, capsys) -> 
     assert exc.value.code == 0, capsys.readouterr().err
     assert {p.name for p in tmp_path.iterdir()} == files
     for f in tmp_path.iterdir():
-        assert f.stat().st_size > 500
+        assert f.stat().st_size > (100 if f.suffix == ".csv" else 500)
 
 
 def test_iso2631_driver_prints_both_tables(monkeypatch, capsys) -> None:
