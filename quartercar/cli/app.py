@@ -11,14 +11,14 @@ from collections.abc import Sequence
 from quartercar.cli.args import build_parser
 from quartercar.cli.classify_command import cmd_classify
 from quartercar.cli.commands import cmd_optimize, cmd_paper, cmd_simulate, cmd_sweep
-from quartercar.cli.design_command import cmd_design
-from quartercar.cli.design_commands import (
+from quartercar.cli.study_commands import (
     cmd_asymmetric,
     cmd_confidence,
     cmd_friction,
     cmd_pareto,
     cmd_sensitivity,
 )
+from quartercar.cli.usage_command import cmd_design
 from quartercar.errors import OutputPathError, QuartercarError, QuartercarWarning
 from quartercar.io import interrupt_status, signal_policy
 

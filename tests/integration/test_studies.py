@@ -42,12 +42,18 @@ DESIGN = {
         ],
         {"friction_sweep.png", "friction_sweep.pdf", "friction_sweep.json", "friction_sweep.csv"},
     ),
-    "pareto_front.py": (["--n-weights", "3"], {"pareto.png", "pareto.pdf", "pareto.json", "pareto.csv"}),
+    "pareto_front.py": (
+        ["--n-weights", "3"],
+        {"pareto.png", "pareto.pdf", "pareto.json", "pareto.csv"},
+    ),
     "optimum_spread.py": (
         ["--realisations", "2", "--lengths", "150", "300", "--gamma-step", "0.1", "--jobs", "1"],
         {"confidence.png", "confidence.pdf", "confidence.json", "confidence.csv"},
     ),
-    "sensitivity_tornado.py": ([], {"sensitivity.png", "sensitivity.pdf", "sensitivity.json", "sensitivity.csv"}),
+    "sensitivity_tornado.py": (
+        [],
+        {"sensitivity.png", "sensitivity.pdf", "sensitivity.json", "sensitivity.csv"},
+    ),
 }
 
 

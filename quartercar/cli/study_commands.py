@@ -1,5 +1,5 @@
-"""The design-study sub-commands: sensitivity, friction, pareto, confidence,
-asymmetric.
+"""The sub-commands of the studies beyond the paper: sensitivity, friction,
+pareto, confidence, asymmetric.
 """
 
 from __future__ import annotations
