@@ -155,15 +155,10 @@ class _Context:
 
 def _linear_findings(c: _Context) -> list[Finding]:
     """1. linear optimum 0.31 / 0.32"""
-    ps, w_sets, _quick_why, lin, _nl, _nf, free = (
-        c.ps,
-        c.w_sets,
-        c.quick_why,
-        c.lin,
-        c.nl,
-        c.nf,
-        c.free,
-    )
+    ps = c.ps
+    w_sets = c.w_sets
+    lin = c.lin
+    free = c.free
     out: list[Finding] = []
     if lin:
         parts, ok_all, binding = [], True, []
@@ -227,15 +222,11 @@ def _linear_findings(c: _Context) -> list[Finding]:
 
 def _friction_findings(c: _Context) -> list[Finding]:
     """3-6. non-linear with friction"""
-    ps, w_sets, quick_why, lin, nl, _nf, _free = (
-        c.ps,
-        c.w_sets,
-        c.quick_why,
-        c.lin,
-        c.nl,
-        c.nf,
-        c.free,
-    )
+    ps = c.ps
+    w_sets = c.w_sets
+    quick_why = c.quick_why
+    lin = c.lin
+    nl = c.nl
     out: list[Finding] = []
     if lin and nl:
         lin_c, nl_c = _by_case(lin), _by_case(nl)
@@ -312,15 +303,8 @@ def _friction_findings(c: _Context) -> list[Finding]:
 
 def _weight_set_findings(c: _Context) -> list[Finding]:
     """7. weight set 2 above set 1, per model"""
-    ps, w_sets, _quick_why, _lin, _nl, _nf, _free = (
-        c.ps,
-        c.w_sets,
-        c.quick_why,
-        c.lin,
-        c.nl,
-        c.nf,
-        c.free,
-    )
+    ps = c.ps
+    w_sets = c.w_sets
     out: list[Finding] = []
     if len(w_sets) >= 2:
         parts, ok_all, any_run = [], True, False
@@ -356,15 +340,11 @@ def _weight_set_findings(c: _Context) -> list[Finding]:
 
 def _no_friction_findings(c: _Context) -> list[Finding]:
     """8-9. non-linear without friction"""
-    ps, w_sets, quick_why, lin, _nl, nf, _free = (
-        c.ps,
-        c.w_sets,
-        c.quick_why,
-        c.lin,
-        c.nl,
-        c.nf,
-        c.free,
-    )
+    ps = c.ps
+    w_sets = c.w_sets
+    quick_why = c.quick_why
+    lin = c.lin
+    nf = c.nf
     out: list[Finding] = []
     if nf:
         nf_c = _by_case(nf)
@@ -421,15 +401,8 @@ def _no_friction_findings(c: _Context) -> list[Finding]:
 
 def _travel_sigma_findings(c: _Context) -> list[Finding]:
     """10. sigma_uz lower for the non-linear model"""
-    ps, _w_sets, quick_why, _lin, _nl, _nf, _free = (
-        c.ps,
-        c.w_sets,
-        c.quick_why,
-        c.lin,
-        c.nl,
-        c.nf,
-        c.free,
-    )
+    ps = c.ps
+    quick_why = c.quick_why
     out: list[Finding] = []
     if ps.has("linear") and ps.has("nonlinear"):
         a = ps.sweeps["linear"].sigma[..., 2]
@@ -453,15 +426,8 @@ def _travel_sigma_findings(c: _Context) -> list[Finding]:
 
 def _feasibility_findings(c: _Context) -> list[Finding]:
     """11-12. feasibility patterns"""
-    ps, _w_sets, quick_why, _lin, _nl, _nf, _free = (
-        c.ps,
-        c.w_sets,
-        c.quick_why,
-        c.lin,
-        c.nl,
-        c.nf,
-        c.free,
-    )
+    ps = c.ps
+    quick_why = c.quick_why
     out: list[Finding] = []
     r_zg = ps.study.travel_limit
     expect = {
