@@ -75,3 +75,11 @@ def test_03_design_studies_runs(tmp_path, monkeypatch) -> None:
     images = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
     assert len(images) >= 4
     assert max(_images_per_cell(nb)) == 1
+
+
+def test_04_usage_profile_runs(tmp_path, monkeypatch) -> None:
+    nb = _execute("04_usage_profile", tmp_path, monkeypatch)
+    text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    assert "quick mode" in text and "grid check (gamma grid)" in text
+    assert "grid check (11x11 grid)" in text and "non-linear design" in text
+    assert sum(_images_per_cell(nb)) >= 2 and max(_images_per_cell(nb)) == 1
