@@ -77,19 +77,37 @@ def load_params(path: str | Path) -> Params:
         If a key is unknown, missing, of the wrong type or non-physical.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputFileError(f"{p}: parameter file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputFileError(f"{p}: cannot read parameter file ({exc})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(f"{p}: invalid TOML: {exc}") from None
+    data, text = read_toml(p, "parameter file")
     params = params_from_dict(data, source=str(p), text=text, base_dir=p.parent)
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
     return replace(params, source=str(p), source_sha256=digest)
+
+
+def read_toml(path: Path, what: str) -> tuple[dict[str, Any], str]:
+    """``(data, text)`` of a TOML file; errors name the file and ``what`` it is.
+
+    Parameters
+    ----------
+    path : Path
+        The file.
+    what : str
+        What the file is, for the messages (``"parameter file"``, ...).
+
+    Raises
+    ------
+    InputFileError
+        If the file is missing, unreadable or not valid TOML.
+    """
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputFileError(f"{path}: {what} not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputFileError(f"{path}: cannot read {what} ({exc})") from None
+    try:
+        return tomllib.loads(text), text
+    except tomllib.TOMLDecodeError as exc:
+        raise InputFileError(f"{path}: invalid TOML: {exc}") from None
 
 
 def _line_of(text: str | None, table: str, key: str) -> str:

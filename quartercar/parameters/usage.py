@@ -25,15 +25,14 @@ from __future__ import annotations
 
 import math
 import re
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from quartercar.errors import InputFileError, ParameterError
+from quartercar.errors import ParameterError
 from quartercar.parameters.core import ISO_CLASSES, NonlinearParams, Vehicle, field_names
-from quartercar.parameters.loader import _line_of, _suggest
+from quartercar.parameters.loader import _line_of, _suggest, read_toml
 
 #: Keys of [vehicle] and [nonlinear] that can be design variables (numbers).
 VEHICLE_VARIABLES: tuple[str, ...] = tuple(field_names(Vehicle))
@@ -254,16 +253,7 @@ def load_usage(path: str | Path) -> UsageProfile:
         message names the file, the key and its line.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputFileError(f"{p}: usage file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputFileError(f"{p}: cannot read usage file ({exc})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(f"{p}: invalid TOML: {exc}") from None
+    data, text = read_toml(p, "usage file")
     return usage_from_dict(data, source=str(p), text=text, folder=p.parent)
 
 
