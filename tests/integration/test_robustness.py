@@ -66,10 +66,18 @@ def test_sigterm_during_paper_leaves_no_partial_results(tmp_path: Path) -> None:
         stderr=subprocess.PIPE,
         text=True,
     )
-    time.sleep(2.0)  # inside the study (the quick study takes longer than this)
+    # wait until the study is under way: Ipopt's plugin is loaded by the first
+    # optimum (a fixed sleep may end while a loaded machine is still importing)
+    maps = Path(f"/proc/{proc.pid}/maps")
+    deadline = time.monotonic() + 120
+    while proc.poll() is None and time.monotonic() < deadline:
+        if maps.exists() and "ipopt" in maps.read_text():
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the study ended before it could be interrupted"
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode in (130, 143), err
+    assert proc.returncode == 143, err  # the signal policy: SIGTERM exits 143
     assert "Traceback" not in err
     assert not out.exists() or list(out.iterdir()) == []
 
