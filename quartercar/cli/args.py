@@ -16,7 +16,6 @@ import math
 from typing import Any, NoReturn
 
 from quartercar import __version__
-from quartercar.cli.classify_command import add_classify
 from quartercar.parameters.core import ISO_CLASSES, SPEED_MAX_KMH
 
 
@@ -199,18 +198,28 @@ def _profile_flags(p: argparse.ArgumentParser, replaces: str = "--road") -> None
         help=f"measured road profile (CSV of distance [m], height; or OpenCRG .crg) "
         f"instead of {replaces}; the linear model is then simulated",
     )
+    _height_unit(p)
+
+
+def _height_unit(p: argparse.ArgumentParser) -> None:
+    """``--height-unit m|mm``: the unit of a CSV profile's heights."""
     p.add_argument(
         "--height-unit",
         choices=["m", "mm"],
         default="m",
-        help="unit of the heights of a CSV --profile (default m)",
+        help="unit of the heights of a CSV profile (default m)",
     )
+
+
+def _output_flags(p: argparse.ArgumentParser) -> None:
+    """``--json`` and ``--debug``, which every sub-command has."""
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
 
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
-    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    p.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+    _output_flags(p)
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
 
 
@@ -536,6 +545,25 @@ def _add_design(sub: Any) -> None:
     _common(p)
 
 
+def _add_classify(sub: Any) -> None:
+    """The ``classify`` sub-command's flags."""
+    p = sub.add_parser(
+        "classify", help="ISO 8608 class, PSD fit and IRI of a measured road profile"
+    )
+    p.add_argument(
+        "profile",
+        metavar="PROFILE",
+        help="profile file: CSV of distance [m], height, or OpenCRG (.crg, plain text)",
+    )
+    _height_unit(p)
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="also write classify.json, classify.csv (segments) and the figure into DIR",
+    )
+    _output_flags(p)
+
+
 def _add_paper(sub: Any) -> None:
     """The ``paper`` sub-command's flags."""
     pp = sub.add_parser("paper", help="reproduce the paper's study: figures 2-5, tables, report")
@@ -574,5 +602,5 @@ def build_parser() -> argparse.ArgumentParser:
     _add_asymmetric(sub)
     _add_paper(sub)
     _add_design(sub)
-    add_classify(sub)
+    _add_classify(sub)
     return parser

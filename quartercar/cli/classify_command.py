@@ -12,32 +12,6 @@ from quartercar.cli.output import _emit, _table
 from quartercar.io import to_jsonable
 
 
-def add_classify(subparsers: Any) -> argparse.ArgumentParser:
-    """Add the ``classify`` sub-command to ``subparsers`` (of :func:`build_parser`)."""
-    p = subparsers.add_parser(
-        "classify", help="ISO 8608 class, PSD fit and IRI of a measured road profile"
-    )
-    p.add_argument(
-        "profile",
-        metavar="PROFILE",
-        help="profile file: CSV of distance [m], height, or OpenCRG (.crg, plain text)",
-    )
-    p.add_argument(
-        "--height-unit",
-        choices=["m", "mm"],
-        default="m",
-        help="unit of the CSV height column (default m)",
-    )
-    p.add_argument(
-        "--out",
-        metavar="DIR",
-        help="also write classify.json, classify.csv (segments) and the figure into DIR",
-    )
-    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    p.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
-    return p
-
-
 def _text(result: Any) -> str:
     fit = result.fit
     pct = f"{100 * fit.level:g} %"
