@@ -20,6 +20,7 @@ from quartercar.cli.output import (
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
+from quartercar.plotting.sweep import plot_sweep_qz
 from quartercar.units import units_of
 
 
@@ -46,7 +47,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         "assumed": assumed_in_use(params),
         "units": units_of([*records[0], "omega01", "f01", "c1kr", "travel_limit"]),
     }
-    data["files"] = _write_study(args, "sweep", _sweep_figure(result, study), data, records)
+    data["files"] = _write_study(args, "sweep", plot_sweep_qz(result, study), data, records)
     rows = [
         [
             r["road"],
@@ -106,7 +107,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         "units": units_of([*records[0], "omega01", "c1kr", "travel_limit"]),
     }
     data["files"] = _write_study(
-        args, "optimize", _sweep_figure(result, study, optima), data, records
+        args, "optimize", plot_sweep_qz(result, study, optima), data, records
     )
     notes = []
     for o in optima:
@@ -153,35 +154,6 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     )
     _emit(args, data, text)
     return 0
-
-
-def _sweep_figure(result: Any, study: Any, optima: Any = ()) -> Any:
-    """sigma_a, sigma_F, sigma_uz and Qz against gamma, one row per road."""
-    from quartercar.plotting.base import new_figure
-    from quartercar.plotting.sweep import plot_qz, plot_sigma
-
-    n = len(result.roads)
-    fig, axes = new_figure(figsize=(15.0, 3.4 * n), nrows=n, ncols=4, squeeze=False)
-    for i, road in enumerate(result.roads):
-        for column in range(3):
-            plot_sigma(axes[i][column], result, i, column)
-        mine = [o for o in optima if o.road == road.name]
-        plot_qz(axes[i][3], result, i, study.weights, study.travel_limit, mine)
-        axes[i][0].set_title(f"road {road.name}, {result.model} model", loc="left", fontsize=9)
-    from matplotlib.lines import Line2D
-
-    from quartercar.plotting.base import SPEED_COLOURS
-    from quartercar.plotting.sweep import SET_LINESTYLES
-
-    handles = [
-        Line2D([], [], color=SPEED_COLOURS[j % len(SPEED_COLOURS)], label=f"{v:g} km/h")
-        for j, v in enumerate(result.speeds_kmh)
-    ] + [
-        Line2D([], [], color="k", linestyle=style, label=f"Qz, w = {w[0]:g}/{w[1]:g}")
-        for style, w in zip(SET_LINESTYLES, study.weights, strict=False)
-    ]
-    axes[0][3].legend(handles=handles, fontsize=7, loc="lower right")
-    return fig
 
 
 def cmd_paper(args: argparse.Namespace) -> int:

@@ -65,17 +65,23 @@ def _source_line(params: Params) -> str:
     )
 
 
+def _with_provenance(args: argparse.Namespace, data: dict[str, Any]) -> dict[str, Any]:
+    """``data`` with the run's ``provenance`` when the command loaded parameters."""
+    params = getattr(args, "loaded_params", None)
+    if params is None or "provenance" in data:
+        return data
+    from quartercar.parameters.provenance import provenance
+
+    return {**data, "provenance": provenance(params, getattr(args, "model_options", None))}
+
+
 def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
     """Print ``data`` as one JSON object (``--json``) or ``text``.
 
     The JSON gains the run's ``provenance`` (parameters, their file, the
     model options, versions, time) when the command loaded parameters.
     """
-    params = getattr(args, "loaded_params", None)
-    if params is not None and "provenance" not in data:
-        from quartercar.parameters.provenance import provenance
-
-        data = {**data, "provenance": provenance(params, getattr(args, "model_options", None))}
+    data = _with_provenance(args, data)
     if args.json:
         sys.stdout.write(json.dumps(to_jsonable(data)) + "\n")
     else:
@@ -125,11 +131,7 @@ def _write_study(
     from quartercar.io import write_files
     from quartercar.plotting.base import figure_bytes
 
-    params = getattr(args, "loaded_params", None)
-    if params is not None and "provenance" not in data:
-        from quartercar.parameters.provenance import provenance
-
-        data = {**data, "provenance": provenance(params, getattr(args, "model_options", None))}
+    data = _with_provenance(args, data)
     fig.tight_layout()
     files = {
         f"{stem}.png": figure_bytes(fig, "png"),

@@ -71,6 +71,7 @@ _UNITS = {
 def results_json(ps: PaperStudy) -> dict[str, Any]:
     """The content of ``results.json``: every sigma, the optima and the setup."""
     assumed = assumed_in_use(ps.params)
+    record = provenance(ps.params, ps.nonlinear_options)
     return {
         "title": "Lozia & Zdanowicz (2016) study reproduced by quartercar",
         "quartercar_version": __version__,
@@ -82,8 +83,8 @@ def results_json(ps: PaperStudy) -> dict[str, Any]:
         "tyre_b1": _tyre(ps)[0],
         "tyre_b2": _tyre(ps)[1],
         "case": ps.case,
-        "parameters": provenance(ps.params)["parameters"],
-        "provenance": provenance(ps.params, ps.nonlinear_options),
+        "parameters": record["parameters"],
+        "provenance": record,
         "assumed": assumed,
         "assumed_values": {k: ASSUMED[k] for k in assumed},
         "study": {

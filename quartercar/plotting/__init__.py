@@ -17,7 +17,7 @@ from quartercar.plotting.figures import (
     fig4_qz,
     fig5_qz_no_friction,
 )
-from quartercar.plotting.sweep import plot_qz, plot_sigma, plot_sweep
+from quartercar.plotting.sweep import plot_qz, plot_sigma, plot_sweep, plot_sweep_qz
 
 __all__ = [
     "FIGURES",
@@ -34,6 +34,7 @@ __all__ = [
     "plot_qz",
     "plot_sigma",
     "plot_sweep",
+    "plot_sweep_qz",
     "plot_spread",
     "plot_tornado",
 ]

@@ -224,3 +224,40 @@ def plot_sweep(result: SweepResult, road: str | None = None, axes: Any = None) -
         ax.set_title(f"road {names[i]}, {result.model} model")
     axes[-1].legend([f"{v:g} km/h" for v in result.speeds_kmh], fontsize=8)
     return fig
+
+
+def plot_sweep_qz(result: SweepResult, study: Any, optima: Sequence[Optimum] = ()) -> Any:
+    """sigma_a, sigma_F, sigma_uz and Qz against gamma, one row per road (a new figure).
+
+    Parameters
+    ----------
+    result : SweepResult
+        The sweep.
+    study : Study
+        Its weight sets and travel limit (for Qz and the infeasible stretches).
+    optima : sequence of Optimum
+        Optima to mark on the Qz panels.
+    """
+    from quartercar.plotting.base import new_figure
+
+    n = len(result.roads)
+    fig, axes = new_figure(figsize=(15.0, 3.4 * n), nrows=n, ncols=4, squeeze=False)
+    for i, road in enumerate(result.roads):
+        for column in range(3):
+            plot_sigma(axes[i][column], result, i, column)
+        mine = [o for o in optima if o.road == road.name]
+        plot_qz(axes[i][3], result, i, study.weights, study.travel_limit, mine)
+        axes[i][0].set_title(f"road {road.name}, {result.model} model", loc="left", fontsize=9)
+    from matplotlib.lines import Line2D
+
+    from quartercar.plotting.base import SPEED_COLOURS
+
+    handles = [
+        Line2D([], [], color=SPEED_COLOURS[j % len(SPEED_COLOURS)], label=f"{v:g} km/h")
+        for j, v in enumerate(result.speeds_kmh)
+    ] + [
+        Line2D([], [], color="k", linestyle=style, label=f"Qz, w = {w[0]:g}/{w[1]:g}")
+        for style, w in zip(SET_LINESTYLES, study.weights, strict=False)
+    ]
+    axes[0][3].legend(handles=handles, fontsize=7, loc="lower right")
+    return fig
