@@ -28,6 +28,7 @@ shared). Rows (``--rows NAME[,NAME]`` runs some, ``--list`` names them):
 * ``design``: a usage-profile design (non-linear, 2 cases x c1) against the
   26-gamma sweep of its cases, and 4 cases x 2 variables (non-linear and
   linear);
+* ``reader``: reading a measured profile, a CSV of 10^6 rows;
 * ``solve_ivp``: the same simulation through ``scipy.integrate.solve_ivp``
   (RK45, a Python right-hand side, rtol 1e-6, max_step = dt) on a short
   road, and the speed-up per simulated second.
@@ -442,6 +443,23 @@ def usage_design() -> None:
     )
 
 
+def profile_reader() -> None:
+    """Reading a measured profile: a CSV of 10^6 rows (distance, height)."""
+    import tempfile
+
+    import numpy as np
+
+    from quartercar.road.readers import read_csv
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "big.csv"
+        x = 0.01 * np.arange(1_000_000)
+        np.savetxt(path, np.column_stack([x, 1e-3 * np.sin(0.7 * x)]), delimiter=",",
+                   fmt="%.6f", header="distance,height")  # fmt: skip
+        t = best(lambda: read_csv(path))
+    row("CSV profile reader, 10^6 rows", f"{t:.3f} s", "(numpy in one pass)")
+
+
 def dask_sweep() -> None:
     from quartercar.optimize import sweep
     from quartercar.parameters import Road, paper_case
@@ -489,6 +507,7 @@ BENCHES: dict[str, Callable[[], None]] = {
     "dask": dask_sweep,
     "design": usage_design,
     "paper": paper,
+    "reader": profile_reader,
 }
 
 

@@ -135,9 +135,9 @@ def smooth_relu(x: Any, eps: Any) -> Any:
 def fast_tanh(x: Any) -> Any:
     """``tanh(x)`` as ``2 / (1 + exp(-2 x)) - 1``, ``x`` clipped to ``[-20, 20]``.
 
-    One ``exp`` instead of ``tanh`` (about half the cost in the compiled
-    simulation); equal to ``tanh`` within 2e-16 in absolute value (``tanh(20)``
-    is 1 in double precision), and so are its derivatives (0 beyond the clip).
+    One ``exp`` instead of libm's ``tanh`` in every RK4 stage; equal to
+    ``tanh`` within 2e-16 in absolute value (``tanh(20)`` is 1 in double
+    precision), and so are its derivatives (0 beyond the clip).
     """
     xc = ca.fmin(ca.fmax(x, -20.0), 20.0)
     return 2.0 / (1.0 + ca.exp(-2.0 * xc)) - 1.0

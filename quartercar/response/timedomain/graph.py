@@ -322,7 +322,8 @@ def _tangent_chunk(model: str, weighting: str = "none") -> ca.Function:
 
     ``(acc, dacc, U, c1, p, q) -> (acc, dacc)``: forward-mode AD of the RK4
     block (a Jacobian-vector product generated in SX), so one pass gives the
-    statistics and their derivative, about twice the cost of a plain run.
+    statistics and their derivative (``benchmarks/run.py --rows derivatives``
+    prints its cost against a plain run).
     """
     steps = TANGENT_STEPS_PER_BLOCK
     a, (acc, cols, c1, p, q), n_p = _block(model, weighting, steps)

@@ -4,7 +4,6 @@ written here that reads back."""
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -168,16 +167,13 @@ def test_opencrg_errors(tmp_path):
         read_profile_data(f, "mm")
 
 
-@pytest.mark.slow
-def test_csv_reader_speed_on_a_million_rows(tmp_path):
+def test_csv_reader_on_a_million_rows(tmp_path):
+    """A large file is read whole (its speed is a row of benchmarks/run.py)."""
     n = 1_000_000
     x = 0.01 * np.arange(n)
     h = 1e-3 * np.sin(0.7 * x)
     f = tmp_path / "big.csv"
     np.savetxt(f, np.column_stack([x, h]), delimiter=",", fmt="%.6f", header="distance,height")
-    t0 = time.perf_counter()
     d = read_csv(f)
-    elapsed = time.perf_counter() - t0
     assert d.height.size == n and not d.resampled
     assert math.isclose(d.spacing, 0.01, rel_tol=1e-9)
-    assert elapsed < 1.0, f"read 1e6 rows in {elapsed:.2f} s"
