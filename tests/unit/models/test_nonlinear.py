@@ -155,3 +155,16 @@ def test_params_friction_override():
     p = NonlinearQuarterCar.params(VEHICLE, NonlinearParams(), friction=42.0)
     assert p[IDX["friction"]] == 42.0
     assert len(p) == len(NONLINEAR_PARAMS)
+
+
+def test_fast_tanh_is_tanh_and_so_is_its_derivative() -> None:
+    import casadi as ca
+
+    from quartercar.models.nonlinear import fast_tanh
+
+    x = ca.SX.sym("x")
+    f = ca.Function("f", [x], [fast_tanh(x), ca.jacobian(fast_tanh(x), x)])
+    xs = np.linspace(-30.0, 30.0, 6001)
+    val, der = (np.asarray(v).ravel() for v in f.map(xs.size)(xs))
+    np.testing.assert_allclose(val, np.tanh(xs), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(der, 1 - np.tanh(xs) ** 2, rtol=0, atol=1e-15)
