@@ -47,7 +47,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         "assumed": assumed_in_use(params),
         "units": units_of([*records[0], "omega01", "f01", "c1kr", "travel_limit"]),
     }
-    data["files"] = _write_study(args, "sweep", plot_sweep_qz(result, study), data, records)
+    data["files"] = _write_study(args, "sweep", lambda: plot_sweep_qz(result, study), data, records)
     rows = [
         [
             r["road"],
@@ -107,7 +107,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         "units": units_of([*records[0], "omega01", "c1kr", "travel_limit"]),
     }
     data["files"] = _write_study(
-        args, "optimize", plot_sweep_qz(result, study, optima), data, records
+        args, "optimize", lambda: plot_sweep_qz(result, study, optima), data, records
     )
     notes = []
     for o in optima:

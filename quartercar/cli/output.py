@@ -124,7 +124,9 @@ def _write_study(
 ) -> list:
     """Figure, JSON (with provenance) and, given ``table``, CSV into ``--out``.
 
-    All or nothing (:func:`quartercar.io.write_files`); returns the paths.
+    ``fig`` is a figure or a function that draws it, called only with
+    ``--out`` (drawing costs more than a short command's computing). All or
+    nothing (:func:`quartercar.io.write_files`); returns the paths.
     """
     if not getattr(args, "out", None):
         return []
@@ -132,6 +134,8 @@ def _write_study(
     from quartercar.plotting.base import figure_bytes
 
     data = _with_provenance(args, data)
+    if callable(fig):
+        fig = fig()
     fig.tight_layout()
     files = {
         f"{stem}.png": figure_bytes(fig, "png"),

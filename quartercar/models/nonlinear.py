@@ -58,6 +58,17 @@ interpolants (:mod:`quartercar.models.tables`) whose coefficients follow
 table's, then the spring table's. Such a model is a different structure,
 named by :func:`structure_key` (e.g. ``"nonlinear_d16_s32"``: damper and
 spring tables of up to 16 and 32 knots), compiled once per structure.
+
+The viscous structure
+---------------------
+A broken line without a break (``rho = 1`` and ``kappa_c = kappa_r``, as in
+the paper case) is the straight line ``Ft1 = c1 kappa_r v``. The
+*viscous* structure (key ``"nonlinear_viscous"``) computes just that, without
+the knee and direction blends, which cost about a third of an RK4 step; its
+values equal the general structure's (to rounding). It cannot give
+derivatives with respect to the knee, ``rho`` or the kappas (it does not
+contain them), so derivatives in parameter directions use the general
+structure (:func:`general_structure`).
 """
 
 from __future__ import annotations
@@ -78,6 +89,7 @@ from quartercar.parameters.core import NonlinearParams, Vehicle
 __all__ = [
     "NONLINEAR_PARAMS",
     "NonlinearQuarterCar",
+    "general_structure",
     "nonlinear_model",
     "smooth_step",
     "smooth_relu",
@@ -157,6 +169,10 @@ class NonlinearQuarterCar:
         Capacity (:func:`~quartercar.models.tables.table_capacity`) of a
         measured damper or spring table; 0: the broken-line damper and the
         polynomial spring.
+    viscous : bool
+        The broken line without its break: ``Ft1 = c1 kappa_r v`` (no
+        knee, ``rho`` or ``kappa_c``; see the module's notes). Not with a
+        damper table.
 
     Attributes
     ----------
@@ -175,9 +191,12 @@ class NonlinearQuarterCar:
     n_inputs = 2
     param_names = NONLINEAR_PARAMS
 
-    def __init__(self, damper_knots: int = 0, spring_knots: int = 0) -> None:
+    def __init__(self, damper_knots: int = 0, spring_knots: int = 0, viscous: bool = False) -> None:
+        if viscous and damper_knots:
+            raise ValueError("the viscous structure has no damper table")
         self.damper_knots = damper_knots
         self.spring_knots = spring_knots
+        self.viscous = viscous
         n_base = len(NONLINEAR_PARAMS)
         n_damper = 1 + COEFFS_PER_KNOT * damper_knots if damper_knots else 0
         self.n_params = n_base + n_damper + COEFFS_PER_KNOT * spring_knots
@@ -198,6 +217,8 @@ class NonlinearQuarterCar:
         if damper_knots:
             coeffs = p[n_base + 1 : n_base + n_damper]
             damper = p[n_base] * table_expression(v, coeffs, damper_knots)
+        elif viscous:
+            damper = c1 * P["rebound_factor"] * v
         else:
             damper = _broken_line(v, c1, P)
         friction = P["friction"] * fast_tanh(v / P["friction_smoothing"])
@@ -297,23 +318,48 @@ def _capacities(nonlinear: NonlinearParams) -> tuple[int, int]:
     return (0 if d is None else table_capacity(len(d)), 0 if s is None else table_capacity(len(s)))
 
 
+def _is_viscous(nonlinear: NonlinearParams) -> bool:
+    """Whether the damper is a broken line without a break (``rho = 1``, ``kappa_c = kappa_r``)."""
+    return (
+        nonlinear.damper_table is None
+        and nonlinear.damper_post_knee_ratio == 1.0
+        and nonlinear.compression_factor == nonlinear.rebound_factor
+    )
+
+
 def structure_key(nonlinear: NonlinearParams) -> str:
-    """Name of the model structure of ``nonlinear``: ``"nonlinear"``, or with
-    ``_d<n>`` / ``_s<n>`` for a damper / spring table of capacity ``n``."""
+    """Name of the fastest model structure that computes ``nonlinear``.
+
+    ``"nonlinear"`` (the general broken line), ``"nonlinear_viscous"`` (a
+    broken line without a break), or with ``_d<n>`` / ``_s<n>`` for a damper
+    / spring table of capacity ``n``.
+    """
     d, s = _capacities(nonlinear)
-    return "nonlinear" + (f"_d{d}" if d else "") + (f"_s{s}" if s else "")
+    key = "nonlinear" + ("_viscous" if _is_viscous(nonlinear) else "")
+    return key + (f"_d{d}" if d else "") + (f"_s{s}" if s else "")
 
 
-def parse_structure(key: str) -> tuple[int, int]:
-    """``(damper_knots, spring_knots)`` of a :func:`structure_key`."""
+def general_structure(key: str) -> str:
+    """The structure of ``key`` that also holds the damper's knee, ``rho`` and kappas.
+
+    The derivatives of a structure with respect to every parameter of
+    :data:`NONLINEAR_PARAMS` are those of the model only in the general
+    structure; the viscous one leaves those four out.
+    """
+    return key.replace("_viscous", "")
+
+
+def parse_structure(key: str) -> tuple[int, int, bool]:
+    """``(damper_knots, spring_knots, viscous)`` of a :func:`structure_key`."""
     parts = key.split("_")
     if parts[0] != "nonlinear":
         raise ValueError(f"not a non-linear model structure: {key!r}")
-    caps = {part[0]: int(part[1:]) for part in parts[1:]}
-    return caps.get("d", 0), caps.get("s", 0)
+    viscous = "viscous" in parts[1:]
+    caps = {part[0]: int(part[1:]) for part in parts[1:] if part != "viscous"}
+    return caps.get("d", 0), caps.get("s", 0), viscous
 
 
-_MODELS: dict[tuple[int, int], NonlinearQuarterCar] = {}
+_MODELS: dict[tuple[int, int, bool], NonlinearQuarterCar] = {}
 
 
 def nonlinear_model(structure: str = "nonlinear") -> NonlinearQuarterCar:
@@ -322,7 +368,8 @@ def nonlinear_model(structure: str = "nonlinear") -> NonlinearQuarterCar:
     Parameters
     ----------
     structure : str
-        ``"nonlinear"`` (polynomial spring, broken-line damper), or with
+        ``"nonlinear"`` (polynomial spring, broken-line damper),
+        ``"nonlinear_viscous"`` (the broken line without its break), or with
         measured tables of a given capacity, e.g. ``"nonlinear_d16_s32"``.
     """
     caps = parse_structure(structure)

@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from quartercar.models.nonlinear import general_structure
 from quartercar.parameters.core import Params, Road
 from quartercar.response.timedomain.graph import _N_Q, _SUMS, _U, CHUNK_STEPS, _jet_chunk
 from quartercar.response.timedomain.options import SimulationOptions, resolve_options
@@ -58,7 +59,9 @@ def _run_jet(
     ``direction=None`` is gamma itself (the mixed derivative is then the
     second derivative in gamma).
     """
-    chunk = _jet_chunk(setup.model, setup.weighting)
+    # a direction may move the damper's knee, rho or kappas: the general structure
+    model = setup.model if setup.model == "linear" else general_structure(setup.model)
+    chunk = _jet_chunk(model, setup.weighting)
     n_acc = setup.acc0.size
     carried = [setup.acc0, np.zeros(n_acc), np.zeros(n_acc), np.zeros(n_acc)]
     if direction is None:

@@ -168,3 +168,41 @@ def test_fast_tanh_is_tanh_and_so_is_its_derivative() -> None:
     val, der = (np.asarray(v).ravel() for v in f.map(xs.size)(xs))
     np.testing.assert_allclose(val, np.tanh(xs), rtol=0, atol=1e-15)
     np.testing.assert_allclose(der, 1 - np.tanh(xs) ** 2, rtol=0, atol=1e-15)
+
+
+def test_viscous_structure_is_the_unbroken_line_of_the_general_one():
+    # rho = 1 and kappa_c = kappa_r: the general broken line is c1 kappa v, and
+    # the viscous structure, which leaves the blends out, must give the same
+    # forces and state derivatives at random states (hard reference included)
+    general, viscous = nonlinear_model("nonlinear"), nonlinear_model("nonlinear_viscous")
+    p = _p(friction=150.0, compression_factor=1.3, rebound_factor=1.3, damper_post_knee_ratio=1.0)
+    rng = np.random.default_rng(7)
+    xs, us = _random_points(rng, 200)
+    for x, u in zip(xs, us, strict=True):
+        f_gen = _eval(general.forces, x, u, 2600.0, p)
+        f_vis = _eval(viscous.forces, x, u, 2600.0, p)
+        np.testing.assert_allclose(f_vis, f_gen, rtol=1e-14, atol=1e-9)
+        np.testing.assert_allclose(f_vis[1], 2600.0 * 1.3 * (x[3] - x[2]), rtol=1e-14)
+        np.testing.assert_allclose(
+            _eval(viscous.ode, x, u, 2600.0, p),
+            _eval(general.ode, x, u, 2600.0, p),
+            rtol=1e-12,
+            atol=1e-9,
+        )
+
+
+def test_structure_key_picks_the_viscous_structure_only_without_a_break():
+    from quartercar.models.nonlinear import general_structure, parse_structure, structure_key
+
+    nl = NonlinearParams()
+    broken = (
+        replace(nl, damper_post_knee_ratio=0.5),
+        replace(nl, compression_factor=nl.rebound_factor * 1.5),
+    )
+    unbroken = replace(nl, damper_post_knee_ratio=1.0, compression_factor=nl.rebound_factor)
+    assert structure_key(unbroken) == "nonlinear_viscous"
+    assert all(structure_key(b) == "nonlinear" for b in broken)
+    assert general_structure("nonlinear_viscous_s16") == "nonlinear_s16"
+    assert parse_structure("nonlinear_viscous_s16") == (0, 16, True)
+    with pytest.raises(ValueError, match="no damper table"):
+        NonlinearQuarterCar(8, 0, viscous=True)

@@ -161,7 +161,9 @@ def test_capacity_keys_the_structure() -> None:
     t = MeasuredTable("damper", (-1.0, 0.0, 1.0), (-1.0, 0.0, 1.0))
     s = MeasuredTable("spring", tuple(np.linspace(-1, 1, 11)), tuple(np.linspace(-1, 1, 11)))
     nl = paper_case().nonlinear
-    assert structure_key(nl) == "nonlinear"
+    assert structure_key(nl) == "nonlinear_viscous"  # the paper case: no break in the line
+    assert structure_key(replace(nl, damper_post_knee_ratio=0.5)) == "nonlinear"
+    assert structure_key(replace(nl, compression_factor=1.2)) == "nonlinear"
     assert structure_key(replace(nl, damper_table=t, spring_table=s)) == "nonlinear_d8_s16"
 
 

@@ -40,6 +40,23 @@ def test_nonlinear_without_nonlinearities_reproduces_linear():
     assert np.allclose(nl, lin, rtol=1e-8, atol=0)
 
 
+def test_viscous_structure_simulates_like_the_general_one():
+    # the paper case's damper has no break, so its runs use the viscous
+    # structure; a compression factor 1e-12 off 1 takes the general one
+    from quartercar.models.nonlinear import structure_key
+
+    road = Road.iso("C", length=500.0)
+    off = replace(PC, nonlinear=replace(PC.nonlinear, compression_factor=1.0 + 1e-12))
+    assert structure_key(PC.nonlinear) == "nonlinear_viscous"
+    assert structure_key(off.nonlinear) == "nonlinear"
+    fast = simulate_sweep(PC, road, 60.0, GAMMAS, friction=150.0)
+    general = simulate_sweep(off, road, 60.0, GAMMAS, friction=150.0)
+    np.testing.assert_allclose(fast, general, rtol=1e-9)
+    g_fast = simulate(PC, road, 60.0, 0.3, friction=150.0, gradient=True).gradient
+    g_general = simulate(off, road, 60.0, 0.3, friction=150.0, gradient=True).gradient
+    np.testing.assert_allclose(g_fast, g_general, rtol=1e-8)
+
+
 def test_flat_road_stays_at_rest(tmp_path):
     f = tmp_path / "flat.csv"
     f.write_text("\n".join(f"{x},0.0" for x in np.linspace(0, 300, 31)))
