@@ -541,6 +541,12 @@ def _add_design(sub: Any) -> None:
         help="linear: spectral statistics (default); nonlinear: compiled simulation",
     )
     p.add_argument("--out", metavar="DIR", help="write design.json, design.csv and the figure")
+    p.add_argument(
+        "--damper-table",
+        metavar="CSV",
+        help="measured damper (--model nonlinear): CSV 'velocity_m_s, force_N', compression "
+        "positive; the usage file then designs damper_scale, its force factor, not c1",
+    )
     _simulation_flags(p, jobs=False)
     _common(p)
 

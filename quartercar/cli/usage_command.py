@@ -23,8 +23,15 @@ def _csv(result: Any) -> bytes:
 
 def _text(result: Any) -> str:
     design = ", ".join(f"{k} = {v:.6g}" for k, v in result.design.items())
+    if result.c_equivalent is None:
+        gamma = f"gamma = {result.gamma:.4f}"
+    else:
+        gamma = (
+            f"equivalent gamma = {result.gamma:.4f} (the table's c_eq = "
+            f"{result.c_equivalent:.1f} N s/m at scale 1)"
+        )
     head = [
-        f"{result.model} model: {design}; gamma = {result.gamma:.4f} (c1kr = "
+        f"{result.model} model: {design}; {gamma} (c1kr = "
         f"{result.c1kr:.1f} N s/m of the empty vehicle)",
         f"J = {result.objective:.4f} % ({result.solver_status}); {result.grid['kind']} best "
         f"J = {result.grid['objective']:.4f} % at "
@@ -76,13 +83,14 @@ def cmd_design(args: argparse.Namespace) -> int:
     """``quartercar design``: the usage-profile design and its cross-check."""
     import functools
 
+    from quartercar.cli.commands import _components
     from quartercar.cli.inputs import _load, _model_options
     from quartercar.design.usage import design
     from quartercar.io import to_jsonable
     from quartercar.parameters.usage import load_usage
     from quartercar.response.factory import make_model
 
-    params = _load(args)
+    params = _components(args, _load(args))
     usage = load_usage(args.usage)
     factory = functools.partial(make_model, args.model, **_model_options(args))
     result = design(factory, params, usage)

@@ -57,8 +57,9 @@ class CaseDesign:
     lift_off_probability : float
         ``Phi(-F_static / sigma_F)`` [-] at the design.
     own_gamma : float or None
-        The case's single-case optimum ``c1 / c1kr`` (base vehicle) [-];
-        None if no design meets its constraints.
+        The case's single-case optimum ``c1 / c1kr`` (base vehicle; with a
+        damper table the equivalent gamma) [-]; None if no design meets its
+        constraints.
     own_Qz : float or None
         The Qz that optimum reaches [%].
     own_design : dict
@@ -100,6 +101,8 @@ class CaseDesign:
 
 _UNITS = {
     "c1": "N s/m",
+    "damper_scale": "-",
+    "c_equivalent": "N s/m",
     "m1": "kg",
     "m2": "kg",
     "k1": "N/m",
@@ -139,9 +142,14 @@ class DesignResult:
     design : dict
         ``{name: value}`` of the design variables (SI units).
     gamma : float
-        ``c1 / c1kr`` of the base vehicle [-].
+        ``c1 / c1kr`` of the base vehicle [-]; with a damper table, the
+        equivalent ``damper_scale * c_equivalent / c1kr``.
     c1kr : float
         ``c1kr`` of the base vehicle [N s/m].
+    c_equivalent : float or None
+        The damper table's equivalent viscous coefficient at scale 1
+        [N s/m] (:func:`~quartercar.models.tables.equivalent_damping`); None
+        without a table.
     objective : float
         ``J = sum p_i Qz_i`` [%].
     cases : tuple of CaseDesign
@@ -181,6 +189,7 @@ class DesignResult:
     lift_off_limit: float | None
     solver_status: str
     agrees_with_grid: bool
+    c_equivalent: float | None = None
     sections: dict[str, dict[str, list]] = field(default_factory=dict, repr=False)
     wall_s: float = 0.0
 
@@ -191,6 +200,7 @@ class DesignResult:
             "design": dict(self.design),
             "gamma": self.gamma,
             "c1kr": self.c1kr,
+            "c_equivalent": self.c_equivalent,
             "objective": self.objective,
             "cases": [c.to_dict() for c in self.cases],
             "multipliers": self.multipliers,
@@ -229,8 +239,8 @@ def _cross_check(
     n_x = len(problem.names)
     lo, hi = problem.lower, problem.upper
     if n_x == 1:
-        c1 = problem.gammas * problem.c1kr
-        inside = (c1 >= lo[0] * (1 - 1e-12)) & (c1 <= hi[0] * (1 + 1e-12))
+        d = problem.damping_grid
+        inside = (d >= lo[0] * (1 - 1e-12)) & (d <= hi[0] * (1 + 1e-12))
         if inside.sum() >= 3:
             return ("gamma grid",) + _from_sweep(problem, inside)
         points = np.linspace(lo[0], hi[0], len(problem.gammas))[:, None]
@@ -260,7 +270,7 @@ def _cross_check(
 
 def _from_sweep(problem: UsageProblem, inside: np.ndarray) -> tuple[np.ndarray, ...]:
     """The 1-D cross-check from the normalisation sweep itself (no new runs)."""
-    points = (problem.gammas[inside] * problem.c1kr)[:, None]
+    points = problem.damping_grid[inside][:, None]
     return (points,) + _criteria(problem, problem.grid_sigma[:, inside])
 
 
@@ -403,7 +413,8 @@ def design(
     return DesignResult(
         model=problem.model_name,
         design=_named(problem, x),
-        gamma=float(_named(problem, x)["c1"] / problem.c1kr),
+        gamma=problem.gamma_of(_named(problem, x)),
+        c_equivalent=problem.c_equivalent,
         c1kr=problem.c1kr,
         objective=float(np.ravel(ev["J"])[0]),
         cases=cases,
@@ -447,7 +458,7 @@ def _cases(
                 xo, sol = None, None
             if xo is not None:
                 own = _named(problem, xo)
-                own_gamma = own["c1"] / problem.c1kr
+                own_gamma = problem.gamma_of(own)
                 own_q = float(-sol["f"])
         c = cs.case
         out.append(

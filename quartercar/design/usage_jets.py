@@ -2,20 +2,21 @@
 
 For the time-domain model with design variables beyond ``c1`` (entries of
 the non-linear model's parameter vector, such as the damper's compression
-and rebound factors), :class:`JetSigma` is a CasADi callback
-``[c1, theta_1, ...] -> [sigma_a, sigma_F, sigma_uz]``. Its Jacobian comes
+and rebound factors, or the scale of a damper table), :class:`JetSigma` is a
+CasADi callback ``x -> [sigma_a, sigma_F, sigma_uz]``. Its Jacobian comes
 from forward-mode AD through the compiled simulation
 (:class:`~quartercar.response.timedomain.jet.SigmaJet`): one run per
 parameter direction gives the sigma's, their derivative along that
 parameter and along gamma. Values and Jacobians are memoised per point, so
-Ipopt's calls at one point cost ``len(theta)`` runs.
+Ipopt's calls at one point cost ``len(theta)`` runs (one run when ``c1`` is
+the only variable).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from quartercar.models.nonlinear import NONLINEAR_PARAMS
+from quartercar.models.nonlinear import DAMPER_SCALE_INDEX, NONLINEAR_PARAMS
 from quartercar.parameters.core import Road
 from quartercar.response.timedomain.callback import MemoisedSigma
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
@@ -34,9 +35,18 @@ JET_VARIABLES: tuple[str, ...] = (
     "rebound_factor",
 )
 
+#: The design variable of a damper table: its force scale (``p`` entry
+#: :data:`~quartercar.models.nonlinear.DAMPER_SCALE_INDEX`).
+TABLE_VARIABLE = "damper_scale"
+
+
+def _index(name: str) -> int:
+    """Index of a design variable in the non-linear model's parameter vector."""
+    return DAMPER_SCALE_INDEX if name == TABLE_VARIABLE else NONLINEAR_PARAMS.index(name)
+
 
 class JetSigma(MemoisedSigma):
-    """``x = [c1, theta...] -> sigma's`` of one case, Jacobian by forward AD.
+    """``x -> sigma's`` of one case, Jacobian by forward AD.
 
     Parameters
     ----------
@@ -46,7 +56,10 @@ class JetSigma(MemoisedSigma):
     speed_kmh : float
         [km/h]
     names : sequence of str
-        The variables after ``c1``, each in :data:`JET_VARIABLES`.
+        The variables of ``x``, in order: ``"c1"`` [N s/m] (the jet's gamma
+        direction), entries of :data:`JET_VARIABLES` and, when the model's
+        damper is a table, :data:`TABLE_VARIABLE` (then without ``c1``,
+        which does not enter such a model).
     c1kr : float
         ``c1kr`` [N s/m] of the model's vehicle (its gamma unit).
     """
@@ -59,29 +72,39 @@ class JetSigma(MemoisedSigma):
         names: tuple[str, ...],
         c1kr: float,
     ) -> None:
-        self._jet = SigmaJet(model.params, road, speed_kmh, model=model.name, options=model.options)
-        self._index = [NONLINEAR_PARAMS.index(n) for n in names]
+        table = TABLE_VARIABLE in names
+        self._jet = SigmaJet(
+            model.params,
+            road,
+            speed_kmh,
+            model=model.name,
+            options=model.options,
+            damper_table=table,
+        )
+        self._c1 = names.index("c1") if "c1" in names else None
+        self._params = [(k, _index(n)) for k, n in enumerate(names) if n != "c1"]
         self._c1kr = float(c1kr)
         self._dirs = []
-        for i in self._index:
+        for _, i in self._params:
             dp = np.zeros(self._jet.p.size)
             dp[i] = 1.0
             self._dirs.append(JetDirection(dp))
-        self.n_x = 1 + len(names)
+        if not self._params:
+            raise ValueError("JetSigma needs a parameter direction besides c1")
+        self.n_x = len(names)
         MemoisedSigma.__init__(self, "usage_sigma_jet")
 
-    def base(self) -> np.ndarray:
-        """The model's values of the variables after ``c1``."""
-        return self._jet.p[self._index].copy()
-
     def compute(self, x: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
-        gamma = x[0] / self._c1kr
+        # gamma does not enter a table model: any positive value serves
+        gamma = 1.0 if self._c1 is None else x[self._c1] / self._c1kr
         p = self._jet.p.copy()
-        p[self._index] = x[1:]
+        for k, i in self._params:
+            p[i] = x[k]
         jac = np.zeros((3, self.n_x))
-        sig = np.zeros(3)
-        for k, d in enumerate(self._dirs):
+        sig = dgamma = np.zeros(3)
+        for (k, _), d in zip(self._params, self._dirs, strict=True):
             sig, dgamma, dtheta, _ = self._jet.evaluate(gamma, d, p)
-            jac[:, k + 1] = dtheta
-        jac[:, 0] = dgamma / self._c1kr
+            jac[:, k] = dtheta
+        if self._c1 is not None:
+            jac[:, self._c1] = dgamma / self._c1kr
         return np.asarray(sig, dtype=float), jac

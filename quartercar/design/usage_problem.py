@@ -32,6 +32,18 @@ enter through :class:`~quartercar.design.usage_jets.JetSigma` (forward AD
 along each parameter direction); Ipopt then uses a limited-memory Hessian.
 ``gamma`` is always ``c1 / c1kr`` of the *base* vehicle; each laden case
 turns ``c1`` into its own model's gamma.
+
+Damper tables
+-------------
+A measured damper (``[nonlinear] damper_table``) has no ``c1``: its
+damping variable is ``damper_scale`` ``s`` (the force is ``s F_table(v)``).
+Its gamma is the *equivalent* one, ``s c_eq / c1kr``, with ``c_eq`` the
+table's statistical linearisation
+(:func:`~quartercar.models.tables.equivalent_damping`), and the
+normalisation grid is the scales whose equivalent gammas are the study's
+gamma grid. The same table serves every payload, so a grid point is one
+damper for all cases. A straight-line table ``F = c v`` thus gives the
+viscous design with ``c1 = s c``.
 """
 
 from __future__ import annotations
@@ -46,9 +58,10 @@ import casadi as ca
 import numpy as np
 
 from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
-from quartercar.design.usage_jets import JET_VARIABLES, JetSigma
+from quartercar.design.usage_jets import JET_VARIABLES, TABLE_VARIABLE, JetSigma
 from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping
+from quartercar.models.tables import equivalent_damping
 from quartercar.optimize.nlp import resolve_travel_limit
 from quartercar.parameters.core import Params, Road
 from quartercar.parameters.laden import laden
@@ -56,6 +69,7 @@ from quartercar.parameters.usage import UsageCase, UsageProfile
 from quartercar.response.base import ResponseModel
 from quartercar.response.factory import make_model
 from quartercar.response.spectral import SPECTRAL_PARAMS, LinearSpectral
+from quartercar.response.timedomain.run import damper_scale_sweep
 from quartercar.road.profiles import RoadProfile
 
 #: A model by name ("linear", "nonlinear") or a factory ``params -> model``.
@@ -134,13 +148,19 @@ class UsageProblem:
     ----------
     names : tuple of str
         Design variables.
+    damping : str
+        The damping variable: ``"c1"``, or ``"damper_scale"`` for a damper table.
     lower, upper, base : numpy.ndarray
         Bounds and base values of the variables (SI units); the base of
-        ``c1`` is the middle of its bounds.
+        the damping variable is the middle of its bounds.
     c1kr : float
         ``c1kr`` [N s/m] of the base vehicle.
+    c_equivalent : float or None
+        ``c_eq`` [N s/m] of the damper table at scale 1 (None without a table).
     gammas : numpy.ndarray
         The base design's gamma grid [-].
+    damping_grid : numpy.ndarray
+        The damping variable on that grid (``c1`` [N s/m] or the scale [-]).
     grid_sigma : numpy.ndarray
         ``(n_cases, n_gamma, 3)``: sigma's on that grid (the normalisation sweep).
     norms : list of Normalisation
@@ -166,8 +186,11 @@ class UsageProblem:
         self.usage = usage
         self.params = params
         self.names = usage.variables
+        self.damping = TABLE_VARIABLE if TABLE_VARIABLE in self.names else "c1"
         self._check_variables()
         self.c1kr = _crit(params.vehicle)
+        table = params.nonlinear.damper_table
+        self.c_equivalent = None if self.damping == "c1" else equivalent_damping(table)
         self.travel_limit = resolve_travel_limit(params.study, usage.travel_limit)
         p_max = usage.lift_off_probability
         self.z = None if p_max is None else NormalDist().inv_cdf(1.0 - p_max)
@@ -184,14 +207,21 @@ class UsageProblem:
             )
         self._bounds()
         self.gammas = np.asarray(params.study.gammas, dtype=float)
+        self.damping_grid = self.gammas * self.c1kr / (self.c_equivalent or 1.0)
         self.grid_sigma = self._normalisation_sweep()
         self.norms = self._normalisations()
         self._build()
 
     def _check_variables(self) -> None:
+        self._check_damping()
         for name in self.names:
-            if name == "c1":
+            if name in ("c1", TABLE_VARIABLE):
                 continue
+            if self.damping == TABLE_VARIABLE and name not in _TABLE_OTHERS:
+                raise ParameterError(
+                    f"design variable {name!r} does not enter a model whose damper is a "
+                    f"table; with damper_scale, expected {', '.join(_TABLE_OTHERS)}"
+                )
             if not self.spectral:
                 if self.model_name == "nonlinear" and name in JET_VARIABLES:
                     continue
@@ -205,13 +235,34 @@ class UsageProblem:
                     "of c1, m1, m2, k1, k2, c2, contact_length"
                 )
 
+    def _check_damping(self) -> None:
+        """The damping variable fits the model: c1 for a viscous damper, the
+        scale for a table (which only the non-linear model simulates)."""
+        has_table = self.params.nonlinear.damper_table is not None
+        if self.damping == TABLE_VARIABLE:
+            if self.spectral or not has_table:
+                raise ParameterError(
+                    "design variable 'damper_scale' scales a measured damper table, which "
+                    + (
+                        "only the non-linear model simulates (--model nonlinear)"
+                        if self.spectral
+                        else "this vehicle has none ([nonlinear] damper_table)"
+                    )
+                )
+        elif has_table and not self.spectral:
+            raise ParameterError(
+                "design variable 'c1' does not enter this model: its damper is a table "
+                "([nonlinear] damper_table); design damper_scale instead"
+            )
+
     def _bounds(self) -> None:
         veh = self.params.vehicle
         lo, hi, base = [], [], []
         g = self.params.study
+        unit = self.c1kr / (self.c_equivalent or 1.0)  # damping variable per unit gamma
         for name in self.names:
-            if name == "c1":
-                b = self.usage.bounds.get("c1", (g.gamma_min * self.c1kr, g.gamma_max * self.c1kr))
+            if name == self.damping:
+                b = self.usage.bounds.get(name, (g.gamma_min * unit, g.gamma_max * unit))
                 base.append(0.5 * (b[0] + b[1]))
             else:
                 b = self.usage.bounds[name]
@@ -233,11 +284,24 @@ class UsageProblem:
         """Sigma's of every case on the base design's gamma grid."""
         out = np.empty((len(self.cases), len(self.gammas), 3))
         for i, cs in enumerate(self.cases):
-            g_case = self.gammas * self.c1kr / cs.c1kr
-            out[i] = cs.model.grid([cs.road], [cs.case.speed_kmh], g_case)[0, 0]
+            out[i] = self._damping_sweep(cs, cs.model, self.damping_grid)
         if not np.all(np.isfinite(out)):
             raise ParameterError("the normalisation sweep gave non-finite sigma's")
         return out
+
+    def _damping_sweep(self, cs: CaseSetup, model: Any, values: np.ndarray) -> np.ndarray:
+        """Sigma's ``(n, 3)`` of case ``cs`` with ``model`` at damping ``values``
+        (``c1`` [N s/m] or the table's scale), one shared road."""
+        if self.damping == TABLE_VARIABLE:
+            return damper_scale_sweep(
+                model.params, cs.road, cs.case.speed_kmh, values, options=model.options
+            )
+        return model.grid([cs.road], [cs.case.speed_kmh], np.asarray(values) / cs.c1kr)[0, 0]
+
+    def gamma_of(self, design: dict[str, float]) -> float:
+        """The (equivalent) gamma of a design ``{name: value}`` [-], base vehicle."""
+        value = design[self.damping]
+        return float(value * (self.c_equivalent or 1.0) / self.c1kr)
 
     def _normalisations(self) -> list[Normalisation]:
         norms: list[Normalisation | None] = [None] * len(self.cases)
@@ -252,21 +316,21 @@ class UsageProblem:
 
     def _case_sigma(self, cs: CaseSetup, x: dict[str, Any]) -> tuple[Any, Any]:
         """``(sigma's (3x1), F_static)`` of one case as expressions of ``x``."""
-        fn, p_num, _ = cs.model.function(cs.road, cs.case.speed_kmh)
         veh = cs.params.vehicle
         if not self.spectral:
             f_static = (veh.m1 + veh.m2) * veh.g
-            others = tuple(n for n in self.names if n != "c1")
-            if others:
+            if self.names != ("c1",):
                 key = id(cs)
                 if key not in self._callbacks:
                     self._callbacks[key] = JetSigma(
-                        cs.model, cs.road, cs.case.speed_kmh, others, cs.c1kr
+                        cs.model, cs.road, cs.case.speed_kmh, self.names, cs.c1kr
                     )
                 cb = self._callbacks[key]
-                return cb(ca.vertcat(x["c1"], *[x[n] for n in others])), f_static
+                return cb(ca.vertcat(*[x[n] for n in self.names])), f_static
+            fn, p_num, _ = cs.model.function(cs.road, cs.case.speed_kmh)
             p0 = ca.DM(np.asarray(p_num, dtype=float).reshape(-1, 1))
             return fn(x["c1"] / cs.c1kr, p0), f_static
+        fn, p_num, _ = cs.model.function(cs.road, cs.case.speed_kmh)
         entries = [ca.MX(float(v)) for v in np.asarray(p_num, dtype=float)]
         for name, value in x.items():
             if name == "c1":
@@ -393,13 +457,13 @@ class UsageProblem:
     def sweep_points(self, points: np.ndarray) -> np.ndarray:
         """Sigma's ``(n_cases, n, 3)`` at design points ``(n, n_x)`` by plain sweeps.
 
-        Points that share the values of every variable but ``c1`` are one
-        sweep over ``c1`` of a model built for those values: the same runs as
-        the callbacks', without derivatives.
+        Points that share the values of every variable but the damping are
+        one sweep over the damping of a model built for those values: the
+        same runs as the callbacks', without derivatives.
         """
         pts = np.atleast_2d(np.asarray(points, dtype=float))
-        k_c1 = self.names.index("c1")
-        others = [(k, n) for k, n in enumerate(self.names) if n != "c1"]
+        k_d = self.names.index(self.damping)
+        others = [(k, n) for k, n in enumerate(self.names) if n != self.damping]
         keys = [tuple(row) for row in pts[:, [k for k, _ in others]]]
         out = np.empty((len(self.cases), pts.shape[0], 3))
         for key in dict.fromkeys(keys):
@@ -407,9 +471,12 @@ class UsageProblem:
             for i, cs in enumerate(self.cases):
                 changes = {n: v for (_, n), v in zip(others, key, strict=True)}
                 model = self._factory(_with_values(cs.params, changes))
-                g = pts[sel, k_c1] / cs.c1kr
-                out[i, sel] = model.grid([cs.road], [cs.case.speed_kmh], g)[0, 0]
+                out[i, sel] = self._damping_sweep(cs, model, pts[sel, k_d])
         return out
+
+
+#: Variables besides damper_scale that enter a model whose damper is a table.
+_TABLE_OTHERS = ("c2", "friction")
 
 
 def _with_values(params: Params, values: dict[str, float]) -> Params:

@@ -87,6 +87,7 @@ from quartercar.models.tables import (
 from quartercar.parameters.core import NonlinearParams, Vehicle
 
 __all__ = [
+    "DAMPER_SCALE_INDEX",
     "NONLINEAR_PARAMS",
     "NonlinearQuarterCar",
     "general_structure",
@@ -123,6 +124,11 @@ NONLINEAR_PARAMS: tuple[str, ...] = (
     "damper_smoothing",
     "contact_smoothing",
 )
+
+
+#: Index of ``damper_scale`` in ``p`` when the damper is a table (the first
+#: entry after :data:`NONLINEAR_PARAMS`).
+DAMPER_SCALE_INDEX = len(NONLINEAR_PARAMS)
 
 
 def smooth_step(x: Any, eps: Any) -> Any:

@@ -44,7 +44,9 @@ from quartercar.parameters.tables import MeasuredTable, read_table
 
 __all__ = [
     "COEFFS_PER_KNOT",
+    "EQUIVALENT_RMS_VELOCITY",
     "MeasuredTable",
+    "equivalent_damping",
     "pchip_slopes",
     "read_table",
     "table_capacity",
@@ -172,3 +174,50 @@ def table_function(table: MeasuredTable, name: str | None = None) -> ca.Function
     x = ca.SX.sym("x")
     expr = table_expression(x, ca.DM(coeffs), cap)
     return ca.Function(name or f"{table.kind}_table", [x], [expr], ["x"], ["force"])
+
+
+#: RMS compression velocity [m/s] at which :func:`equivalent_damping`
+#: linearises a damper table (a typical figure on a random road).
+EQUIVALENT_RMS_VELOCITY = 0.1
+
+
+def equivalent_damping(
+    table: MeasuredTable, rms_velocity: float = EQUIVALENT_RMS_VELOCITY
+) -> float:
+    r"""The viscous coefficient equivalent to a damper table [N s/m].
+
+    Statistical linearisation for a Gaussian compression velocity ``v`` of
+    RMS ``sigma_v``: the ``c`` that minimises ``E[(F(v) - c v)^2]``,
+
+    .. math:: c_{eq} = \frac{E[F(v)\, v]}{E[v^2]}
+              = \frac{1}{\sigma_v^2}\int F(v)\, v\, \varphi(v / \sigma_v)
+              \frac{dv}{\sigma_v},
+
+    with ``F`` the table's interpolant (extrapolation included). A straight
+    line ``F = c v`` gives ``c``; compression and rebound slopes ``c_c``,
+    ``c_r`` give their mean. The integral is taken by 20-point Gauss-Legendre
+    on every stretch between knots within ``8 sigma_v`` (the rest weighs
+    below 1e-14).
+
+    Parameters
+    ----------
+    table : MeasuredTable
+        A damper table (compression velocity [m/s] -> force [N]).
+    rms_velocity : float
+        ``sigma_v`` [m/s], positive.
+    """
+    if table.kind != "damper":
+        raise ValueError(f"equivalent_damping takes a damper table, got a {table.kind} table")
+    sv = float(rms_velocity)
+    if not (np.isfinite(sv) and sv > 0):
+        raise ValueError(f"rms_velocity must be a positive number [m/s], got {rms_velocity!r}")
+    edges = np.asarray(table.x, dtype=float)
+    edges = np.unique(np.clip(np.concatenate([[-8 * sv, 8 * sv], edges]), -8 * sv, 8 * sv))
+    t, w = np.polynomial.legendre.leggauss(20)
+    half = 0.5 * np.diff(edges)
+    v = (0.5 * (edges[:-1] + edges[1:]))[:, None] + half[:, None] * t[None, :]
+    weights = (half[:, None] * w[None, :]).ravel()
+    v = v.ravel()
+    force = np.asarray(table_function(table).map(v.size)(v[None, :])).ravel()
+    density = np.exp(-0.5 * (v / sv) ** 2) / (sv * np.sqrt(2 * np.pi))
+    return float(np.sum(weights * force * v * density) / sv**2)

@@ -5,7 +5,8 @@ criteria weights, the travel limit and an optional lift-off probability),
 its ``[design.bounds]`` and one ``[[case]]`` table per use::
 
     [design]
-    variables = ["c1", "k1"]      # c1 [N s/m] and numeric [vehicle]/[nonlinear] keys
+    variables = ["c1", "k1"]      # c1 [N s/m] (or damper_scale for a damper table)
+                                  # and numeric [vehicle]/[nonlinear] keys
     weights = [0.5, 0.5]          # w_k, w_b, summing to 1
     travel_limit = 0.12           # r_zg [m]
     lift_off_probability = 1e-3   # optional, per case
@@ -37,10 +38,15 @@ from quartercar.parameters.loader import _line_of, _suggest, read_toml
 #: Keys of [vehicle] and [nonlinear] that can be design variables (numbers).
 VEHICLE_VARIABLES: tuple[str, ...] = tuple(field_names(Vehicle))
 NONLINEAR_VARIABLES: tuple[str, ...] = tuple(
-    n for n in field_names(NonlinearParams) if n != "spring_coeffs"
+    n
+    for n in field_names(NonlinearParams)
+    if n not in ("spring_coeffs", "damper_table", "spring_table")
 )
 #: Every admissible design variable, ``c1`` [N s/m] first.
 DESIGN_VARIABLES: tuple[str, ...] = ("c1",) + VEHICLE_VARIABLES + NONLINEAR_VARIABLES
+#: The damping variables, one of which every design has: ``c1`` [N s/m], or
+#: ``damper_scale`` [-] for a damper table (``[nonlinear] damper_table``).
+DAMPING_VARIABLES: tuple[str, ...] = ("c1", "damper_scale")
 
 _DESIGN_KEYS = ("variables", "weights", "travel_limit", "lift_off_probability", "bounds")
 _CASE_KEYS = ("road", "sd0", "profile", "speed_kmh", "extra_mass", "probability")
@@ -129,11 +135,14 @@ class UsageProfile:
         be positive).
     variables : sequence of str
         Design variables: ``"c1"`` [N s/m] and numeric keys of
-        ``[vehicle]`` / ``[nonlinear]`` (:data:`DESIGN_VARIABLES`), each once.
+        ``[vehicle]`` / ``[nonlinear]`` (:data:`DESIGN_VARIABLES`), each once,
+        with exactly one damping variable (:data:`DAMPING_VARIABLES`):
+        ``c1``, or ``damper_scale`` when the damper is a measured table.
     bounds : mapping of str to (float, float)
         ``name -> (lo, hi)`` with ``lo < hi``, in the variable's SI unit.
-        Required for every variable but ``c1``, whose default is gamma
-        0.10-0.60 of the base vehicle's ``c1kr``.
+        Required for every variable but the damping, whose default is gamma
+        0.10-0.60 of the base vehicle's ``c1kr`` (for ``damper_scale``, the
+        scales whose equivalent damping spans that range).
     weights : (float, float)
         ``(w_k, w_b)`` in [0, 1], summing to 1.
     travel_limit : float or None
@@ -196,9 +205,11 @@ class UsageProfile:
                     f"design.variables: unknown variable {n!r}{hint}; expected c1 or a "
                     "numeric [vehicle] / [nonlinear] key"
                 )
-        if "c1" not in names:
+        damping = [n for n in names if n in DAMPING_VARIABLES]
+        if len(damping) != 1:
             raise ParameterError(
-                f"design.variables must include c1 (the damping), got {list(names)!r}"
+                "design.variables must include c1 (the damping), or damper_scale for a "
+                f"damper table, and not both; got {list(names)!r}"
             )
         if len(set(names)) != len(names):
             raise ParameterError(f"design.variables must not repeat a name, got {list(names)!r}")
@@ -222,9 +233,10 @@ class UsageProfile:
                 )
             checked[name] = (lo, hi)
         for name in self.variables:
-            if name != "c1" and name not in checked:
+            if name not in DAMPING_VARIABLES and name not in checked:
                 raise ParameterError(
-                    f"design.bounds.{name} is missing: every variable but c1 needs [lo, hi]"
+                    f"design.bounds.{name} is missing: every variable but c1 and "
+                    "damper_scale needs [lo, hi]"
                 )
         object.__setattr__(self, "bounds", checked)
 

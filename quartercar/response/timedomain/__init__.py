@@ -4,7 +4,12 @@ chunk after chunk over a sampled road, with forward-mode derivatives."""
 from quartercar.response.timedomain.graph import DEFAULT_DT, DEFAULT_SETTLE
 from quartercar.response.timedomain.model import SimulatedModel
 from quartercar.response.timedomain.options import SimulationOptions
-from quartercar.response.timedomain.run import SimulationResult, simulate, simulate_sweep
+from quartercar.response.timedomain.run import (
+    SimulationResult,
+    damper_scale_sweep,
+    simulate,
+    simulate_sweep,
+)
 from quartercar.response.timedomain.trace import Trace
 
 __all__ = [
@@ -14,6 +19,7 @@ __all__ = [
     "SimulationOptions",
     "SimulationResult",
     "Trace",
+    "damper_scale_sweep",
     "simulate",
     "simulate_sweep",
 ]

@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from quartercar.errors import ParameterError
 from quartercar.models.nonlinear import general_structure
 from quartercar.parameters.core import Params, Road
 from quartercar.response.timedomain.graph import _N_Q, _SUMS, _U, CHUNK_STEPS, _jet_chunk
@@ -19,6 +20,7 @@ from quartercar.response.timedomain.run import (
     _check_number,
     _drive,
     _finish,
+    _has_damper_table,
     _refuse_damper_table,
     _samples,
     _Setup,
@@ -113,7 +115,11 @@ class SigmaJet:
     (:func:`_jet_chunk`): :meth:`evaluate` gives, in one run, ``sigma``,
     ``d sigma / d gamma``, ``d sigma / d theta_j`` and
     ``d^2 sigma / d gamma d theta_j`` for one parameter direction
-    (:class:`JetDirection`). The arguments are those of :func:`simulate`.
+    (:class:`JetDirection`). The arguments are those of :func:`simulate`,
+    and ``damper_table``: with True, a model whose damper is a table
+    (``params.nonlinear.damper_table``) is accepted; ``c1``, and so gamma,
+    then do not enter it (its derivatives along gamma are 0), and only
+    parameter directions such as ``damper_scale`` mean anything.
 
     Attributes
     ----------
@@ -121,6 +127,8 @@ class SigmaJet:
         The model's nominal parameter vector.
     c1kr : float
         ``c1kr`` [N s/m] of the nominal parameters.
+    gamma_free : bool
+        The model's damper is a table: gamma does not enter it.
     """
 
     def __init__(
@@ -131,9 +139,12 @@ class SigmaJet:
         *,
         model: str = "nonlinear",
         options: SimulationOptions | None = None,
+        damper_table: bool = False,
         **changes: Any,
     ) -> None:
-        _refuse_damper_table(params, model, "derivatives in gamma (SigmaJet)")
+        if not damper_table:
+            _refuse_damper_table(params, model, "derivatives in gamma (SigmaJet)")
+        self.gamma_free = _has_damper_table(params, model)
         self.setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
         self.p = self.setup.p
         self.c1kr = self.setup.c1kr
@@ -158,6 +169,11 @@ class SigmaJet:
         (``c1kr`` stays that of the nominal vehicle).
         """
         g = _check_number("gamma", gamma, unit=" [-]")
+        if direction is None and self.gamma_free:
+            raise ParameterError(
+                "the gamma direction does not apply with a damper table (c1 does not "
+                "enter it); give a parameter direction such as damper_scale"
+            )
         pv = self.p if p is None else np.asarray(p, dtype=float)
         acc, d1, d2, d12 = _run_jet(self.setup, g, pv, self.c1kr, direction)
         return _jet_sigmas(self.setup, acc, d1, d2, d12)

@@ -1,6 +1,6 @@
 """One simulation: problem set-up (road samples on the RK4 grid, checks),
 the chunk driver, and the statistics of a run (:func:`simulate`,
-:func:`simulate_sweep`). The method is described in
+:func:`simulate_sweep`, :func:`damper_scale_sweep`). The method is described in
 :mod:`quartercar.response.timedomain.graph`.
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 
 from quartercar.errors import ParameterError, QuartercarWarning, SimulationDivergedError
 from quartercar.models.linear import critical_damping, natural_frequencies
-from quartercar.models.nonlinear import NonlinearQuarterCar, structure_key
+from quartercar.models.nonlinear import DAMPER_SCALE_INDEX, NonlinearQuarterCar, structure_key
 from quartercar.parameters.core import Params, Road, check_friction
 from quartercar.response.shock import crest_factor_note, shock_metrics
 from quartercar.response.timedomain.graph import (
@@ -562,4 +562,43 @@ def simulate_sweep(
         c1 = _c1(setup, float(gi))
         _check_dt(setup, c1)
         out[i] = _finish(setup, _run(setup, c1))[0]
+    return out
+
+
+def damper_scale_sweep(
+    params: Params,
+    road: Road | RoadProfile | None,
+    speed_kmh: float,
+    scales: Any,
+    *,
+    options: SimulationOptions | None = None,
+    **changes: Any,
+) -> np.ndarray:
+    """``[sigma_a, sigma_F, sigma_uz]`` for each damper-table scale, shape ``(n, 3)``.
+
+    The gamma sweep of a non-linear model whose damper is a table
+    (``params.nonlinear.damper_table``): each run sets
+    ``nonlinear.damper_scale`` to one of ``scales`` [-]. The road is sampled
+    once and shared by every run; the other arguments are those of
+    :func:`simulate`.
+    """
+    if not _has_damper_table(params, "nonlinear"):
+        raise ParameterError(
+            "a damper-scale sweep needs a damper table (nonlinear.damper_table); "
+            "sweep gamma instead"
+        )
+    setup = _setup(params, road, speed_kmh, "nonlinear", resolve_options(options, **changes))
+    s = np.atleast_1d(np.asarray(scales, dtype=float))
+    if s.ndim != 1 or s.size == 0 or not np.all(np.isfinite(s) & (s > 0)):
+        raise ParameterError(
+            f"scales must be a non-empty 1-D sequence of positive numbers, got {scales!r}"
+        )
+    k = DAMPER_SCALE_INDEX
+    out = np.empty((s.size, 3))
+    for i, si in enumerate(s):
+        p = setup.p.copy()
+        p[k] = si
+        run = replace(setup, p=p)
+        _check_dt(run, 0.0)
+        out[i] = _finish(run, _run(run, 0.0))[0]
     return out

@@ -410,3 +410,83 @@ def test_a_model_object_designs_like_its_name_and_params(paper) -> None:
         design("linear", paper)
     with pytest.raises(ParameterError, match="make_model"):
         design("linear", usage)
+
+
+# --- a measured damper table: its scale is the damping variable --------------
+
+#: Slope [N s/m] of the straight-line damper table of the tests below.
+TABLE_C = 1500.0
+
+
+def _with_table(params, force=lambda v: TABLE_C * v, knots=8):
+    from quartercar.parameters.tables import MeasuredTable
+
+    v = np.concatenate([np.linspace(-1.5, 0.0, knots // 2), np.linspace(0.0, 1.5, knots // 2)[1:]])
+    table = MeasuredTable("damper", tuple(v), tuple(force(v)))
+    return replace(params, nonlinear=replace(params.nonlinear, damper_table=table))
+
+
+def test_straight_line_table_scale_design_is_the_viscous_design(paper) -> None:
+    # F = s c v with a table of the line c v is the viscous damper c1 = s c:
+    # the normalisation grid, the optimum and each case's own optimum must be
+    # those of the c1 design, and gamma the same
+    params = _short(paper, length=200.0)
+    cases = [("C", 60.0, 0.0, 0.5), ("D", 30.0, 150.0, 0.5)]
+    viscous = design("nonlinear", params, _profile(cases))
+    table = design("nonlinear", _with_table(params), _profile(cases, variables=("damper_scale",)))
+    assert table.c_equivalent == pytest.approx(TABLE_C, rel=1e-12)
+    assert table.design["damper_scale"] * TABLE_C == pytest.approx(viscous.design["c1"], rel=1e-8)
+    assert table.gamma == pytest.approx(viscous.gamma, rel=1e-8)
+    assert table.objective == pytest.approx(viscous.objective, rel=1e-10)
+    assert table.grid["objective"] == pytest.approx(viscous.grid["objective"], rel=1e-10)
+    assert table.agrees_with_grid and table.grid["kind"] == "gamma grid"
+    for t, v in zip(table.cases, viscous.cases, strict=True):
+        assert t.own_gamma == pytest.approx(v.own_gamma, rel=1e-6)
+        assert t.sigma_a == pytest.approx(v.sigma_a, rel=1e-8)
+
+
+def test_table_scale_gradient_matches_finite_differences(paper) -> None:
+    # a table that is not a line (progressive in compression, soft in rebound),
+    # with friction as a second variable: the Jacobian comes from the jet runs
+    params = _with_table(
+        _short(paper, length=150.0), force=lambda v: np.where(v > 0, 1800 * v + 900 * v**3, 900 * v)
+    )
+    usage = _profile(
+        [("C", 60.0, 0.0, 0.5), ("C", 90.0, 100.0, 0.5)],
+        variables=("damper_scale", "friction"),
+        bounds={"friction": (20.0, 300.0)},
+    )
+    prob = UsageProblem("nonlinear", params, usage)
+    x = np.array([1.4, 120.0])
+    grad = prob.gradient(x)
+    for k, h in enumerate((1e-5, 1e-3)):
+        e = np.zeros(2)
+        e[k] = h
+        fd = (prob.evaluate(x + e)["J"] - prob.evaluate(x - e)["J"]).item() / (2 * h)
+        assert grad[k] == pytest.approx(fd, rel=1e-5)
+    # the normalisation grid spans the study's gamma range in equivalent damping
+    eq = prob.damping_grid * prob.c_equivalent / prob.c1kr
+    np.testing.assert_allclose(eq, params.study.gammas, rtol=1e-12)
+
+
+def test_damping_variable_must_fit_the_damper(paper) -> None:
+    params = _short(paper)
+    cases = [("C", 60.0, 0.0, 1.0)]
+    with pytest.raises(ParameterError, match=r"its damper is a table.*design damper_scale"):
+        UsageProblem("nonlinear", _with_table(params), _profile(cases))
+    with pytest.raises(ParameterError, match="this vehicle has none"):
+        UsageProblem("nonlinear", params, _profile(cases, variables=("damper_scale",)))
+    with pytest.raises(ParameterError, match="only the non-linear model"):
+        UsageProblem("linear", _with_table(params), _profile(cases, variables=("damper_scale",)))
+    with pytest.raises(ParameterError, match="'damper_knee' does not enter a model whose damper"):
+        UsageProblem(
+            "nonlinear",
+            _with_table(params),
+            _profile(
+                cases,
+                variables=("damper_scale", "damper_knee"),
+                bounds={"damper_knee": (0.1, 0.5)},
+            ),
+        )
+    with pytest.raises(ParameterError, match=r"must include c1.*not both"):
+        _profile(cases, variables=("c1", "damper_scale"))

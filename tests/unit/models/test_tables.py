@@ -230,3 +230,26 @@ def test_gamma_is_refused_with_a_damper_table(paper) -> None:
         _with(paper, damper_table=replace(table, force=(-1800.0, 0.0, 1800.0))), ROAD, SPEED
     )
     assert np.allclose(double.sigmas, line.sigmas, rtol=1e-12)
+
+
+def test_equivalent_damping_closed_forms() -> None:
+    # statistical linearisation E[F v] / E[v^2] for v ~ N(0, sigma^2):
+    # F = c v gives c; F = c v + d v^3 gives c + 3 d sigma^2 (E[v^4] = 3 sigma^4),
+    # up to the interpolation error of the table, which must shrink as it is refined
+    from quartercar.models.tables import equivalent_damping
+
+    v = np.linspace(-2.0, 2.0, 9)
+    line = MeasuredTable("damper", tuple(v), tuple(1234.0 * v))
+    for sigma in (0.05, 0.1, 0.4):
+        assert equivalent_damping(line, sigma) == pytest.approx(1234.0, rel=1e-13)
+    c, d, sigma = 1500.0, 4000.0, 0.2
+    exact = c + 3 * d * sigma**2
+    errors = []
+    for n in (41, 81, 161):
+        v = np.linspace(-2.0, 2.0, n)
+        cubic = MeasuredTable("damper", tuple(v), tuple(c * v + d * v**3))
+        errors.append(abs(equivalent_damping(cubic, sigma) / exact - 1))
+    assert errors[-1] < 1e-5
+    assert errors[1] < errors[0] / 8 and errors[2] < errors[1] / 8  # PCHIP: third order at least
+    with pytest.raises(ValueError, match="damper table"):
+        equivalent_damping(MeasuredTable("spring", tuple(v), tuple(v)))

@@ -141,3 +141,22 @@ def test_cli_json(tmp_path: Path, capsys) -> None:
     assert {"design", "gamma", "objective", "cases", "multipliers", "grid"} <= set(data)
     assert data["objective"] >= data["grid"]["objective"] - 1e-9
     assert {p.name for p in out.iterdir()} >= {"design.json", "design.csv", "design.png"}
+
+
+def test_cli_designs_the_scale_of_a_damper_table(tmp_path: Path, capsys) -> None:
+    table = Path(__file__).parents[3] / "docs" / "examples" / "damper.csv"
+    text = '[design]\nvariables = ["damper_scale"]\n[[case]]\nroad = "C"\nspeed_kmh = 60\n'
+    path = _write(tmp_path, text)
+    argv = ["design", "--usage", str(path), "--damper-table", str(table), "--length", "300"]
+    assert main([*argv, "--model", "nonlinear", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    scale = data["design"]["damper_scale"]
+    assert data["gamma"] == pytest.approx(scale * data["c_equivalent"] / data["c1kr"], rel=1e-12)
+    assert data["objective"] >= data["grid"]["objective"] - 1e-9
+    assert data["units"]["damper_scale"] == "-" and data["units"]["c_equivalent"] == "N s/m"
+    assert main([*argv, "--model", "linear"]) == 2
+    assert "applies to the non-linear model only" in capsys.readouterr().err
+    c1_usage = _write(tmp_path, text.replace("damper_scale", "c1"))
+    bad = ["design", "--usage", str(c1_usage), "--damper-table", str(table), "--model", "nonlinear"]
+    assert main(bad) == 2
+    assert "design damper_scale instead" in capsys.readouterr().err
