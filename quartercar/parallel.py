@@ -13,15 +13,16 @@ from __future__ import annotations
 import functools
 import os
 from collections.abc import Callable, Iterable
-from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
-from typing import Any, TypeVar
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
+from typing import Any, Generic, TypeVar
 
 from quartercar.errors import ParameterError
 from quartercar.io import report, reporting
 
-__all__ = ["run_all", "default_executor", "default_jobs"]
+__all__ = ["Pending", "run_all", "submit_all", "default_executor", "default_jobs"]
 
 T = TypeVar("T")
+U = TypeVar("U")
 
 
 def default_jobs() -> int:
@@ -47,26 +48,87 @@ def _unreported(fn: Callable[[Any], T], task: Any) -> T:
         return fn(task)
 
 
+class Pending(Generic[T]):
+    """Work handed to an executor, collected when its result is needed.
+
+    :meth:`result` waits for the tasks in submission order, reports each
+    one (:func:`quartercar.io.report`) and returns ``finish(results)``
+    (computed once); :meth:`cancel` cancels the tasks not yet started, e.g.
+    when the caller fails before collecting them.
+    """
+
+    def __init__(
+        self,
+        futures: list[Future] | None = None,
+        done: list[Any] | None = None,
+        finish: Callable[[list[Any]], T] | None = None,
+    ) -> None:
+        self._futures = futures or []
+        self._done = done
+        self._finish = finish
+        self._value: list[T] = []
+
+    @classmethod
+    def ready(cls, value: T) -> Pending[T]:
+        """A result already computed."""
+        return cls(done=[value], finish=lambda out: out[0])
+
+    def then(self, fn: Callable[[T], U]) -> Pending[U]:
+        """A pending ``fn(self.result())`` (sharing these tasks)."""
+        return Pending(done=[self], finish=lambda out: fn(out[0].result()))
+
+    def result(self) -> T:
+        """Wait for the tasks and return the finished result."""
+        if not self._value:
+            if self._done is not None:
+                out = self._done
+            else:
+                out = []
+                report(0, len(self._futures))
+                for future in self._futures:
+                    out.append(future.result())
+                    report(len(out), len(self._futures))
+            self._value.append(out if self._finish is None else self._finish(out))
+        return self._value[0]
+
+    def cancel(self) -> None:
+        """Cancel the tasks that have not started (their results are dropped)."""
+        for future in self._futures:
+            future.cancel()
+        if self._done and isinstance(self._done[0], Pending):
+            self._done[0].cancel()
+
+
+def submit_all(
+    fn: Callable[[Any], T], tasks: Iterable[Any], executor: Executor | None
+) -> Pending[list[T]]:
+    """``[fn(t) for t in tasks]`` submitted to ``executor``, collected later, in order.
+
+    Without an executor (or with one task) the tasks run at once. A task's
+    own reports are silenced, so that nested runs do not garble the count.
+    """
+    tasks = list(tasks)
+    if executor is None or len(tasks) <= 1:
+        out: list[T] = []
+        report(0, len(tasks))
+        for t in tasks:
+            out.append(_unreported(fn, t))
+            report(len(out), len(tasks))
+        return Pending(done=out)
+    if isinstance(executor, ThreadPoolExecutor):
+        raise ParameterError(
+            "executor must run tasks in separate processes (ProcessPoolExecutor or a "
+            "dask.distributed executor): CasADi functions are not thread-safe"
+        )
+    # a forked worker inherits the reporting block: silence it there too
+    task = functools.partial(_unreported, fn)
+    return Pending(futures=[executor.submit(task, t) for t in tasks])
+
+
 def run_all(fn: Callable[[Any], T], tasks: Iterable[Any], executor: Executor | None) -> list[T]:
     """``[fn(t) for t in tasks]``, on ``executor`` when given, in order.
 
     Each finished task is reported (:func:`quartercar.io.report`); a task's
     own reports are silenced, so that nested runs do not garble the count.
     """
-    tasks = list(tasks)
-    if executor is None or len(tasks) <= 1:
-        results = (_unreported(fn, t) for t in tasks)
-    else:
-        if isinstance(executor, ThreadPoolExecutor):
-            raise ParameterError(
-                "executor must run tasks in separate processes (ProcessPoolExecutor or a "
-                "dask.distributed executor): CasADi functions are not thread-safe"
-            )
-        # a forked worker inherits the reporting block: silence it there too
-        results = executor.map(functools.partial(_unreported, fn), tasks)
-    out = []
-    report(0, len(tasks))
-    for result in results:
-        out.append(result)
-        report(len(out), len(tasks))
-    return out
+    return submit_all(fn, tasks, executor).result()

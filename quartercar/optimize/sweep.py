@@ -14,6 +14,7 @@ import numpy as np
 from quartercar.criteria import Normalisation, normalisation, qz_grid, travel_feasible
 from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping, natural_frequencies
+from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.base import ResponseModel
 from quartercar.units import Result
@@ -215,6 +216,21 @@ def sweep(
     study : Study, optional
         The gamma grid; default ``model.params.study``.
     """
+    return submit_sweep(model, roads, speeds_kmh, study).result()
+
+
+def submit_sweep(
+    model: ResponseModel,
+    roads: Sequence[Road] | None = None,
+    speeds_kmh: Sequence[float] | None = None,
+    study: Study | None = None,
+) -> Pending[SweepResult]:
+    """:func:`sweep` started on the model's executor; ``result()`` waits for it.
+
+    The arguments are checked at once; the simulations run in the executor's
+    workers while the caller goes on. Without an executor the sweep is
+    computed before this returns.
+    """
     if isinstance(roads, Params):
         raise ParameterError(
             "sweep(model, ...) takes the parameters from the model: drop the params argument"
@@ -223,25 +239,30 @@ def sweep(
     study = study or params.study
     if roads is None:
         roads = [params.road.with_class(r) for r in study.roads]
+    roads = tuple(roads)
     speeds = tuple(float(v) for v in (speeds_kmh if speeds_kmh is not None else study.speeds_kmh))
     for v in speeds:
         if not (math.isfinite(v) and v > 0):
             raise ParameterError(f"speed must be positive and finite [km/h], got {v!r}")
     g = _gammas(study)
-    sigma = np.asarray(model.grid(tuple(roads), speeds, g), dtype=float)
-    if not np.all(np.isfinite(sigma)):
-        from quartercar.errors import NumericsError
-
-        raise NumericsError(f"the {model.name} model gave non-finite statistics on the sweep")
     veh = params.vehicle
-    return SweepResult(
-        model=model.name,
-        roads=tuple(roads),
-        speeds_kmh=speeds,
-        gammas=g,
-        c1kr=float(critical_damping(veh.m1, veh.m2, veh.k1, veh.k2)),
-        omega01=float(natural_frequencies(veh.m1, veh.m2, veh.k1, veh.k2)[0]),
-        sigma=sigma,
-        friction=model.friction,
-        weighting=model.weighting,
-    )
+
+    def finish(grid: np.ndarray) -> SweepResult:
+        sigma = np.asarray(grid, dtype=float)
+        if not np.all(np.isfinite(sigma)):
+            from quartercar.errors import NumericsError
+
+            raise NumericsError(f"the {model.name} model gave non-finite statistics on the sweep")
+        return SweepResult(
+            model=model.name,
+            roads=roads,
+            speeds_kmh=speeds,
+            gammas=g,
+            c1kr=float(critical_damping(veh.m1, veh.m2, veh.k1, veh.k2)),
+            omega01=float(natural_frequencies(veh.m1, veh.m2, veh.k1, veh.k2)[0]),
+            sigma=sigma,
+            friction=model.friction,
+            weighting=model.weighting,
+        )
+
+    return model.submit_grid(roads, speeds, g).then(finish)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import csv
 import io
 from collections.abc import Sequence
-from concurrent.futures import Executor
+from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -287,6 +287,12 @@ def _md_timings(ps: PaperStudy) -> list[str]:
         for k, t in ps.timings.items()
     ]
     lines += [_md_table(["model", "sweep s", "optimum s"], rows), ""]
+    lines += [
+        "The sweeps run in the background (on the worker processes) while the optima "
+        "of the sweeps already done are found, so `sweep s` is the time spent building "
+        "the model and waiting for its sweeps, not their cost.",
+        "",
+    ]
     return lines
 
 
@@ -357,17 +363,86 @@ def _needs(outputs: Sequence[str]) -> tuple[tuple[str, ...], bool]:
     return tuple(k for k in VARIANT_KEYS if k in keys), optima
 
 
-def render_outputs(ps: PaperStudy, outputs: Sequence[str] = OUTPUTS) -> dict[str, bytes]:
-    """Every output file's name and content, rendered in memory."""
+def figure_files(
+    ps: PaperStudy, name: str, formats: Sequence[str] = ("png", "pdf")
+) -> dict[str, bytes]:
+    """``{name.png, name.pdf}`` of the paper figure ``name``, rendered in memory.
+
+    The layout is computed once, for the first format; the others reuse it.
+    """
     from quartercar.plotting.base import figure_bytes
     from quartercar.plotting.figures import FIGURES
 
+    fig = FIGURES[name](ps)
+    files = {}
+    for fmt in formats:
+        files[f"{name}.{fmt}"] = figure_bytes(fig, fmt)
+        fig.set_layout_engine("none")  # keep the positions the first layout found
+    return files
+
+
+def _submit_figure(executor: Executor, ps: PaperStudy, name: str) -> list[Future]:
+    """The PNG and the PDF of a figure as two tasks (each lays the figure out)."""
+    return [executor.submit(figure_files, ps, name, (fmt,)) for fmt in ("png", "pdf")]
+
+
+class EarlyFigures:
+    """Draws each paper figure on a process pool as soon as its variants are done.
+
+    Pass :meth:`variant_done` as ``run_study(..., on_variant=...)``; the
+    figures are drawn in the pool's workers while the study goes on, from a
+    study that holds every variant they show (so they equal those drawn at
+    the end).
+
+    Parameters
+    ----------
+    executor : concurrent.futures.ProcessPoolExecutor
+    outputs : sequence of str
+        The outputs asked for (only figures are drawn here).
+    """
+
+    def __init__(self, executor: Executor, outputs: Sequence[str]) -> None:
+        self.executor = executor
+        self.futures: dict[str, list[Future]] = {}
+        self._waiting = [o for o in outputs if o.startswith("fig")]
+
+    def variant_done(self, ps: PaperStudy) -> None:
+        """Submit the figures whose variants (and optima) ``ps`` now holds."""
+        for name in list(self._waiting):
+            keys, with_optima = _needs([name])
+            if all(ps.has(k) and (ps.optima.get(k) or not with_optima) for k in keys):
+                self.futures[name] = _submit_figure(self.executor, ps, name)
+                self._waiting.remove(name)
+
+    def cancel(self) -> None:
+        """Drop the figures not yet started."""
+        for futures in self.futures.values():
+            for future in futures:
+                future.cancel()
+
+
+def render_outputs(
+    ps: PaperStudy,
+    outputs: Sequence[str] = OUTPUTS,
+    executor: Executor | None = None,
+    early: EarlyFigures | None = None,
+) -> dict[str, bytes]:
+    """Every output file's name and content, rendered in memory.
+
+    With ``executor`` (a process pool), the figures are drawn in its workers
+    while this process writes the tables and the report; ``early`` holds
+    those already submitted.
+    """
+    figures = [o for o in outputs if o.startswith("fig")]
+    pending = None
+    if executor is not None:
+        started = early.futures if early is not None else {}
+        pending = [f for o in figures for f in started.get(o) or _submit_figure(executor, ps, o)]
     files: dict[str, bytes] = {}
     for o in outputs:
         if o.startswith("fig"):
-            fig = FIGURES[o](ps)
-            for fmt in ("png", "pdf"):
-                files[f"{o}.{fmt}"] = figure_bytes(fig, fmt)
+            if pending is None:
+                files.update(figure_files(ps, o))
         elif o == "results.json":
             import json
 
@@ -376,11 +451,23 @@ def render_outputs(ps: PaperStudy, outputs: Sequence[str] = OUTPUTS) -> dict[str
             files[o] = results_csv(ps).encode()
         elif o == "report.md":
             files[o] = report_markdown(ps).encode()
-    return files
+    for future in pending or ():
+        files.update(future.result())
+    return {k: files[k] for k in sorted(files, key=_output_order(outputs))}
+
+
+def _output_order(outputs: Sequence[str]) -> Any:
+    """Sort key: the order of ``outputs`` (a figure's PNG before its PDF)."""
+    rank = {o: i for i, o in enumerate(outputs)}
+    return lambda f: (rank.get(f, rank.get(f.rsplit(".", 1)[0], 0)), f.endswith(".pdf"))
 
 
 def write_outputs(
-    ps: PaperStudy, out_dir: str | Path, outputs: Sequence[str] = OUTPUTS
+    ps: PaperStudy,
+    out_dir: str | Path,
+    outputs: Sequence[str] = OUTPUTS,
+    executor: Executor | None = None,
+    early: EarlyFigures | None = None,
 ) -> list[Path]:
     """Render ``outputs`` in memory, then write each file atomically into ``out_dir``.
 
@@ -396,8 +483,12 @@ def write_outputs(
         Folder of the outputs.
     outputs : sequence of str
         Which of :data:`OUTPUTS` to write.
+    executor : concurrent.futures.Executor, optional
+        A process pool that draws the figures.
+    early : EarlyFigures, optional
+        Figures already being drawn.
     """
-    return write_files(out_dir, render_outputs(ps, outputs))
+    return write_files(out_dir, render_outputs(ps, outputs, executor, early))
 
 
 def run(
@@ -430,6 +521,9 @@ def run(
         Runs the simulations in parallel.
     """
     keys, with_optima = _needs(outputs)
+    # a local process pool also draws the figures, each as soon as it can
+    pool = executor if isinstance(executor, ProcessPoolExecutor) else None
+    early = EarlyFigures(pool, outputs) if pool is not None else None
     try:
         with signal_policy():
             ps = run_study(
@@ -439,11 +533,14 @@ def run(
                 with_optima=with_optima,
                 progress=progress,
                 executor=executor,
+                on_variant=None if early is None else early.variant_done,
             )
             if progress is not None:
                 progress.close()
-            return ps, write_outputs(ps, out_dir, outputs)
+            return ps, write_outputs(ps, out_dir, outputs, pool, early)
     finally:
+        if early is not None:
+            early.cancel()
         if progress is not None:
             progress.close()
 

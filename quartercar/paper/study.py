@@ -40,9 +40,11 @@ import numpy as np
 from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.optimize.optimum import Optimum, optimize
-from quartercar.optimize.sweep import SweepResult, sweep
+from quartercar.optimize.sweep import SweepResult, submit_sweep
+from quartercar.parallel import Pending
 from quartercar.parameters.assumed import case_name, is_paper_case, paper_case
 from quartercar.parameters.core import Params, Study
+from quartercar.response.base import ResponseModel
 from quartercar.response.factory import make_model
 
 #: Gamma step of the quick study (the paper's is 0.02).
@@ -137,7 +139,10 @@ class PaperStudy:
         Variant key to the list of :class:`~quartercar.optimize.Optimum`
         (empty when the optimum was not asked for).
     timings : dict
-        Variant key to ``{"sweep": s, "optimize": s}`` wall-clock seconds.
+        Variant key to ``{"sweep": s, "optimize": s}`` wall-clock seconds:
+        the time spent building the model and waiting for its sweeps (which
+        run in the background while earlier optima are found), and finding
+        its optima.
     """
 
     params: Params
@@ -208,6 +213,15 @@ class PaperStudy:
         return "QUICK MODE (reduced study, not the paper's resolution): " + ", ".join(parts)
 
 
+def _variant_model(
+    params: Params, var: Variant, options: dict[str, Any], executor: Executor | None
+) -> ResponseModel:
+    """The response model of one variant."""
+    if var.model == "linear":
+        return make_model("linear", params)
+    return make_model("nonlinear", params, friction=var.friction, executor=executor, **options)
+
+
 def run_study(
     params: Params | None = None,
     *,
@@ -216,6 +230,7 @@ def run_study(
     with_optima: bool = True,
     progress: Callable[[int, int, str], None] | None = None,
     executor: Executor | None = None,
+    on_variant: Callable[[PaperStudy], None] | None = None,
 ) -> PaperStudy:
     """Sweep (and optimise) every road, speed and gamma for each model variant.
 
@@ -234,6 +249,9 @@ def run_study(
     executor : concurrent.futures.Executor, optional
         Runs the non-linear simulations of each sweep in parallel processes
         (results do not depend on it).
+    on_variant : callable, optional
+        Called with the study so far (the variants finished, complete with
+        their optima) after each variant, e.g. to draw its figures early.
 
     Raises
     ------
@@ -255,40 +273,61 @@ def run_study(
         if progress is not None:
             progress(done, total, label)
 
-    for var in chosen:
-        t_sweep = t_opt = 0.0
-        step(f"{var.label}: building the model")
-        t0 = time.perf_counter()
-        if var.model == "linear":
-            model = make_model("linear", params)
-        else:
-            model = make_model(
-                "nonlinear", params, friction=var.friction, executor=executor, **options
-            )
-        t_sweep += time.perf_counter() - t0
-        parts: list[SweepResult] = []
-        found: list[Optimum] = []
-        for road in roads:
-            step(f"{var.label}, road {road.name}: sweep")
+    # every sweep is started first: the non-linear ones run in the executor's
+    # workers while this process finds the optima of the sweeps already in
+    pending: dict[tuple[str, int], Pending[SweepResult]] = {}
+    built: dict[str, tuple[ResponseModel, float]] = {}
+    try:
+        for var in sorted(chosen, key=lambda v: v.model == "linear"):
+            step(f"{var.label}: building the model")
             t0 = time.perf_counter()
-            part = sweep(model, roads=[road], study=study)
-            part = replace(part, model=var.model, friction=var.friction)
-            t_sweep += time.perf_counter() - t0
-            done += 1
-            parts.append(part)
-            if with_optima:
-                step(f"{var.label}, road {road.name}: optimum")
+            model = _variant_model(params, var, options, executor)
+            for i, road in enumerate(roads):
+                pending[(var.key, i)] = submit_sweep(model, roads=[road], study=study)
+            built[var.key] = (model, time.perf_counter() - t0)
+        for var in chosen:
+            model, t_sweep = built[var.key]
+            t_opt = 0.0
+            parts: list[SweepResult] = []
+            found: list[Optimum] = []
+            for i, road in enumerate(roads):
+                step(f"{var.label}, road {road.name}: sweep")
                 t0 = time.perf_counter()
-                found += optimize(model, part, study.weights, study.travel_limit)
-                t_opt += time.perf_counter() - t0
+                part = pending[(var.key, i)].result()
+                part = replace(part, model=var.model, friction=var.friction)
+                t_sweep += time.perf_counter() - t0
                 done += 1
-        sweeps[var.key] = replace(
-            parts[0],
-            roads=tuple(roads),
-            sigma=np.concatenate([p.sigma for p in parts], axis=0),
-        )
-        optima[var.key] = found
-        timings[var.key] = {"sweep": t_sweep, "optimize": t_opt}
+                parts.append(part)
+                if with_optima:
+                    step(f"{var.label}, road {road.name}: optimum")
+                    t0 = time.perf_counter()
+                    found += optimize(model, part, study.weights, study.travel_limit)
+                    t_opt += time.perf_counter() - t0
+                    done += 1
+            sweeps[var.key] = replace(
+                parts[0],
+                roads=tuple(roads),
+                sigma=np.concatenate([p.sigma for p in parts], axis=0),
+            )
+            optima[var.key] = found
+            timings[var.key] = {"sweep": t_sweep, "optimize": t_opt}
+            if on_variant is not None:
+                finished = tuple(v for v in chosen if v.key in sweeps)
+                on_variant(
+                    PaperStudy(
+                        params=params,
+                        study=study,
+                        quick=quick,
+                        nonlinear_options=options,
+                        variants=finished,
+                        sweeps=dict(sweeps),
+                        optima=dict(optima),
+                        timings=dict(timings),
+                    )
+                )
+    finally:
+        for p in pending.values():  # on an error: drop the sweeps not started
+            p.cancel()
     step("done")
     return PaperStudy(
         params=params,

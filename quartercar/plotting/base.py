@@ -85,7 +85,13 @@ def figure_bytes(fig: Figure, fmt: str) -> bytes:
     """
     buf = io.BytesIO()
     if fmt == "png":
-        fig.savefig(buf, format="png", dpi=200, metadata={"Software": f"quartercar {__version__}"})
+        fig.savefig(
+            buf,
+            format="png",
+            dpi=200,
+            metadata={"Software": f"quartercar {__version__}"},
+            pil_kwargs={"compress_level": 3},  # zlib's default 6 costs 10 % more time for 6 % less
+        )
     elif fmt == "pdf":
         fig.savefig(
             buf,

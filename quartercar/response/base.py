@@ -11,6 +11,7 @@ from typing import Any, Protocol
 import casadi as ca
 import numpy as np
 
+from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road
 
 
@@ -45,6 +46,13 @@ class ResponseModel(Protocol):
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
     ) -> np.ndarray:
         """Sigma's on a gamma grid, shape ``(n_roads, n_speeds, n_gamma, 3)``."""
+        ...
+
+    def submit_grid(
+        self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
+    ) -> Pending[np.ndarray]:
+        """:meth:`grid` started on the model's executor (or computed at once
+        without one); ``result()`` gives the array."""
         ...
 
     def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:

@@ -40,6 +40,7 @@ import numpy as np
 from quartercar.errors import ParameterError, QuartercarWarning
 from quartercar.models.iso2631 import WEIGHTINGS, wk_gain2
 from quartercar.models.linear import LINEAR_PARAMS, critical_damping, linear_model
+from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Vehicle
 from quartercar.road.spectrum import temporal_band, temporal_psd
 
@@ -352,6 +353,12 @@ class LinearSpectral:
         g_all = np.tile(g, len(cases))[None, :]
         out = np.asarray(self._fn.map(n)(g_all, p_all)).T
         return out.reshape(len(roads), len(speeds_kmh), len(g), 3)
+
+    def submit_grid(
+        self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
+    ) -> Pending[np.ndarray]:
+        """:meth:`grid`, computed at once (it takes milliseconds)."""
+        return Pending.ready(self.grid(roads, speeds_kmh, gammas))
 
     def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:
         """The spectral sigma Function and its parameters; exact Hessian."""

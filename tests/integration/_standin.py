@@ -2,7 +2,7 @@
 
 ``StandInNonlinear`` satisfies the SigmaModel interface that
 ``make_model("nonlinear", params, friction=F_T, **options)`` will return
-(``name``, ``friction``, ``grid``, ``function``). It is the linear spectral
+(``name``, ``friction``, ``grid``, ``submit_grid``, ``function``). It is the linear spectral
 model with dry friction imitated as extra damping (``gamma + 0.1 F_T / 150``)
 and sigma_uz scaled down, so that the figures and the report have two
 distinguishable models. It says nothing about the real non-linear model.
@@ -13,6 +13,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from quartercar.parallel import Pending
 from quartercar.response import LinearSpectral, make_model
 
 _real_make_model = make_model
@@ -43,6 +44,9 @@ class StandInNonlinear:
 
     def grid(self, roads, speeds_kmh, gammas):
         return self._lin.grid(roads, speeds_kmh, np.asarray(gammas) + self._shift) * self._scale
+
+    def submit_grid(self, roads, speeds_kmh, gammas):
+        return Pending.ready(self.grid(roads, speeds_kmh, gammas))
 
     def function(self, road, speed_kmh):
         fn, p, hess = self._lin.function(road, speed_kmh)

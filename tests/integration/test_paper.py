@@ -109,13 +109,15 @@ def test_paper_quick_writes_every_file(quick_run) -> None:
 
 def test_paper_runs_the_three_variants_through_make_model(quick_run) -> None:
     *_, calls = quick_run
+    # the non-linear models come first: their sweeps start in the background
+    # while the linear study runs
     assert [(n, f) for n, f, _ in calls] == [
-        ("linear", None),
         ("nonlinear", 150.0),
         ("nonlinear", 0.0),
+        ("linear", None),
     ]
     # quick mode shortens the non-linear road through the model options
-    assert calls[1][2]["length"] == study.QUICK_ROAD_LENGTH
+    assert calls[0][2]["length"] == study.QUICK_ROAD_LENGTH
 
 
 def test_paper_json_stdout(quick_run) -> None:

@@ -58,7 +58,7 @@ import numpy as np
 from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping
 from quartercar.models.nonlinear import NONLINEAR_PARAMS
-from quartercar.parallel import run_all
+from quartercar.parallel import Pending, submit_all
 from quartercar.parameters.core import Params, Road
 from quartercar.response.base import SENSITIVITY_PARAMS
 from quartercar.response.timedomain.callback import simulated_sigma_function
@@ -189,6 +189,16 @@ class SimulatedModel:
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
     ) -> np.ndarray:
         """Sigma's, shape ``(n_roads, n_speeds, n_gamma, 3)``."""
+        return self.submit_grid(roads, speeds_kmh, gammas).result()
+
+    def submit_grid(
+        self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
+    ) -> Pending[np.ndarray]:
+        """:meth:`grid` handed to the executor; its ``result()`` is the array.
+
+        The simulations run in the executor's workers while the caller goes
+        on (e.g. with the optima of an earlier sweep).
+        """
         g = np.asarray(gammas, dtype=float)
         cases = [(r, float(v)) for r in roads for v in speeds_kmh]
         # with few cases per worker, split each case's gamma grid too, so that
@@ -201,7 +211,13 @@ class SimulatedModel:
         n_tasks = min(len(work), TASKS_PER_WORKER * workers)
         batches = [work[a[0] : a[-1] + 1] for a in np.array_split(np.arange(len(work)), n_tasks)]
         tasks = [(self.params, b, self.name, self.options) for b in batches]
-        out = run_all(_sweep_cases, tasks, self.executor)
+        pending = submit_all(_sweep_cases, tasks, self.executor)
+        return pending.then(lambda out: self._store_grid(tuple(roads), tuple(speeds_kmh), g, out))
+
+    def _store_grid(
+        self, roads: tuple, speeds_kmh: tuple, g: np.ndarray, out: list[np.ndarray]
+    ) -> np.ndarray:
+        """The grid's array from the tasks' results, kept for the NLP's Hessian."""
         sigma = np.concatenate(out).reshape(len(roads), len(speeds_kmh), len(g), 3)
         if g.size >= 4 and np.all(np.diff(g) > 0):  # for the NLP's Hessian (case_jet_function)
             for i, j in np.ndindex(sigma.shape[:2]):

@@ -123,11 +123,17 @@ def trace_csv(trace: Trace) -> bytes:
 
 
 @cache
-def _trace_chunk(model: str, weighting: str = "none") -> ca.Function:
-    """Compiled ``(acc, U, c1, p, q) -> (acc, Y[7 x CHUNK_STEPS])``."""
+def _trace_chunk(model: str, weighting: str = "none", full: bool = True) -> ca.Function:
+    """Compiled ``(acc, U, c1, p, q) -> (acc, Y[n x CHUNK_STEPS])``.
+
+    ``full``: ``Y`` holds every row of :data:`TRACE_ROWS` (``n = 7``);
+    otherwise only the body acceleration (``n = 1``), all that the shock
+    metrics of a run without a trace need (a lighter chunk, compiled apart).
+    """
     rows: list[ca.SX] = []
     a, syms, n_p = _block(model, weighting, rows=rows)
-    block = ca.Function("block_tr", syms, [a, ca.horzcat(*rows)])
+    out = ca.horzcat(*rows) if full else ca.horzcat(*(r[_A_ROW] for r in rows))
+    block = ca.Function("block_tr", syms, [a, out])
     chain = block.mapaccum("chain_tr", BLOCKS_PER_CHUNK)
     ins = [
         ca.MX.sym("acc", _n_acc(weighting)),
@@ -137,7 +143,7 @@ def _trace_chunk(model: str, weighting: str = "none") -> ca.Function:
         ca.MX.sym("q", _N_Q),
     ]
     acc, y = chain(*ins)
-    name = f"qc_{model}{_suffix(weighting)}_rk4_trace"
+    name = f"qc_{model}{_suffix(weighting)}_rk4_{'trace' if full else 'acceleration'}"
     return compiled(ca.Function(name, ins, [acc[:, -1], y]))
 
 
@@ -159,8 +165,9 @@ def run_trace(
     """
     if isinstance(decimate, bool) or not isinstance(decimate, int) or decimate < 1:
         raise ParameterError(f"decimate must be a positive integer, got {decimate!r}")
-    chunk = _trace_chunk(setup.model, setup.weighting)
-    n_rows = len(TRACE_ROWS)
+    chunk = _trace_chunk(setup.model, setup.weighting, keep)
+    n_rows = len(TRACE_ROWS) if keep else 1
+    a_row = _A_ROW if keep else 0
     n0, n1 = setup.steps - setup.n_counted, setup.steps  # counted steps: [n0, n1)
     a_out = np.empty(setup.n_counted)
     kept: list[np.ndarray] = []
@@ -182,7 +189,7 @@ def run_trace(
         lo, hi = max(n0, k0), min(n1, k0 + CHUNK_STEPS)
         if lo >= hi:
             continue
-        a_out[lo - n0 : hi - n0] = scratch[lo - k0 : hi - k0, _A_ROW]
+        a_out[lo - n0 : hi - n0] = scratch[lo - k0 : hi - k0, a_row]
         if keep:
             first = lo + (-(lo - n0)) % decimate  # the first kept step >= lo
             idx = np.arange(first, hi, decimate)
