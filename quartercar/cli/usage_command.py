@@ -23,16 +23,16 @@ def _csv(result: Any) -> bytes:
 
 def _text(result: Any) -> str:
     design = ", ".join(f"{k} = {v:.6g}" for k, v in result.design.items())
+    crit = f"c1kr = {result.c1kr:.1f} N s/m of the empty vehicle"
     if result.c_equivalent is None:
-        gamma = f"gamma = {result.gamma:.4f}"
+        gamma = f"gamma = {result.gamma:.4f} ({crit})"
     else:
         gamma = (
             f"equivalent gamma = {result.gamma:.4f} (the table's c_eq = "
-            f"{result.c_equivalent:.1f} N s/m at scale 1)"
+            f"{result.c_equivalent:.1f} N s/m at scale 1, {crit})"
         )
     head = [
-        f"{result.model} model: {design}; {gamma} (c1kr = "
-        f"{result.c1kr:.1f} N s/m of the empty vehicle)",
+        f"{result.model} model: {design}; {gamma}",
         f"J = {result.objective:.4f} % ({result.solver_status}); {result.grid['kind']} best "
         f"J = {result.grid['objective']:.4f} % at "
         + ", ".join(f"{k} = {v:.6g}" for k, v in result.grid["design"].items()),
