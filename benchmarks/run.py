@@ -305,9 +305,10 @@ import time
 from quartercar import paper_case, Road
 from quartercar.response.timedomain.jet import SigmaJet
 from quartercar.response import simulate
+from quartercar.response.timedomain import simulate_sweep
 params, road = paper_case(), Road.iso("B", length=100.0)
 for label, call in (
-    ("plain", lambda: simulate(params, road, 30.0, 0.3)),
+    ("plain", lambda: simulate_sweep(params, road, 30.0, [0.3])),
     ("tangent", lambda: simulate(params, road, 30.0, 0.3, gradient=True)),
     ("jet", lambda: SigmaJet(params, road, 30.0).evaluate(0.3)),
 ):

@@ -142,9 +142,9 @@ class RoadProfile:
             [m/s].
         """
         if isinstance(self.spline, PeriodicCubic) and self.spline.harmonics is not None:
-            exact = self.spline.on_grid(self.start + speed * t0, 0.5 * speed * dt, 2 * n_steps + 1)
+            x0 = self.start + speed * t0
+            exact = self.spline.on_grid(x0, 0.5 * speed * dt, 2 * n_steps + 1, speed)
             if exact is not None:
-                exact[:, 1] *= speed
                 return exact
         t = t0 + 0.5 * dt * np.arange(2 * n_steps + 1)
         out = np.empty((t.size, 2))
@@ -428,12 +428,13 @@ class PeriodicCubic:
             self._c = _periodic_spline(coef, n, self.x[-1] - self.x[0]).c
         return self._c
 
-    def on_grid(self, x0: float, dx: float, m: int) -> np.ndarray | None:
+    def on_grid(self, x0: float, dx: float, m: int, slope_factor: float = 1.0) -> np.ndarray | None:
         """Height and slope of the Fourier series at ``x0 + j dx``, ``j < m``, exactly.
 
         One inverse FFT onto the grid; possible when ``dx`` [m] divides the
         period into at least ``2 k_max + 2`` points. Returns an ``(m, 2)``
-        array ``[h, h']`` [m, -], or None (no harmonics, or ``dx`` does not
+        array ``[h, slope_factor h']`` [m, -] (a factor ``v`` gives the time
+        derivative ``zeta'``), or None (no harmonics, or ``dx`` does not
         divide the period: use the spline).
         """
         if self.harmonics is None:
@@ -444,14 +445,18 @@ class PeriodicCubic:
         if n < 2 * k_max + 2 or abs(n * dx - period) > 1e-9 * period:
             return None
         om = (2 * math.pi / period) * np.arange(k_max + 1)
-        coef = np.zeros((2, n // 2 + 1), dtype=complex)
-        coef[0, : k_max + 1] = (0.5 * n) * self.harmonics * np.exp(1j * (om * (x0 % period)))
-        coef[1, : k_max + 1] = 1j * om * coef[0, : k_max + 1]
-        one = irfft(coef, n, axis=1)  # one period from x0: h, h'
+        # the two series side by side (axis 0), so that the FFT writes the
+        # (m, 2) layout of the result itself, without a transposing copy
+        coef = np.zeros((n // 2 + 1, 2), dtype=complex)
+        coef[: k_max + 1, 0] = (0.5 * n) * self.harmonics * np.exp(1j * (om * (x0 % period)))
+        coef[: k_max + 1, 1] = (1j * slope_factor) * om * coef[: k_max + 1, 0]
+        one = irfft(coef, n, axis=0)  # one period from x0: h, h'
+        if m <= n:
+            return one[:m]
         out = np.empty((m, 2))
         for start in range(0, m, n):  # the periods the grid spans (not a loop per step)
             stop = min(start + n, m)
-            out[start:stop] = one[:, : stop - start].T
+            out[start:stop] = one[: stop - start]
         return out
 
     def _locate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
