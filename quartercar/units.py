@@ -41,6 +41,26 @@ UNITS: dict[str, str] = {
     "tyre_force_N": "N",
     # measured components
     "damper_scale": "-",
+    "c_equivalent": "N s/m",
+    # vehicle parameters (as design variables)
+    "m1": "kg",
+    "m2": "kg",
+    "k1": "N/m",
+    "k2": "N/m",
+    "c2": "N s/m",
+    "contact_length": "m",
+    "damper_knee": "m/s",
+    "damper_post_knee_ratio": "-",
+    "compression_factor": "-",
+    "rebound_factor": "-",
+    # usage-profile design
+    "objective": "%",
+    "own_Qz": "%",
+    "own_gamma": "-",
+    "extra_mass": "kg",
+    "probability": "-",
+    "lift_off_probability": "-",
+    "dJ_per_mm": "% per mm of r_zg",
     # damping and the optimum
     "gamma": "-",
     "gammas": "-",

@@ -31,6 +31,7 @@ from quartercar.errors import ParameterError, SolverError
 from quartercar.optimize.nlp import IpoptSettings, run_ipopt
 from quartercar.parameters.core import Params
 from quartercar.parameters.usage import UsageProfile
+from quartercar.units import units_of
 
 #: Tolerance [% of J] of "the NLP's J is not below the best grid point's".
 J_TOLERANCE = 1e-6
@@ -99,36 +100,37 @@ class CaseDesign:
         }
 
 
-_UNITS = {
-    "c1": "N s/m",
-    "damper_scale": "-",
-    "c_equivalent": "N s/m",
-    "m1": "kg",
-    "m2": "kg",
-    "k1": "N/m",
-    "k2": "N/m",
-    "c2": "N s/m",
-    "contact_length": "m",
-    "friction": "N",
-    "damper_knee": "m/s",
-    "damper_post_knee_ratio": "-",
-    "compression_factor": "-",
-    "rebound_factor": "-",
-    "gamma": "-",
-    "objective": "%",
-    "Qz": "%",
-    "own_Qz": "%",
-    "own_gamma": "-",
-    "sigma_a": "m/s^2",
-    "sigma_F": "N",
-    "sigma_uz": "m",
-    "speed_kmh": "km/h",
-    "extra_mass": "kg",
-    "probability": "-",
-    "lift_off_probability": "-",
-    "travel_limit": "m",
-    "dJ_per_mm": "% per mm of r_zg",
-}
+#: The keys whose units :meth:`DesignResult.units` gives.
+_UNIT_KEYS = (
+    "c1",
+    "damper_scale",
+    "c_equivalent",
+    "m1",
+    "m2",
+    "k1",
+    "k2",
+    "c2",
+    "contact_length",
+    "friction",
+    "damper_knee",
+    "damper_post_knee_ratio",
+    "compression_factor",
+    "rebound_factor",
+    "gamma",
+    "objective",
+    "Qz",
+    "own_Qz",
+    "own_gamma",
+    "sigma_a",
+    "sigma_F",
+    "sigma_uz",
+    "speed_kmh",
+    "extra_mass",
+    "probability",
+    "lift_off_probability",
+    "travel_limit",
+    "dJ_per_mm",
+)
 
 
 @dataclass(frozen=True)
@@ -214,7 +216,7 @@ class DesignResult:
 
     def units(self) -> dict[str, str]:
         """Units of the fields of :meth:`to_dict` and of the design variables."""
-        return dict(_UNITS)
+        return units_of(_UNIT_KEYS)
 
     def plot(self, axes: Any = None) -> Any:
         """J along each variable and each case's Qz beside its own optimum.

@@ -10,18 +10,7 @@ from typing import Any
 import numpy as np
 
 from quartercar.plotting.base import new_figure
-
-_UNIT = {
-    "c1": "N s/m",
-    "k1": "N/m",
-    "k2": "N/m",
-    "m1": "kg",
-    "m2": "kg",
-    "c2": "N s/m",
-    "contact_length": "m",
-    "friction": "N",
-    "damper_knee": "m/s",
-}
+from quartercar.units import unit
 
 
 def _shade(ax: Any, x: np.ndarray, ok: np.ndarray) -> None:
@@ -43,7 +32,7 @@ def plot_sections(result: Any, axes: Any) -> None:
         ax.plot(x, sec["J"], color="tab:blue", lw=1.5, label="J")
         _shade(ax, x, np.asarray(sec["feasible"], dtype=bool))
         ax.plot([result.design[name]], [result.objective], "o", color="tab:red", label="design")
-        ax.set_xlabel(f"{name} [{_UNIT.get(name, '-')}]")
+        ax.set_xlabel(f"{name} [{unit(name) or '-'}]")
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-3, 4))
         ax.set_ylabel("J [%]")
         ax.set_title(f"J along {name} (feasible shaded)", fontsize=9)

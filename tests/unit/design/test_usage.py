@@ -336,16 +336,20 @@ def _asymmetric(paper):
     return factory, params, usage
 
 
+def _assert_gradient_is_central_differences(prob, x, steps, rel=1e-5) -> None:
+    """dJ/dx of ``prob`` at ``x`` against central differences of J, one step per variable."""
+    grad = prob.gradient(x)
+    for k, h in enumerate(steps):
+        e = np.zeros(x.size)
+        e[k] = h
+        fd = (prob.evaluate(x + e)["J"] - prob.evaluate(x - e)["J"]).item() / (2 * h)
+        assert grad[k] == pytest.approx(fd, rel=rel)
+
+
 def test_simulated_jet_gradient_matches_finite_differences(paper) -> None:
     factory, params, usage = _asymmetric(paper)
     prob = UsageProblem(factory, params, usage)
-    x = np.array([2600.0, 1.3])
-    grad = prob.gradient(x)
-    for k, h in enumerate((1e-2, 1e-5)):
-        e = np.zeros(2)
-        e[k] = h
-        fd = (prob.evaluate(x + e)["J"] - prob.evaluate(x - e)["J"]).item() / (2 * h)
-        assert grad[k] == pytest.approx(fd, rel=1e-5)
+    _assert_gradient_is_central_differences(prob, np.array([2600.0, 1.3]), (1e-2, 1e-5))
 
 
 def test_nonlinear_2d_damper_design_against_11x11_grid(paper) -> None:
@@ -457,13 +461,7 @@ def test_table_scale_gradient_matches_finite_differences(paper) -> None:
         bounds={"friction": (20.0, 300.0)},
     )
     prob = UsageProblem("nonlinear", params, usage)
-    x = np.array([1.4, 120.0])
-    grad = prob.gradient(x)
-    for k, h in enumerate((1e-5, 1e-3)):
-        e = np.zeros(2)
-        e[k] = h
-        fd = (prob.evaluate(x + e)["J"] - prob.evaluate(x - e)["J"]).item() / (2 * h)
-        assert grad[k] == pytest.approx(fd, rel=1e-5)
+    _assert_gradient_is_central_differences(prob, np.array([1.4, 120.0]), (1e-5, 1e-3))
     # the normalisation grid spans the study's gamma range in equivalent damping
     eq = prob.damping_grid * prob.c_equivalent / prob.c1kr
     np.testing.assert_allclose(eq, params.study.gammas, rtol=1e-12)
