@@ -488,3 +488,33 @@ def test_damping_variable_must_fit_the_damper(paper) -> None:
         )
     with pytest.raises(ParameterError, match=r"must include c1.*not both"):
         _profile(cases, variables=("c1", "damper_scale"))
+
+
+def test_table_scale_design_with_c2_against_its_grid(paper) -> None:
+    # two variables that both enter by the parameters: the cross-check grid
+    # runs plain damper-scale sweeps, the NLP the jet runs; at a grid point
+    # both must give the same J
+    params = _with_table(
+        _short(paper, length=150.0), force=lambda v: np.where(v > 0, 2.0, 1.0) * v * 1200
+    )
+    usage = _profile(
+        [("C", 60.0, 0.0, 0.5), ("D", 30.0, 100.0, 0.5)],
+        variables=("damper_scale", "c2"),
+        bounds={"damper_scale": (0.5, 3.0), "c2": (50.0, 400.0)},
+    )
+    prob = UsageProblem("nonlinear", params, usage)
+    assert prob.can_sweep()
+    point = np.array([[1.25, 225.0]])
+    j_sweep = _j_from_sigma(prob, prob.sweep_points(point)).item()
+    assert j_sweep == pytest.approx(prob.evaluate(point[0])["J"].item(), rel=1e-10)
+    res = design("nonlinear", params, usage)
+    assert res.grid["kind"] == "11x11 grid" and res.agrees_with_grid
+    assert res.objective >= res.grid["objective"] - 1e-6
+
+
+def _j_from_sigma(prob, sigma):
+    """J from sigma's ``(n_cases, n, 3)`` with the problem's frozen normalisation."""
+    from quartercar.criteria import qz
+
+    q = [qz(sigma[i, :, 0], sigma[i, :, 1], prob.norms[i], W) for i in range(len(prob.cases))]
+    return prob.probabilities @ np.array(q)
