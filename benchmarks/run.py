@@ -23,8 +23,9 @@ shared). Rows (``--rows NAME[,NAME]`` runs some, ``--list`` names them):
 * ``derivatives``: the cost of a tangent and a jet run against a plain one;
 * ``dt``: the time-step convergence behind the default dt (2 ms -> 1 ms);
 * ``dask``: a 9984-simulation sweep (26 gamma x 12 cases x 32 seeds, roads
-  shortened to 100 m) on a Dask LocalCluster of 2 workers against a local
-  pool of 2 processes (the per-task overhead of the distributed path);
+  shortened to 150 m, 5 periods of f01 at 120 km/h) on a Dask LocalCluster of
+  2 workers against a local pool of 2 processes (the per-task overhead of the
+  distributed path);
 * ``design``: a usage-profile design (non-linear, 2 cases x c1) against the
   26-gamma sweep of its cases, and 4 cases x 2 variables (non-linear and
   linear);
@@ -473,7 +474,7 @@ def dask_sweep() -> None:
         return
     params = paper_case()
     seeds = 4 if QUICK else 32
-    roads = [Road.iso(c, length=100.0, seed=s) for c in "BCD" for s in range(seeds)]
+    roads = [Road.iso(c, length=150.0, seed=s) for c in "BCD" for s in range(seeds)]
 
     def run(ex: object) -> None:
         sweep(make_model("nonlinear", params, executor=ex), roads=roads)
@@ -491,7 +492,7 @@ def dask_sweep() -> None:
     row(
         "10 000-run sweep, Dask / local pool",
         f"{dask / local:.2f} x",
-        f"({dask:.1f} s vs {local:.1f} s for {n} runs, 2 workers each; roads of 100 m, "
+        f"({dask:.1f} s vs {local:.1f} s for {n} runs, 2 workers each; roads of 150 m, "
         f"{len(roads) * 4} cases of 26 runs)",
     )
 
