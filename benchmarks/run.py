@@ -417,6 +417,7 @@ def usage_design() -> None:
         f"({wall / plain:.2f}x the 26-gamma sweep of its cases, {plain:.3f} s; target <= 3x; "
         f"gamma {res.gamma:.4f})",
     )
+    _table_design(params, two, res)
     four = UsageProfile(
         cases=(
             UsageCase("B", 90.0, 0.0, 0.3),
@@ -441,7 +442,35 @@ def usage_design() -> None:
     row(
         "usage design, linear, 4 cases x (c1, k1)",
         f"{time.perf_counter() - t0:.3f} s",
-        "(11 x 11 grid check; the time-domain model designs c1 only)",
+        "(11 x 11 grid check; k1 moves c1kr and the equilibrium: spectral model only)",
+    )
+
+
+def _table_design(params: object, usage: object, viscous: object) -> None:
+    """The damper-scale design of a straight-line table against the c1 design."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from quartercar.design import design
+    from quartercar.parameters.tables import MeasuredTable
+    from quartercar.parameters.usage import UsageProfile
+
+    c0 = 1500.0  # N s/m
+    v = np.linspace(-1.5, 1.5, 7)
+    table = MeasuredTable("damper", tuple(v), tuple(c0 * v))
+    tabled = replace(params, nonlinear=replace(params.nonlinear, damper_table=table))
+    scale = UsageProfile(cases=usage.cases, variables=("damper_scale",))
+    design("nonlinear", tabled, scale)  # compile outside the timing
+    t0 = time.perf_counter()
+    res = design("nonlinear", tabled, scale)
+    wall = time.perf_counter() - t0
+    rel = res.design["damper_scale"] * c0 / viscous.design["c1"] - 1
+    row(
+        "usage design, non-linear, 2 cases x damper_scale",
+        f"{wall:.3f} s",
+        f"(a table of the line {c0:g} v: c1 = scale x {c0:g} is the c1 design's to {abs(rel):.0e};"
+        " Ipopt through jet runs of the table structure)",
     )
 
 
