@@ -382,17 +382,18 @@ def figure_files(
 
 
 def _submit_figure(executor: Executor, ps: PaperStudy, name: str) -> list[Future]:
-    """The PNG and the PDF of a figure as two tasks (each lays the figure out)."""
+    """The PNG and the PDF of a figure as two tasks: each lays the figure out
+    (more work than one task), but the figure drawn last is done sooner."""
     return [executor.submit(figure_files, ps, name, (fmt,)) for fmt in ("png", "pdf")]
 
 
-class EarlyFigures:
-    """Draws each paper figure on a process pool as soon as its variants are done.
+class PoolFigures:
+    """Draws the paper figures on a process pool, each as soon as its variants are done.
 
     Pass :meth:`variant_done` as ``run_study(..., on_variant=...)``; the
     figures are drawn in the pool's workers while the study goes on, from a
     study that holds every variant they show (so they equal those drawn at
-    the end).
+    the end). :meth:`files` draws the rest and collects them all.
 
     Parameters
     ----------
@@ -414,6 +415,18 @@ class EarlyFigures:
                 self.futures[name] = _submit_figure(self.executor, ps, name)
                 self._waiting.remove(name)
 
+    def files(self, ps: PaperStudy) -> dict[str, bytes]:
+        """Every figure's files: those still waiting drawn now (PNG and PDF
+        apart, on both workers), then all collected."""
+        for name in self._waiting:
+            self.futures[name] = _submit_figure(self.executor, ps, name)
+        self._waiting = []
+        out: dict[str, bytes] = {}
+        for futures in self.futures.values():
+            for future in futures:
+                out.update(future.result())
+        return out
+
     def cancel(self) -> None:
         """Drop the figures not yet started."""
         for futures in self.futures.values():
@@ -422,26 +435,17 @@ class EarlyFigures:
 
 
 def render_outputs(
-    ps: PaperStudy,
-    outputs: Sequence[str] = OUTPUTS,
-    executor: Executor | None = None,
-    early: EarlyFigures | None = None,
+    ps: PaperStudy, outputs: Sequence[str] = OUTPUTS, pool: PoolFigures | None = None
 ) -> dict[str, bytes]:
     """Every output file's name and content, rendered in memory.
 
-    With ``executor`` (a process pool), the figures are drawn in its workers
-    while this process writes the tables and the report; ``early`` holds
-    those already submitted.
+    With ``pool``, the figures are drawn in its workers (those not already
+    under way start now) while this process writes the tables and the report.
     """
-    figures = [o for o in outputs if o.startswith("fig")]
-    pending = None
-    if executor is not None:
-        started = early.futures if early is not None else {}
-        pending = [f for o in figures for f in started.get(o) or _submit_figure(executor, ps, o)]
     files: dict[str, bytes] = {}
     for o in outputs:
         if o.startswith("fig"):
-            if pending is None:
+            if pool is None:
                 files.update(figure_files(ps, o))
         elif o == "results.json":
             import json
@@ -451,8 +455,8 @@ def render_outputs(
             files[o] = results_csv(ps).encode()
         elif o == "report.md":
             files[o] = report_markdown(ps).encode()
-    for future in pending or ():
-        files.update(future.result())
+    if pool is not None:
+        files.update(pool.files(ps))
     return {k: files[k] for k in sorted(files, key=_output_order(outputs))}
 
 
@@ -466,8 +470,7 @@ def write_outputs(
     ps: PaperStudy,
     out_dir: str | Path,
     outputs: Sequence[str] = OUTPUTS,
-    executor: Executor | None = None,
-    early: EarlyFigures | None = None,
+    pool: PoolFigures | None = None,
 ) -> list[Path]:
     """Render ``outputs`` in memory, then write each file atomically into ``out_dir``.
 
@@ -483,12 +486,10 @@ def write_outputs(
         Folder of the outputs.
     outputs : sequence of str
         Which of :data:`OUTPUTS` to write.
-    executor : concurrent.futures.Executor, optional
-        A process pool that draws the figures.
-    early : EarlyFigures, optional
-        Figures already being drawn.
+    pool : PoolFigures, optional
+        Draws the figures on a process pool.
     """
-    return write_files(out_dir, render_outputs(ps, outputs, executor, early))
+    return write_files(out_dir, render_outputs(ps, outputs, pool))
 
 
 def run(
@@ -522,8 +523,8 @@ def run(
     """
     keys, with_optima = _needs(outputs)
     # a local process pool also draws the figures, each as soon as it can
-    pool = executor if isinstance(executor, ProcessPoolExecutor) else None
-    early = EarlyFigures(pool, outputs) if pool is not None else None
+    local = isinstance(executor, ProcessPoolExecutor)
+    pool = PoolFigures(executor, outputs) if local else None
     try:
         with signal_policy():
             ps = run_study(
@@ -533,14 +534,14 @@ def run(
                 with_optima=with_optima,
                 progress=progress,
                 executor=executor,
-                on_variant=None if early is None else early.variant_done,
+                on_variant=None if pool is None else pool.variant_done,
             )
             if progress is not None:
                 progress.close()
-            return ps, write_outputs(ps, out_dir, outputs, pool, early)
+            return ps, write_outputs(ps, out_dir, outputs, pool)
     finally:
-        if early is not None:
-            early.cancel()
+        if pool is not None:
+            pool.cancel()
         if progress is not None:
             progress.close()
 

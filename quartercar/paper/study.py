@@ -273,6 +273,19 @@ def run_study(
         if progress is not None:
             progress(done, total, label)
 
+    def so_far() -> PaperStudy:
+        """The study of the variants finished (a copy: the run goes on)."""
+        return PaperStudy(
+            params=params,
+            study=study,
+            quick=quick,
+            nonlinear_options=options,
+            variants=tuple(v for v in chosen if v.key in sweeps),
+            sweeps=dict(sweeps),
+            optima=dict(optima),
+            timings=dict(timings),
+        )
+
     # every sweep is started first: the non-linear ones run in the executor's
     # workers while this process finds the optima of the sweeps already in
     pending: dict[tuple[str, int], Pending[SweepResult]] = {}
@@ -312,30 +325,9 @@ def run_study(
             optima[var.key] = found
             timings[var.key] = {"sweep": t_sweep, "optimize": t_opt}
             if on_variant is not None:
-                finished = tuple(v for v in chosen if v.key in sweeps)
-                on_variant(
-                    PaperStudy(
-                        params=params,
-                        study=study,
-                        quick=quick,
-                        nonlinear_options=options,
-                        variants=finished,
-                        sweeps=dict(sweeps),
-                        optima=dict(optima),
-                        timings=dict(timings),
-                    )
-                )
+                on_variant(so_far())
     finally:
         for p in pending.values():  # on an error: drop the sweeps not started
             p.cancel()
     step("done")
-    return PaperStudy(
-        params=params,
-        study=study,
-        quick=quick,
-        nonlinear_options=options,
-        variants=chosen,
-        sweeps=sweeps,
-        optima=optima,
-        timings=timings,
-    )
+    return so_far()
