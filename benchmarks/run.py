@@ -9,6 +9,9 @@ shared). Rows (``--rows NAME[,NAME]`` runs some, ``--list`` names them):
 * ``steps``: non-linear RK4 steps per second on one core, all overheads
   counted (road generation and sampling, call overhead, statistics), on a new
   road and with the road shared, and the run with d sigma / d gamma;
+* ``structures``: one run in the viscous structure (a damper without its
+  break, the paper case) against the general one, and ``simulate`` with its
+  shock metrics against the same with the full trace;
 * ``sweep``: the 26-gamma non-linear sweep (road B, 30 km/h, 2 km) with 1 and
   2 jobs;
 * ``command``: that sweep as a whole command (process start included,
@@ -143,6 +146,41 @@ def nonlinear_steps() -> None:
     )
     grad = best(lambda: simulate(params, road, 30.0, 0.3, gradient=True))
     row("  with d sigma/d gamma (forward AD)", f"{grad:.3f} s", "")
+
+
+def structures() -> None:
+    from dataclasses import replace
+
+    from quartercar.parameters import Road, paper_case
+    from quartercar.response import simulate
+    from quartercar.response.timedomain import simulate_sweep
+
+    params, road = paper_case(), Road.iso("B", seed=41)
+    # a compression factor 1e-12 off the rebound one takes the general structure
+    nl = replace(params.nonlinear, compression_factor=params.nonlinear.rebound_factor + 1e-12)
+    general = replace(params, nonlinear=nl)
+    for p in (params, general):
+        simulate_sweep(p, road, 30.0, [0.3])
+        simulate(p, road, 30.0, 0.3, trace=True)
+    viscous_s, general_s = best_pair(
+        lambda: simulate_sweep(params, road, 30.0, [0.3]),
+        lambda: simulate_sweep(general, road, 30.0, [0.3]),
+    )
+    row(
+        "viscous / general structure, one run",
+        f"{viscous_s / general_s:.2f} x",
+        f"({viscous_s * 1e3:.1f} vs {general_s * 1e3:.1f} ms: the paper case's unbroken "
+        "damper without the knee and direction blends)",
+    )
+    metrics, full = best_pair(
+        lambda: simulate(params, road, 30.0, 0.3),
+        lambda: simulate(params, road, 30.0, 0.3, trace=True),
+    )
+    row(
+        "simulate: shock metrics / full trace",
+        f"{metrics * 1e3:.1f} ms",
+        f"/ {full * 1e3:.1f} ms (the acceleration-only chunk against the seven-row one)",
+    )
 
 
 def nonlinear_sweep() -> None:
@@ -529,6 +567,7 @@ def dask_sweep() -> None:
 BENCHES: dict[str, Callable[[], None]] = {
     "linear": linear_study,
     "steps": nonlinear_steps,
+    "structures": structures,
     "sweep": nonlinear_sweep,
     "command": whole_command,
     "compile": compile_times,

@@ -64,7 +64,8 @@ The viscous structure
 A broken line without a break (``rho = 1`` and ``kappa_c = kappa_r``, as in
 the paper case) is the straight line ``Ft1 = c1 kappa_r v``. The
 *viscous* structure (key ``"nonlinear_viscous"``) computes just that, without
-the knee and direction blends, which cost about a third of an RK4 step; its
+the knee and direction blends, which cost a fifth to a third of a run
+(``benchmarks/run.py --rows structures``); its
 values equal the general structure's (to rounding). It cannot give
 derivatives with respect to the knee, ``rho`` or the kappas (it does not
 contain them), so derivatives in parameter directions use the general
