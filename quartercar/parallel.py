@@ -48,6 +48,9 @@ def _unreported(fn: Callable[[Any], T], task: Any) -> T:
         return fn(task)
 
 
+_UNSET = object()
+
+
 class Pending(Generic[T]):
     """Work handed to an executor, collected when its result is needed.
 
@@ -55,48 +58,45 @@ class Pending(Generic[T]):
     one (:func:`quartercar.io.report`) and returns ``finish(results)``
     (computed once); :meth:`cancel` cancels the tasks not yet started, e.g.
     when the caller fails before collecting them.
+
+    Parameters
+    ----------
+    futures : list of concurrent.futures.Future
+        The tasks (none: the result is already known to ``finish``).
+    finish : callable
+        ``results -> value``, from the tasks' results in submission order.
     """
 
-    def __init__(
-        self,
-        futures: list[Future] | None = None,
-        done: list[Any] | None = None,
-        finish: Callable[[list[Any]], T] | None = None,
-    ) -> None:
-        self._futures = futures or []
-        self._done = done
+    def __init__(self, futures: list[Future], finish: Callable[[list[Any]], T]) -> None:
+        self._futures = futures
         self._finish = finish
-        self._value: list[T] = []
+        self._value: Any = _UNSET
 
     @classmethod
     def ready(cls, value: T) -> Pending[T]:
         """A result already computed."""
-        return cls(done=[value], finish=lambda out: out[0])
+        return cls([], lambda _: value)
 
     def then(self, fn: Callable[[T], U]) -> Pending[U]:
-        """A pending ``fn(self.result())`` (sharing these tasks)."""
-        return Pending(done=[self], finish=lambda out: fn(out[0].result()))
+        """A pending ``fn(self.result())`` (the same tasks)."""
+        return Pending(self._futures, lambda results: fn(self._finish(results)))
 
     def result(self) -> T:
         """Wait for the tasks and return the finished result."""
-        if not self._value:
-            if self._done is not None:
-                out = self._done
-            else:
-                out = []
+        if self._value is _UNSET:
+            results = []
+            if self._futures:
                 report(0, len(self._futures))
-                for future in self._futures:
-                    out.append(future.result())
-                    report(len(out), len(self._futures))
-            self._value.append(out if self._finish is None else self._finish(out))
-        return self._value[0]
+            for future in self._futures:
+                results.append(future.result())
+                report(len(results), len(self._futures))
+            self._value = self._finish(results)
+        return self._value
 
     def cancel(self) -> None:
         """Cancel the tasks that have not started (their results are dropped)."""
         for future in self._futures:
             future.cancel()
-        if self._done and isinstance(self._done[0], Pending):
-            self._done[0].cancel()
 
 
 def submit_all(
@@ -114,7 +114,7 @@ def submit_all(
         for t in tasks:
             out.append(_unreported(fn, t))
             report(len(out), len(tasks))
-        return Pending(done=out)
+        return Pending.ready(out)
     if isinstance(executor, ThreadPoolExecutor):
         raise ParameterError(
             "executor must run tasks in separate processes (ProcessPoolExecutor or a "
@@ -122,7 +122,7 @@ def submit_all(
         )
     # a forked worker inherits the reporting block: silence it there too
     task = functools.partial(_unreported, fn)
-    return Pending(futures=[executor.submit(task, t) for t in tasks])
+    return Pending([executor.submit(task, t) for t in tasks], lambda results: results)
 
 
 def run_all(fn: Callable[[Any], T], tasks: Iterable[Any], executor: Executor | None) -> list[T]:

@@ -457,13 +457,11 @@ def render_outputs(
             files[o] = report_markdown(ps).encode()
     if pool is not None:
         files.update(pool.files(ps))
-    return {k: files[k] for k in sorted(files, key=_output_order(outputs))}
-
-
-def _output_order(outputs: Sequence[str]) -> Any:
-    """Sort key: the order of ``outputs`` (a figure's PNG before its PDF)."""
-    rank = {o: i for i, o in enumerate(outputs)}
-    return lambda f: (rank.get(f, rank.get(f.rsplit(".", 1)[0], 0)), f.endswith(".pdf"))
+    # in the order of ``outputs``, a figure's PNG before its PDF
+    names = [
+        n for o in outputs for n in ((f"{o}.png", f"{o}.pdf") if o.startswith("fig") else (o,))
+    ]
+    return {n: files[n] for n in names}
 
 
 def write_outputs(

@@ -90,7 +90,7 @@ def figure_bytes(fig: Figure, fmt: str) -> bytes:
             format="png",
             dpi=200,
             metadata={"Software": f"quartercar {__version__}"},
-            pil_kwargs={"compress_level": 3},  # zlib's default 6 costs 10 % more time for 6 % less
+            pil_kwargs={"compress_level": 3},  # faster than zlib's default 6, a little larger
         )
     elif fmt == "pdf":
         fig.savefig(

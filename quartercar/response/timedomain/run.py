@@ -554,12 +554,22 @@ def simulate_sweep(
     """
     _refuse_damper_table(params, model, "a gamma sweep")
     setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
-    g = np.atleast_1d(np.asarray(gammas, dtype=float))
-    if g.ndim != 1 or g.size == 0:
-        raise ParameterError(f"gammas must be a non-empty 1-D sequence, got {gammas!r}")
-    out = np.empty((g.size, 3))
-    for i, gi in enumerate(g):
-        c1 = _c1(setup, float(gi))
+    g = _one_d("gammas", gammas)
+    return _sweep_runs([(setup, _c1(setup, float(gi))) for gi in g])
+
+
+def _one_d(name: str, values: Any) -> np.ndarray:
+    """``values`` as a non-empty 1-D float array, or a ParameterError naming ``name``."""
+    out = np.atleast_1d(np.asarray(values, dtype=float))
+    if out.ndim != 1 or out.size == 0:
+        raise ParameterError(f"{name} must be a non-empty 1-D sequence, got {values!r}")
+    return out
+
+
+def _sweep_runs(runs: list[tuple[_Setup, float]]) -> np.ndarray:
+    """Sigma's ``(n, 3)`` of the runs ``(setup, c1)``, each step-checked first."""
+    out = np.empty((len(runs), 3))
+    for i, (setup, c1) in enumerate(runs):
         _check_dt(setup, c1)
         out[i] = _finish(setup, _run(setup, c1))[0]
     return out
@@ -588,17 +598,9 @@ def damper_scale_sweep(
             "sweep gamma instead"
         )
     setup = _setup(params, road, speed_kmh, "nonlinear", resolve_options(options, **changes))
-    s = np.atleast_1d(np.asarray(scales, dtype=float))
-    if s.ndim != 1 or s.size == 0 or not np.all(np.isfinite(s) & (s > 0)):
-        raise ParameterError(
-            f"scales must be a non-empty 1-D sequence of positive numbers, got {scales!r}"
-        )
-    k = DAMPER_SCALE_INDEX
-    out = np.empty((s.size, 3))
-    for i, si in enumerate(s):
+    runs = []
+    for si in _one_d("scales", scales):
         p = setup.p.copy()
-        p[k] = si
-        run = replace(setup, p=p)
-        _check_dt(run, 0.0)
-        out[i] = _finish(run, _run(run, 0.0))[0]
-    return out
+        p[DAMPER_SCALE_INDEX] = _check_number("damper_scale", float(si), unit=" [-]")
+        runs.append((replace(setup, p=p), 0.0))  # c1 does not enter a table model
+    return _sweep_runs(runs)

@@ -179,6 +179,25 @@ def test_straight_line_damper_table_reproduces_the_viscous_damper(paper) -> None
     assert tabled.vdv == pytest.approx(viscous.vdv, rel=1e-9)
 
 
+def test_damper_scale_sweep_of_a_straight_line_is_the_gamma_sweep(paper) -> None:
+    # scale s on the line c v is the viscous damper s c: gamma = s c / c1kr
+    from quartercar.response.timedomain import damper_scale_sweep
+
+    c = _c1(paper)
+    v = np.linspace(-2.0, 2.0, 9)
+    tabled = _with(paper, damper_table=MeasuredTable("damper", tuple(v), tuple(c * v)))
+    scales = np.array([0.5, 1.0, 2.0])
+    by_scale = damper_scale_sweep(tabled, ROAD, SPEED, scales)
+    by_gamma = simulate_sweep(paper, ROAD, SPEED, GAMMA * scales)
+    np.testing.assert_allclose(by_scale, by_gamma, rtol=1e-9)
+    with pytest.raises(ParameterError, match="damper_scale must be a positive"):
+        damper_scale_sweep(tabled, ROAD, SPEED, [1.0, -1.0])
+    with pytest.raises(ParameterError, match="scales must be a non-empty 1-D"):
+        damper_scale_sweep(tabled, ROAD, SPEED, [])
+    with pytest.raises(ParameterError, match="needs a damper table"):
+        damper_scale_sweep(paper, ROAD, SPEED, [1.0])
+
+
 def test_asymmetric_table_reproduces_the_broken_line_damper(paper) -> None:
     kc, kr = 0.6, 1.4
     c1 = _c1(paper)
