@@ -46,12 +46,13 @@ from quartercar.parameters import (
     NonlinearParams,
     Params,
     Road,
+    Settings,
     Study,
     Vehicle,
     load_params,
     paper_case,
 )
-from quartercar.response import SimulationOptions, make_model, simulate
+from quartercar.response import make_model, simulate
 from quartercar.road import classify
 
 __all__ = [
@@ -65,7 +66,7 @@ __all__ = [
     "QuartercarError",
     "Road",
     "SimulationDivergedError",
-    "SimulationOptions",
+    "Settings",
     "SolverError",
     "Study",
     "Vehicle",

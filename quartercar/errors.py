@@ -28,7 +28,20 @@ class ParameterError(QuartercarError, ValueError):
     """A parameter is missing, of the wrong type, or non-physical.
 
     The message names the parameter (or TOML key) and the expected form.
+
+    Parameters
+    ----------
+    message : str
+        The one-line message.
+    path : str, optional
+        The field's path (``vehicle.m1``, ``road.length``; see
+        :mod:`quartercar.parameters.schema`) when one field is at fault, so
+        that the command-line tool can name the flag that set it.
     """
+
+    def __init__(self, message: str, path: str | None = None) -> None:
+        super().__init__(message)
+        self.path = path
 
 
 class InputFileError(QuartercarError):

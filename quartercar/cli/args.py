@@ -16,7 +16,30 @@ import math
 from typing import Any, NoReturn
 
 from quartercar import __version__
-from quartercar.parameters.core import ISO_CLASSES, SPEED_MAX_KMH
+from quartercar.errors import ParameterError
+from quartercar.parameters.schema import check, entry_expected, field_of
+
+#: The flags that set a field, by their argparse destination: the field's path.
+#: The one place where a path (in an error, in the provenance) maps to a flag.
+FIELD_FLAGS: dict[str, tuple[str, str]] = {
+    "friction": ("--friction", "nonlinear.friction"),
+    "length": ("--length", "road.length"),
+    "seed": ("--seed", "road.seed"),
+    "road": ("--road", "study.roads"),
+    "speed": ("--speed", "study.speeds_kmh"),
+    "gamma_min": ("--gamma-min", "study.gamma_min"),
+    "gamma_max": ("--gamma-max", "study.gamma_max"),
+    "gamma_step": ("--gamma-step", "study.gamma_step"),
+    "weights": ("--weights", "study.weights"),
+    "travel_limit": ("--travel-limit", "study.travel_limit"),
+    "dt": ("--dt", "settings.dt"),
+    "comfort": ("--comfort", "settings.weighting"),
+}
+
+
+def _flag_type(dest: str):
+    """The argparse type of the flag stored at ``dest`` (:data:`FIELD_FLAGS`)."""
+    return _field_type(*FIELD_FLAGS[dest])
 
 
 class _Parser(argparse.ArgumentParser):
@@ -35,77 +58,46 @@ QZ_NOTE = (
 )
 
 
-def _positive_float(flag: str):
+def _field_type(flag: str, path: str):
+    """The argparse type of a flag that sets the field at ``path``: the value
+    read as the field's kind and checked by the schema (one check for the
+    flag, the files and the dataclasses); list fields take one entry per
+    use of the flag."""
+    f = field_of(path)
+
+    def parse(text: str) -> Any:
+        try:
+            value: Any = int(text) if f.kind == "integer" else text
+            if f.kind in ("number", "numbers", "pairs", "pair"):
+                value = float(text)
+            if f.kind == "numbers":
+                return check(path, [value])[0]
+            if f.kind == "texts":
+                return check(path, [text])[0]
+            if f.kind in ("pairs", "pair"):
+                if not 0.0 <= value <= 1.0:
+                    raise ValueError
+                return value
+            return check(path, value)
+        except (ValueError, ParameterError):
+            raise argparse.ArgumentTypeError(
+                f"{flag} expects {entry_expected(f)}, got {text!r}"
+            ) from None
+
+    return parse
+
+
+def _positive_number(flag: str):
+    """The argparse type of a positive number that is not a field of its own
+    (a step or a bound of a study's grid)."""
+
     def parse(text: str) -> float:
         try:
             value = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{flag} expects a positive number, got {text!r}"
-            ) from None
+            value = math.nan
         if not (math.isfinite(value) and value > 0):
             raise argparse.ArgumentTypeError(f"{flag} expects a positive number, got {text!r}")
-        return value
-
-    return parse
-
-
-def _nonnegative_float(flag: str):
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{flag} expects a non-negative number, got {text!r}"
-            ) from None
-        if not (math.isfinite(value) and value >= 0):
-            raise argparse.ArgumentTypeError(f"{flag} expects a non-negative number, got {text!r}")
-        return value
-
-    return parse
-
-
-def _weight(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"--weights expects two numbers in [0, 1], got {text!r}"
-        ) from None
-    if not (0.0 <= value <= 1.0):
-        raise argparse.ArgumentTypeError(f"--weights expects numbers in [0, 1], got {text!r}")
-    return value
-
-
-def _speed(text: str) -> float:
-    """A speed [km/h] above 0 and at most :data:`SPEED_MAX_KMH`."""
-    value = _positive_float("--speed")(text)
-    if value > SPEED_MAX_KMH:
-        raise argparse.ArgumentTypeError(
-            f"--speed expects a speed in km/h up to {SPEED_MAX_KMH:g}, got {text!r}"
-        )
-    return value
-
-
-def _road_class(text: str) -> str:
-    key = text.strip().upper()
-    if key not in ISO_CLASSES:
-        raise argparse.ArgumentTypeError(
-            f"--road expects an ISO 8608 class {', '.join(ISO_CLASSES)}, got {text!r}"
-        )
-    return key
-
-
-def _nonnegative_int(flag: str):
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{flag} expects a non-negative integer, got {text!r}"
-            ) from None
-        if value < 0:
-            raise argparse.ArgumentTypeError(f"{flag} expects a non-negative integer, got {text!r}")
         return value
 
     return parse
@@ -124,7 +116,7 @@ def _simulation_flags(
     g = p.add_argument_group("time-domain simulation (--model nonlinear)")
     g.add_argument(
         "--friction",
-        type=_nonnegative_float("--friction"),
+        type=_flag_type("friction"),
         metavar="N",
         help="dry friction F_T in N (0 switches it off; default: parameters)"
         if friction
@@ -132,15 +124,15 @@ def _simulation_flags(
     )
     g.add_argument(
         "--length",
-        type=_positive_float("--length"),
+        type=_flag_type("length"),
         metavar="M",
         help="road length in m (default 2000)" if length else argparse.SUPPRESS,
     )
     g.add_argument(
-        "--seed", type=_nonnegative_int("--seed"), metavar="S", help="seed of the road realisation"
+        "--seed", type=_flag_type("seed"), metavar="S", help="seed of the road realisation"
     )
     g.add_argument(
-        "--dt", type=_positive_float("--dt"), metavar="S", help="RK4 time step in s (default 0.002)"
+        "--dt", type=_flag_type("dt"), metavar="S", help="RK4 time step in s (default 0.002)"
     )
     if jobs:
         g.add_argument(
@@ -175,7 +167,7 @@ def _one_weight_pair(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--weights",
         nargs=2,
-        type=_weight,
+        type=_flag_type("weights"),
         metavar=("WK", "WB"),
         default=None,
         help="comfort and safety weights (default 0.5 0.5)",
@@ -240,7 +232,7 @@ def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
     p.add_argument(
         "--road",
         action="append",
-        type=_road_class,
+        type=_flag_type("road"),
         metavar="CLASS",
         help="ISO 8608 road class A-H (repeatable; default: [study] roads, else [road] "
         "class, else B C D; overriding the file's roads is warned about)",
@@ -248,7 +240,7 @@ def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
     p.add_argument(
         "--speed",
         action="append",
-        type=_speed,
+        type=_flag_type("speed"),
         metavar="KMH",
         help="vehicle speed in km/h (repeatable; default: the study's speeds)",
     )
@@ -257,19 +249,19 @@ def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
 def _gamma_grid(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--gamma-min",
-        type=_positive_float("--gamma-min"),
+        type=_flag_type("gamma_min"),
         metavar="G",
         help="lower bound of the gamma domain (default [study] gamma_min, 0.10)",
     )
     p.add_argument(
         "--gamma-max",
-        type=_positive_float("--gamma-max"),
+        type=_flag_type("gamma_max"),
         metavar="G",
         help="upper bound of the gamma domain (default [study] gamma_max, 0.60)",
     )
     p.add_argument(
         "--gamma-step",
-        type=_positive_float("--gamma-step"),
+        type=_flag_type("gamma_step"),
         metavar="G",
         help="step of the gamma grid (default [study] gamma_step, 0.02)",
     )
@@ -305,14 +297,14 @@ def _add_optimize(sub: Any) -> None:
     op.add_argument(
         "--weights",
         nargs=2,
-        type=_weight,
+        type=_flag_type("weights"),
         action="append",
         metavar=("WK", "WB"),
         help="comfort and safety weights (repeatable; default: both paper sets)",
     )
     op.add_argument(
         "--travel-limit",
-        type=_positive_float("--travel-limit"),
+        type=_flag_type("travel_limit"),
         metavar="M",
         help="suspension travel limit r_zg in m (default 0.12)",
     )
@@ -336,21 +328,21 @@ def _add_simulate(sub: Any) -> None:
     )
     sm.add_argument(
         "--road",
-        type=_road_class,
+        type=_flag_type("road"),
         metavar="CLASS",
         default=None,
         help="ISO 8608 road class A-H (default: the parameters' road)",
     )
     sm.add_argument(
         "--speed",
-        type=_speed,
+        type=_flag_type("speed"),
         metavar="KMH",
         default=60.0,
         help="vehicle speed in km/h (default 60)",
     )
     sm.add_argument(
         "--gamma",
-        type=_positive_float("--gamma"),
+        type=_field_type("--gamma", "run.gamma"),
         metavar="G",
         default=None,
         help="relative damping c1/c1kr (default 0.3; not with a damper table)",
@@ -389,7 +381,7 @@ def _component_flags(p: argparse.ArgumentParser) -> None:
     )
     g.add_argument(
         "--damper-scale",
-        type=_positive_float("--damper-scale"),
+        type=_field_type("--damper-scale", "nonlinear.damper_scale"),
         metavar="X",
         help="factor on the damper table's force (default: parameters, 1)",
     )
@@ -410,7 +402,7 @@ def _add_sensitivity(sub: Any) -> None:
     _one_weight_pair(sn)
     sn.add_argument(
         "--travel-limit",
-        type=_positive_float("--travel-limit"),
+        type=_flag_type("travel_limit"),
         metavar="M",
         help="suspension travel limit r_zg in m (default 0.12)",
     )
@@ -429,14 +421,14 @@ def _add_friction(sub: Any) -> None:
     _one_weight_pair(fr)
     fr.add_argument(
         "--friction-max",
-        type=_nonnegative_float("--friction-max"),
+        type=_field_type("--friction-max", "nonlinear.friction"),
         default=300.0,
         metavar="N",
         help="largest F_T in N (default 300)",
     )
     fr.add_argument(
         "--friction-step",
-        type=_positive_float("--friction-step"),
+        type=_positive_number("--friction-step"),
         default=50.0,
         metavar="N",
         help="F_T step in N (default 50)",
@@ -481,7 +473,7 @@ def _add_confidence(sub: Any) -> None:
     )
     ci.add_argument(
         "--lengths",
-        type=_positive_float("--lengths"),
+        type=_field_type("--lengths", "road.length"),
         nargs="+",
         default=[250.0, 500.0, 1000.0, 2000.0],
         metavar="M",
@@ -505,7 +497,7 @@ def _add_asymmetric(sub: Any) -> None:
     asy.add_argument(
         "--ratio-bounds",
         nargs=2,
-        type=_positive_float("--ratio-bounds"),
+        type=_positive_number("--ratio-bounds"),
         metavar=("LO", "HI"),
         default=(0.25, 4.0),
         help="range of r = kappa_r/kappa_c (default 0.25 4)",

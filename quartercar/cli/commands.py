@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from quartercar.cli.inputs import _executor, _load, _model, _profile, _study
+from quartercar.cli.inputs import _executor, _load, _model, _profile, _settings, _study
 from quartercar.cli.output import (
     _emit,
     _files_line,
@@ -33,7 +32,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     profile = _profile(args)
     with _executor(args) as executor:
         model = _model(args, params, executor, profile)
-        result = sweep(model, roads=None if profile is None else [profile], study=study)
+        result = sweep(model, roads=None if profile is None else [profile])
     r_zg = study.travel_limit
     records = result.table(study.weights, r_zg)
     data = {
@@ -94,7 +93,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     profile = _profile(args)
     with _executor(args) as executor:
         model = _model(args, params, executor, profile)
-        result = sweep(model, roads=None if profile is None else [profile], study=study)
+        result = sweep(model, roads=None if profile is None else [profile])
         optima = optimize(model, result, study.weights, study.travel_limit)
     records = [_optimum_record(o) for o in optima]
     data = {
@@ -177,6 +176,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     params = _components(args, _load(args))
     if args.model == "linear" and args.friction is not None:
         raise ParameterError("--friction applies to the non-linear model only")
+    settings = _settings(args)
     if args.decimate is not None and not args.out:
         raise ParameterError("--decimate thins the trace that --out writes: add --out DIR")
     gamma = _simulate_gamma(args, params)
@@ -184,7 +184,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if road is not None:
         road_name = str(args.profile)
     else:
-        road = params.road.with_class(args.road) if args.road else params.road
+        road = params.study.roads[0]
         road_name = road.name
     res = simulate(
         params,
@@ -192,10 +192,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         args.speed,
         gamma,
         model=args.model,
-        friction=args.friction,
-        dt=args.dt,
-        length=None,
-        weighting=args.comfort,
+        settings=settings,
         trace=bool(args.out),
         decimate=args.decimate,
     )
@@ -243,10 +240,10 @@ def _components(args: argparse.Namespace, params: Params) -> Params:
         raise ParameterError(f"{given[0]} applies to the non-linear model only")
     if not changes:
         return params
-    nl = replace(params.nonlinear, **changes)
-    if nl.damper_table is None and "damper_scale" in changes:
+    params = params.updated({f"nonlinear.{k}": v for k, v in changes.items()})
+    if params.nonlinear.damper_table is None and "damper_scale" in changes:
         raise ParameterError("--damper-scale scales a damper table: add --damper-table FILE")
-    return replace(params, nonlinear=nl)
+    return params
 
 
 def _simulate_gamma(args: argparse.Namespace, params: Params) -> float | None:

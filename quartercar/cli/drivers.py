@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import replace
 from pathlib import Path
 
 from quartercar.design.asymmetric import asymmetric_grid, optimize_asymmetric
@@ -108,21 +107,19 @@ def asymmetric_study(
     weights = [tuple(w) for w in (weights or params.study.weights)]
     if quick:
         cases = [("C", 60.0)]
-        study = replace(params.study, gamma_step=0.1)
-        n_ratio, length = 5, 300.0
+        params = params.updated({"study.gamma_step": 0.1, "road.length": 300.0})
+        n_ratio = 5
         weights = weights[:1]
     else:
         cases = [(r, v) for r in STUDY_ROADS for v in STUDY_SPEEDS]
-        study, n_ratio, length = params.study, 9, None
+        n_ratio = 9
     rows = []
     shown = None
     for n, (road_class, speed) in enumerate(cases):
-        road = params.road.with_class(road_class)
+        road = params.study.roads[0].with_class(road_class)
         what = f"asymmetric, road {road_class}, {speed:g} km/h (case {n + 1} of {len(cases)})"
         with reporting(progress, what):
-            base = asymmetric_grid(
-                params, road, speed, weights[0], n_ratio=n_ratio, study=study, length=length
-            )
+            base = asymmetric_grid(params, road, speed, weights[0], n_ratio=n_ratio)
         for w in weights:
             opt, g = optimize_asymmetric(
                 params,
@@ -130,8 +127,6 @@ def asymmetric_study(
                 speed,
                 w,
                 n_ratio=n_ratio,
-                study=study,
-                length=length,
                 grid=base.reweighted(w),
             )
             rows.append(opt.to_dict())

@@ -6,104 +6,85 @@ import argparse
 import contextlib
 import warnings
 from collections.abc import Iterator
-from dataclasses import replace
 from typing import Any
 
+from quartercar.cli.args import FIELD_FLAGS
 from quartercar.errors import ParameterError, QuartercarWarning
 from quartercar.parameters.assumed import paper_case
-from quartercar.parameters.core import ISO_CLASSES, Params, Study
+from quartercar.parameters.core import Params, Road, Study
+from quartercar.parameters.settings import Settings
+
+
+def _flag_error(exc: ParameterError, args: argparse.Namespace) -> ParameterError:
+    """``exc`` naming the flag that set its field, when a flag did (else as it is)."""
+    for dest, (flag, path) in FIELD_FLAGS.items():
+        if exc.path == path and getattr(args, dest, None) is not None:
+            return ParameterError(str(exc).replace(path, flag, 1), path=path)
+    return exc
+
+
+def _case_changes(args: argparse.Namespace) -> dict[str, Any]:
+    """The values that the flags give to fields of the case, by path."""
+    changes: dict[str, Any] = {}
+    for dest, (_, path) in FIELD_FLAGS.items():
+        value = getattr(args, dest, None)
+        if value is None or path.startswith("settings."):
+            continue
+        if dest in ("road", "speed"):  # repeatable (a list), or one value
+            value = tuple(dict.fromkeys(value if isinstance(value, list) else [value]))
+        if dest == "weights":  # --weights WK WB once (one pair) or repeated (pairs)
+            value = [value] if not isinstance(value[0], (list, tuple)) else value
+        changes[path] = value
+    return changes
 
 
 def _load(args: argparse.Namespace) -> Params:
+    """The parameters of the run: the paper case or ``--params``, with the flags'
+    values in place (each checked once, by the field schema)."""
     if args.params:
         from quartercar.parameters.loader import load_params
 
         params = load_params(args.params)
     else:
         params = paper_case()
-    road_changes = {
-        k: getattr(args, k) for k in ("seed", "length") if getattr(args, k, None) is not None
-    }
-    if road_changes:
-        try:
-            params = replace(params, road=replace(params.road, **road_changes))
-        except ParameterError as exc:
-            msg = str(exc).replace("road.length", "--length").replace("road.seed", "--seed")
-            raise ParameterError(msg) from None
+    changes = _case_changes(args)
+    roads = changes.get("study.roads")
+    if roads and args.params and not set(roads) <= set(params.study.road_names):
+        warnings.warn(
+            f"--road {' '.join(roads)} overrides the roads of {args.params} "
+            f"({', '.join(params.study.road_names)})",
+            QuartercarWarning,
+            stacklevel=2,
+        )
+    try:
+        params = params.updated(changes)
+    except ParameterError as exc:
+        raise _flag_error(exc, args) from None
     args.loaded_params = params  # for the provenance of the output (cli.output._emit)
     return params
 
 
 def _study(args: argparse.Namespace, params: Params) -> Study:
-    study = params.study
-    changes: dict[str, Any] = {}
-    for flag, key in (
-        ("gamma_min", "gamma_min"),
-        ("gamma_max", "gamma_max"),
-        ("gamma_step", "gamma_step"),
-    ):
-        value = getattr(args, flag, None)
-        if value is not None:
-            changes[key] = value
-    if getattr(args, "road", None):
-        changes["roads"] = tuple(dict.fromkeys(args.road))
-        if args.params and set(changes["roads"]) != set(study.roads) != set(Study().roads):
-            warnings.warn(
-                f"--road {' '.join(changes['roads'])} overrides the roads of "
-                f"{args.params} ({', '.join(study.roads)})",
-                QuartercarWarning,
-                stacklevel=2,
-            )
-    elif params.road.name not in ISO_CLASSES:
-        warnings.warn(
-            f"the custom road (road.sd0 = {params.road.sd0:g} m^3/rad) is used by simulate "
-            f"only; this study runs the ISO classes {', '.join(study.roads)} of study.roads",
-            QuartercarWarning,
-            stacklevel=2,
-        )
-    if getattr(args, "speed", None):
-        changes["speeds_kmh"] = tuple(dict.fromkeys(args.speed))
-    weights = getattr(args, "weights", None)
-    if weights:
-        # --weights WK WB once (one pair) or repeated (a list of pairs)
-        pairs = [weights] if not isinstance(weights[0], (list, tuple)) else weights
-        changes["weights"] = tuple(tuple(w) for w in pairs)
-    if getattr(args, "travel_limit", None) is not None:
-        changes["travel_limit"] = args.travel_limit
+    """The study of the run (:func:`_load` has put the flags' values in it)."""
+    return params.study
+
+
+def _settings(args: argparse.Namespace) -> Settings:
+    """The numerical settings of the flags (the defaults where none is given)."""
+    given = {"dt": getattr(args, "dt", None), "weighting": getattr(args, "comfort", None)}
     try:
-        return replace(study, **changes)
+        return Settings(**{k: v for k, v in given.items() if v is not None})
     except ParameterError as exc:
-        msg = str(exc)
-        for key, flag in (
-            ("gamma_min", "--gamma-min"),
-            ("gamma_max", "--gamma-max"),
-            ("gamma_step", "--gamma-step"),
-            ("weights", "--weights"),
-            ("speeds_kmh", "--speed"),
-            ("roads", "--road"),
-            ("travel_limit", "--travel-limit"),
-        ):
-            msg = msg.replace(f"study.{key}", flag)
-        raise ParameterError(msg) from None
+        raise _flag_error(exc, args) from None
 
 
-def _model_options(args: argparse.Namespace) -> dict[str, Any]:
-    """The ``make_model`` options of ``args.model`` from the flags (checked)."""
-    options: dict[str, Any] = {}
-    comfort = getattr(args, "comfort", "none")
-    if comfort != "none":
-        options["weighting"] = comfort
-    if args.model == "linear":
-        for flag in ("friction", "dt", "length", "seed"):
-            if getattr(args, flag, None) is not None:
-                raise ParameterError(
-                    f"--{flag} applies to the time-domain model only (use --model nonlinear)"
-                )
-        return options
-    if getattr(args, "dt", None) is not None:
-        options["dt"] = args.dt
-    options["friction"] = getattr(args, "friction", None)
-    return options
+def _refuse_time_domain_flags(args: argparse.Namespace) -> None:
+    """The simulation flags with the spectral (linear) model: an error naming the flag."""
+    for flag in ("friction", "dt", "length", "seed"):
+        if getattr(args, flag, None) is not None:
+            raise ParameterError(
+                f"--{flag} applies to the time-domain model only (use --model nonlinear)"
+            )
 
 
 def _profile(args: argparse.Namespace) -> Any:
@@ -125,39 +106,32 @@ def _profile(args: argparse.Namespace) -> Any:
 def _model(
     args: argparse.Namespace, params: Params, executor: Any = None, profile: Any = None
 ) -> Any:
-    """The model of ``--model`` with the flags' options; on a measured ``profile``
+    """The model of ``--model`` with the flags' settings; on a measured ``profile``
     the linear model is simulated (its spectrum is not known)."""
     from quartercar.response.factory import make_model
 
+    settings = _settings(args)
     if profile is not None and args.model == "linear":
         from quartercar.response.timedomain.model import SimulatedModel
 
-        comfort = getattr(args, "comfort", "none")
-        model = SimulatedModel(
-            params, "linear", executor=executor, dt=getattr(args, "dt", None), weighting=comfort
-        )
+        model = SimulatedModel(params, "linear", settings, executor)
+    elif args.model == "linear":
+        _refuse_time_domain_flags(args)
+        model = make_model("linear", params, settings)
     else:
-        options = _model_options(args)
-        if args.model != "linear":
-            options["executor"] = executor
-        model = make_model(args.model, params, **options)
-    args.model_options = _options_record(model)
+        model = make_model(args.model, params, settings, executor=executor)
+    args.model_options = _options_record(model)  # for the provenance (cli.output._emit)
     return model
 
 
 def _options_record(model: Any) -> dict[str, Any]:
-    """The options a model runs with, as the outputs record them."""
-    record: dict[str, Any] = {"model": model.name, "time_domain": model.time_domain}
-    options = getattr(model, "options", None)
-    if options is not None:
-        record.update(options.to_dict())
-    else:
-        record.update({"friction": model.friction, "weighting": model.weighting})
-    return record
+    """The model and the numerical settings it runs with, as the outputs record
+    them (friction, road length and seed are in the parameters)."""
+    return {"model": model.name, "time_domain": model.time_domain, **model.settings.to_dict()}
 
 
 def _nonlinear_factory(args: argparse.Namespace, sweeps_friction: bool = False) -> Any:
-    """``factory(params, **kw)`` of the non-linear model with the flags' options.
+    """``factory(params)`` of the non-linear model with the flags' settings.
 
     For the studies that build one model per case (friction sweep, spread).
     """
@@ -166,13 +140,11 @@ def _nonlinear_factory(args: argparse.Namespace, sweeps_friction: bool = False) 
     from quartercar.response.factory import make_model
 
     args.model = "nonlinear"
-    options = _model_options(args)
-    if sweeps_friction:
-        if options.pop("friction") is not None:
-            raise ParameterError(
-                "--friction is swept by this command: use --friction-max and --friction-step"
-            )
-    return functools.partial(make_model, "nonlinear", **options)
+    if sweeps_friction and getattr(args, "friction", None) is not None:
+        raise ParameterError(
+            "--friction is swept by this command: use --friction-max and --friction-step"
+        )
+    return functools.partial(make_model, "nonlinear", settings=_settings(args))
 
 
 @contextlib.contextmanager
@@ -196,12 +168,13 @@ def _executor(args: argparse.Namespace) -> Iterator[Any]:
 def _weight_pair(args: argparse.Namespace, study: Study) -> tuple[float, float]:
     """The one ``(w_k, w_b)`` of the single-pair commands: ``--weights``, else 0.5 0.5.
 
-    ``study`` comes from :func:`_study`, which has checked the flag's pair.
+    ``study`` comes from :func:`_load`, which has checked the flag's pair.
     """
     return study.weights[0] if getattr(args, "weights", None) else (0.5, 0.5)
 
 
-def _single_case(study: Study, what: str) -> tuple[str, float]:
+def _single_case(study: Study, what: str) -> tuple[Road, float]:
+    """The one road and speed of the single-case commands."""
     if len(study.roads) != 1 or len(study.speeds_kmh) != 1:
         raise ParameterError(f"{what} needs exactly one --road and one --speed")
     return study.roads[0], study.speeds_kmh[0]

@@ -39,7 +39,7 @@ def _header(params: Params, result: Any) -> str:
     if getattr(result, "weighting", "none") != "none":
         lines.append("sigma_a is the ISO 2631-1 W_k-weighted body acceleration (--comfort iso2631)")
     if result.model == "nonlinear":
-        road = params.road
+        road = params.study.roads[0]
         b1, b2, _ = params.nonlinear.tyre_coeffs(params.vehicle)
         lines.append(f"tyre b1 = {b1:.0f} N/m, b2 = {b2:.0f} N/m^2")
         lines.append(

@@ -12,6 +12,7 @@ from quartercar.cli.inputs import (
     _model,
     _nonlinear_factory,
     _profile,
+    _settings,
     _single_case,
     _study,
     _weight_pair,
@@ -49,8 +50,8 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         raise ParameterError("sensitivity needs exactly one --road and one --speed")
     weights = _weight_pair(args, study)
     model = _model(args, params)
-    road = params.road.with_class(study.roads[0])
-    sens = optimum_sensitivity(model, road, study.speeds_kmh[0], weights, study, study.travel_limit)
+    road = study.roads[0]
+    sens = optimum_sensitivity(model, road, study.speeds_kmh[0], weights, study.travel_limit)
     from quartercar.plotting.base import new_figure
 
     fig, ax = new_figure(figsize=(6.5, 4.0))
@@ -103,7 +104,6 @@ def cmd_friction(args: argparse.Namespace) -> int:
             frictions,
             weights,
             roads=None if profile is None else [profile],
-            study=study,
             executor=executor,
         )
     fig, axes = new_figure(
@@ -138,7 +138,7 @@ def cmd_friction(args: argparse.Namespace) -> int:
             )
     text = (
         f"optimum gamma* (Ipopt) against dry friction F_T, weights {weights[0]:g}/{weights[1]:g}, "
-        f"roads of {params.road.length:g} m\n"
+        f"roads of {study.roads[0].length:g} m\n"
         + _table(["F_T N", "road", *[f"{v:g} km/h" for v in fs.speeds_kmh]], rows)
     )
     _emit(args, data, text + _files_line(data["files"]))
@@ -153,10 +153,11 @@ def cmd_pareto(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
-    road_name, speed = _single_case(study, "pareto")
+    road, speed = _single_case(study, "pareto")
+    road_name = road.name
     with _executor(args) as executor:
         model = _model(args, params, executor)
-        front = pareto_front(model, params.road.with_class(road_name), speed, args.n_weights, study)
+        front = pareto_front(model, road, speed, args.n_weights)
     fig, ax = new_figure(figsize=(6.5, 4.5))
     plot_pareto([front], ax)
     data = {
@@ -195,10 +196,10 @@ def cmd_confidence(args: argparse.Namespace) -> int:
         )
     params = _load(args)
     study = _study(args, params)
-    road_name, speed = _single_case(study, "confidence")
+    road, speed = _single_case(study, "confidence")
+    road_name = road.name
     weights = _weight_pair(args, study)
     factory = _nonlinear_factory(args)
-    road = params.road.with_class(road_name)
     with _executor(args) as executor, reporting(_progress(args), "realisations"):
         spread = optimum_spread(
             factory,
@@ -208,9 +209,8 @@ def cmd_confidence(args: argparse.Namespace) -> int:
             args.lengths,
             args.realisations,
             weights,
-            study,
             executor,
-            first_seed=params.road.seed,
+            first_seed=road.seed,
         )
     fig, ax = new_figure(figsize=(6.5, 4.2))
     plot_spread(spread, ax, domain=(study.gamma_min, study.gamma_max))
@@ -250,7 +250,8 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
 
     params = _load(args)
     study = _study(args, params)
-    road_name, speed = _single_case(study, "asymmetric")
+    road, speed = _single_case(study, "asymmetric")
+    road_name = road.name
     weights = _weight_pair(args, study)
     lo, hi = args.ratio_bounds
     if not lo < hi:
@@ -258,16 +259,14 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
     with reporting(_progress(args), "asymmetric grid"):
         opt, grid = optimize_asymmetric(
             params,
-            params.road.with_class(road_name),
+            road,
             speed,
             weights,
             (lo, hi),
             args.n_ratio,
-            study=study,
             travel_limit=study.travel_limit,
             normalisation_mode=args.normalisation,
-            friction=args.friction,
-            dt=args.dt,
+            settings=_settings(args),
         )
     fig, ax = new_figure(figsize=(6.5, 4.5))
     plot_asymmetric(grid, opt, ax)

@@ -84,7 +84,7 @@ def cmd_design(args: argparse.Namespace) -> int:
     import functools
 
     from quartercar.cli.commands import _components
-    from quartercar.cli.inputs import _load, _model_options
+    from quartercar.cli.inputs import _load, _refuse_time_domain_flags, _settings
     from quartercar.design.usage import design
     from quartercar.io import to_jsonable
     from quartercar.parameters.usage import load_usage
@@ -92,7 +92,9 @@ def cmd_design(args: argparse.Namespace) -> int:
 
     params = _components(args, _load(args))
     usage = load_usage(args.usage)
-    factory = functools.partial(make_model, args.model, **_model_options(args))
+    if args.model == "linear":
+        _refuse_time_domain_flags(args)
+    factory = functools.partial(make_model, args.model, settings=_settings(args))
     result = design(factory, params, usage)
     data = {**result.to_dict(), "units": result.units()}
     if args.out:

@@ -61,10 +61,11 @@ from quartercar.optimize.nlp import (
     resolve_travel_limit,
     solve_nlp,
 )
-from quartercar.parameters.core import Params, Road, Study
+from quartercar.parameters.core import Params, Road
+from quartercar.parameters.schema import check
+from quartercar.parameters.settings import Settings
 from quartercar.response.timedomain.callback import MemoisedSigma
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
-from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import simulate_sweep
 from quartercar.units import Result
 
@@ -102,8 +103,9 @@ def _check_bounds(ratio_bounds: tuple[float, float]) -> tuple[float, float]:
 
 def _with_ratio(params: Params, ratio: float) -> Params:
     kc, kr = damper_factors(ratio)
-    nl = replace(params.nonlinear, compression_factor=float(kc), rebound_factor=float(kr))
-    return replace(params, nonlinear=nl)
+    return params.updated(
+        {"nonlinear.compression_factor": float(kc), "nonlinear.rebound_factor": float(kr)}
+    )
 
 
 @dataclass(frozen=True, repr=False)
@@ -143,7 +145,7 @@ class AsymmetricGrid(Result):
 
     def reweighted(self, weights: tuple[float, float]) -> AsymmetricGrid:
         """The same grid with another weight set (Qz recomputed, no simulation)."""
-        Study(weights=(tuple(weights),))  # validates the weights
+        check("study.weights", [weights])
         w = (float(weights[0]), float(weights[1]))
         q = np.asarray(qz(self.sigma[:, :, 0], self.sigma[:, :, 1], self.norm, w))
         return replace(self, weights=w, qz=q)
@@ -239,11 +241,10 @@ def _ratio_grid(ratio_bounds: tuple[float, float], n_ratio: int) -> np.ndarray:
     return np.exp(s)
 
 
-def _resolve(params: Params, study: Study | None, travel_limit: float | None) -> tuple:
+def _resolve(params: Params, travel_limit: float | None) -> tuple:
     if not isinstance(params, Params):
         raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
-    study = study or params.study
-    return study, resolve_travel_limit(study, travel_limit)
+    return params.study, resolve_travel_limit(params.study, travel_limit)
 
 
 def asymmetric_grid(
@@ -254,31 +255,27 @@ def asymmetric_grid(
     ratio_bounds: tuple[float, float] = (0.25, 4.0),
     n_ratio: int = 9,
     *,
-    study: Study | None = None,
     travel_limit: float | None = None,
     normalisation_mode: str = "symmetric",
-    options: SimulationOptions | None = None,
-    **changes: Any,
+    settings: Settings | None = None,
 ) -> AsymmetricGrid:
     """Sigma's and Qz of the non-linear model on the ``(gamma, r)`` grid.
 
-    ``gamma`` on the grid of ``study`` (default ``params.study``), ``r`` on
-    ``n_ratio`` geometric points over ``ratio_bounds`` (holding 1). One road
+    ``gamma`` on the grid of ``params.study``, ``r`` on ``n_ratio``
+    geometric points over ``ratio_bounds`` (holding 1). One road
     realisation shared by every point (common random numbers). The
-    simulation options are those of :func:`quartercar.simulate`
-    (``options`` and single ``**changes``).
+    numerical ``settings`` are those of :func:`quartercar.simulate`; the
+    dry friction is the vehicle's.
     """
-    opts = resolve_options(options, **changes)
-    study, r_zg = _resolve(params, study, travel_limit)
+    study, r_zg = _resolve(params, travel_limit)
     if normalisation_mode not in ("symmetric", "domain"):
         raise ParameterError(
             f"normalisation must be 'symmetric' or 'domain', got {normalisation_mode!r}"
         )
-    Study(weights=(tuple(weights),))  # validates the weights
+    check("study.weights", [weights])
     gammas = np.asarray(study.gammas, dtype=float)
     ratios = _ratio_grid(ratio_bounds, n_ratio)
-    f_t = float(params.nonlinear.friction if opts.friction is None else opts.friction)
-    opts = replace(opts, friction=f_t)
+    f_t = float(params.nonlinear.friction)
     sigma = np.empty((gammas.size, ratios.size, 3))
     for j, r in enumerate(ratios):
         report(j, ratios.size, f"r = {r:.3g}")
@@ -288,12 +285,12 @@ def asymmetric_grid(
             speed_kmh,
             gammas,
             model="nonlinear",
-            options=opts,
+            settings=settings,
         )
     report(ratios.size, ratios.size, "grid done")
     k = int(np.flatnonzero(ratios == 1.0)[0])
     norm = _normalisation(
-        sigma, k, _other_speeds(params, road, speed_kmh, gammas, study, opts), normalisation_mode
+        sigma, k, _other_speeds(params, road, speed_kmh, gammas, settings), normalisation_mode
     )
     q = qz(sigma[:, :, 0], sigma[:, :, 1], norm, weights)
     return AsymmetricGrid(
@@ -317,13 +314,14 @@ def _other_speeds(
     road: Road,
     speed_kmh: float,
     gammas: np.ndarray,
-    study: Study,
-    opts: SimulationOptions,
+    settings: Settings | None,
 ) -> np.ndarray:
     """Sigma's of the symmetric damper at the study's other speeds, ``(n_other, n_gamma, 3)``."""
-    others = [v for v in study.speeds_kmh if v != float(speed_kmh)]
+    others = [v for v in params.study.speeds_kmh if v != float(speed_kmh)]
     sym = _with_ratio(params, 1.0)
-    out = [simulate_sweep(sym, road, v, gammas, model="nonlinear", options=opts) for v in others]
+    out = [
+        simulate_sweep(sym, road, v, gammas, model="nonlinear", settings=settings) for v in others
+    ]
     return np.asarray(out, dtype=float).reshape(len(others), gammas.size, 3)
 
 
@@ -430,21 +428,21 @@ def optimize_asymmetric(
     ratio_bounds: tuple[float, float] = (0.25, 4.0),
     n_ratio: int = 9,
     *,
-    study: Study | None = None,
     travel_limit: float | None = None,
     normalisation_mode: str = "symmetric",
-    options: SimulationOptions | None = None,
-    settings: IpoptSettings = IpoptSettings(),
+    settings: Settings | None = None,
+    ipopt: IpoptSettings = IpoptSettings(),
     grid: AsymmetricGrid | None = None,
-    **changes: Any,
 ) -> tuple[AsymmetricOptimum, AsymmetricGrid]:
     """The optimum ``(gamma, r)`` of the non-linear model, and the 2-D grid that checks it.
 
     Parameters
     ----------
     params : Params
+        The vehicle (its dry friction included) and the study (the gamma
+        grid and bounds, the other speeds of the normalisation).
     road : Road
-        A random road (its ``length``, unless ``length`` is given).
+        A random road (realised over its ``length`` with its ``seed``).
     speed_kmh : float
         [km/h]
     weights : (float, float)
@@ -453,35 +451,29 @@ def optimize_asymmetric(
         Bounds of ``r = kappa_r / kappa_c`` [-], holding 1.
     n_ratio : int
         Points of the geometric ``r`` grid.
-    study : Study, optional
-        The gamma grid and bounds (default ``params.study``).
     travel_limit : float, optional
-        ``r_zg`` [m] (default ``study.travel_limit``).
+        ``r_zg`` [m] (default ``params.study.travel_limit``).
     normalisation_mode : {"symmetric", "domain"}
         See the module docstring.
-    options : SimulationOptions, optional
-        Simulation options; ``**changes`` change single ones (``friction=0``).
-    settings : IpoptSettings
+    settings : Settings, optional
+        The numerical settings of the simulations.
+    ipopt : IpoptSettings
+        Ipopt's settings.
     grid : AsymmetricGrid, optional
         A grid already computed with these arguments.
-    **changes
-        Single simulation options on top of ``options`` (e.g. ``friction=0.0``).
 
     Raises
     ------
     SolverError
         If Ipopt fails.
     """
-    study, r_zg = _resolve(params, study, travel_limit)
-    opts = resolve_options(options, **changes)
+    _, r_zg = _resolve(params, travel_limit)
     if grid is None:
         grid = asymmetric_grid(
-            params, road, speed_kmh, weights, ratio_bounds, n_ratio, study=study,
-            travel_limit=r_zg, normalisation_mode=normalisation_mode, options=opts,
+            params, road, speed_kmh, weights, ratio_bounds, n_ratio,
+            travel_limit=r_zg, normalisation_mode=normalisation_mode, settings=settings,
         )  # fmt: skip
-    jet = SigmaJet(
-        params, road, speed_kmh, model="nonlinear", options=replace(opts, friction=grid.friction)
-    )
+    jet = SigmaJet(params, road, speed_kmh, model="nonlinear", settings=settings)
     cb = _AsymmetricSigma(jet)
     fn = _as_function(cb)
     g, r = grid.gammas, grid.ratios
@@ -491,9 +483,9 @@ def optimize_asymmetric(
     lo, hi = _check_bounds(ratio_bounds)
     bounds = ([float(g[0]), math.log(lo)], [float(g[-1]), math.log(hi)])
     try:
-        x, status = _solve(fn, grid, bounds, [float(g[i]), math.log(r[j])], objective, settings)
+        x, status = _solve(fn, grid, bounds, [float(g[i]), math.log(r[j])], objective, ipopt)
         if feasible:
-            gamma_sym, qz_sym = _symmetric_optimum(fn, cb, grid, bounds, settings)
+            gamma_sym, qz_sym = _symmetric_optimum(fn, cb, grid, bounds, ipopt)
         else:
             gamma_sym, qz_sym = math.nan, math.nan
     except SolverError as exc:

@@ -15,11 +15,27 @@ from quartercar.errors import ParameterError
 from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import sweep
 from quartercar.parallel import run_all
-from quartercar.parameters.core import Params, Road, Study
+from quartercar.parameters.core import Params, Road
+from quartercar.parameters.schema import check
 from quartercar.response.base import ResponseModel
 from quartercar.units import Result
 
-ModelFactory = Callable[..., ResponseModel]
+#: ``factory(params)`` builds the response model of a case, e.g.
+#: ``functools.partial(make_model, "nonlinear", settings=settings)``.
+ModelFactory = Callable[[Params], ResponseModel]
+
+
+@dataclass(frozen=True)
+class OptimumTask:
+    """One case of a study that builds a model per case (a friction force, a
+    road realisation): its model factory and parameters, the roads and speeds
+    to sweep and the weight set of the optimum."""
+
+    factory: ModelFactory
+    params: Params
+    roads: tuple[Road, ...]
+    speeds_kmh: tuple[float, ...]
+    weights: tuple[float, float]
 
 
 @dataclass(frozen=True, repr=False)
@@ -73,11 +89,11 @@ class FrictionSweep(Result):
         return plot_friction_sweep(self, axes)
 
 
-def _run_case(task: tuple) -> tuple[list[Optimum], float]:
-    factory, params, kwargs, roads, speeds, study, weights = task
-    model = factory(params, **kwargs)
-    res = sweep(model, roads=roads, speeds_kmh=speeds, study=study)
-    return optimize(model, res, [weights], study.travel_limit), res.c1kr
+def run_optimum_task(task: OptimumTask) -> tuple[list[Optimum], float]:
+    """The optima of ``task`` (one per road and speed) and ``c1kr`` [N s/m]."""
+    model = task.factory(task.params)
+    res = sweep(model, roads=task.roads, speeds_kmh=task.speeds_kmh)
+    return optimize(model, res, [task.weights], task.params.study.travel_limit), res.c1kr
 
 
 def friction_sweep(
@@ -87,7 +103,6 @@ def friction_sweep(
     weights: tuple[float, float] = (0.5, 0.5),
     roads: Sequence[Road] | None = None,
     speeds_kmh: Sequence[float] | None = None,
-    study: Study | None = None,
     executor: Executor | None = None,
 ) -> FrictionSweep:
     """Optimum gamma for each friction force F_T [N], road and speed.
@@ -95,13 +110,15 @@ def friction_sweep(
     Parameters
     ----------
     factory : callable
-        ``factory(params, friction=F_T)`` returns the (non-linear) ResponseModel,
-        e.g. ``functools.partial(make_model, "nonlinear")``.
+        ``factory(params)`` returns the (non-linear) ResponseModel, e.g.
+        ``functools.partial(make_model, "nonlinear")``; each case's params
+        carry its ``nonlinear.friction``.
     params : Params
+        The vehicle and the study (the gamma grid, the travel limit).
     frictions : sequence of float
         F_T values [N], non-negative.
     weights : (float, float)
-    roads, speeds_kmh, study : optional
+    roads, speeds_kmh : optional
         Defaults from ``params.study``.
     executor : concurrent.futures.Executor, optional
         Runs the friction values in parallel (results do not depend on it).
@@ -109,14 +126,16 @@ def friction_sweep(
     f = np.asarray(frictions, dtype=float)
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0):
         raise ParameterError(f"frictions must be non-negative finite forces [N], got {frictions!r}")
-    study = study or params.study
-    Study(weights=(tuple(weights),))
-    roads = tuple(roads or [params.road.with_class(r) for r in study.roads])
-    speeds = tuple(float(v) for v in (speeds_kmh or study.speeds_kmh))
+    (pair,) = check("study.weights", [weights])
+    roads = tuple(roads or params.study.roads)
+    speeds = (
+        params.study.speeds_kmh if speeds_kmh is None else check("study.speeds_kmh", speeds_kmh)
+    )
     tasks = [
-        (factory, params, {"friction": float(x)}, roads, speeds, study, tuple(weights)) for x in f
+        OptimumTask(factory, params.updated({"nonlinear.friction": float(x)}), roads, speeds, pair)
+        for x in f
     ]
-    outs = run_all(_run_case, tasks, executor)
+    outs = run_all(run_optimum_task, tasks, executor)
     shape = (f.size, len(roads), len(speeds))
     gamma = np.empty(shape)
     gamma_grid = np.empty(shape)

@@ -12,7 +12,7 @@ import numpy as np
 from quartercar.errors import ParameterError
 from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import sweep
-from quartercar.parameters.core import Road, Study
+from quartercar.parameters.core import Road
 from quartercar.response.base import ResponseModel
 from quartercar.units import Result
 
@@ -69,7 +69,6 @@ def pareto_front(
     road: Road,
     speed_kmh: float,
     n_weights: int = 11,
-    study: Study | None = None,
 ) -> ParetoFront:
     """The comfort-safety trade-off at one road and speed.
 
@@ -80,14 +79,13 @@ def pareto_front(
     speed_kmh : float
         [km/h]
     n_weights : int
-        Number of weight pairs ``w_k = 0 ... 1``, ``w_b = 1 - w_k``.
-    study : Study, optional
-        gamma grid (default ``params.study``).
+        Number of weight pairs ``w_k = 0 ... 1``, ``w_b = 1 - w_k``; the
+        gamma grid and the travel limit are the model's study's.
     """
     if isinstance(n_weights, bool) or not isinstance(n_weights, int) or n_weights < 2:
         raise ParameterError(f"n_weights must be an integer >= 2, got {n_weights!r}")
-    study = study or model.params.study
-    res = sweep(model, roads=[road], speeds_kmh=[speed_kmh], study=study)
+    study = model.params.study
+    res = sweep(model, roads=[road], speeds_kmh=[speed_kmh])
     wk = np.linspace(0.0, 1.0, n_weights)
     weights = [(float(a), float(1.0 - a)) for a in wk]
     optima = optimize(model, res, weights, study.travel_limit)

@@ -12,10 +12,11 @@ from typing import Any
 
 import numpy as np
 
-from quartercar.design.friction import ModelFactory, _run_case
+from quartercar.design.friction import ModelFactory, OptimumTask, run_optimum_task
 from quartercar.errors import ParameterError
 from quartercar.parallel import run_all
-from quartercar.parameters.core import Params, Road, Study
+from quartercar.parameters.core import Params, Road
+from quartercar.parameters.schema import check
 from quartercar.units import Result
 
 
@@ -63,7 +64,6 @@ def optimum_spread(
     lengths: Sequence[float],
     n_realisations: int = 8,
     weights: tuple[float, float] = (0.5, 0.5),
-    study: Study | None = None,
     executor: Executor | None = None,
     first_seed: int = 1,
 ) -> OptimumSpread:
@@ -72,22 +72,21 @@ def optimum_spread(
     Parameters
     ----------
     factory : callable
-        ``factory(params, length=L)`` returns the ResponseModel for a road of
-        length L [m] (the seed comes from ``road.seed``).
+        ``factory(params)`` returns the ResponseModel (e.g.
+        ``functools.partial(make_model, "nonlinear")``); each realisation is
+        ``road`` with its own length and seed.
     lengths : sequence of float
         Road lengths [m].
     n_realisations : int
         Independent seeds ``first_seed ... first_seed + N - 1`` (>= 2).
     params : Params
-        The vehicle and road settings.
+        The vehicle and the study (the gamma grid, the travel limit).
     road : Road
         The random road (class and band; its seed is replaced).
     speed_kmh : float
         Speed [km/h].
     weights : (float, float)
         ``(w_k, w_b)``, summing to 1.
-    study : Study, optional
-        The gamma grid (default ``params.study``).
     executor : concurrent.futures.Executor, optional
         Runs the realisations in parallel (results do not depend on it).
     first_seed : int
@@ -104,23 +103,20 @@ def optimum_spread(
     ls = np.asarray(lengths, dtype=float)
     if ls.ndim != 1 or ls.size == 0 or not np.all(np.isfinite(ls)) or np.any(ls <= 0):
         raise ParameterError(f"lengths must be positive road lengths [m], got {lengths!r}")
-    study = study or params.study
-    tasks = []
-    for length in ls:
-        for k in range(n_realisations):
-            rd = replace(road, seed=first_seed + k, length=float(length))
-            tasks.append(
-                (
-                    factory,
-                    replace(params, road=rd),
-                    {"length": float(length)},
-                    [rd],
-                    [float(speed_kmh)],
-                    study,
-                    tuple(weights),
-                )
-            )
-    outs = run_all(_run_case, tasks, executor)
+    (pair,) = check("study.weights", [weights])
+    speed = check("run.speed_kmh", speed_kmh)
+    tasks = [
+        OptimumTask(
+            factory,
+            params,
+            (replace(road, seed=first_seed + k, length=float(length)),),
+            (speed,),
+            pair,
+        )
+        for length in ls
+        for k in range(n_realisations)
+    ]
+    outs = run_all(run_optimum_task, tasks, executor)
     g = np.array([o[0][0].gamma for o in outs]).reshape(ls.size, n_realisations)
     mean = g.mean(axis=1)
     std = g.std(axis=1, ddof=1)

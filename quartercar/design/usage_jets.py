@@ -78,7 +78,7 @@ class JetSigma(MemoisedSigma):
             road,
             speed_kmh,
             model=model.name,
-            options=model.options,
+            settings=model.settings,
             damper_table=table,
         )
         self._c1 = names.index("c1") if "c1" in names else None

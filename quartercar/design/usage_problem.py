@@ -65,6 +65,7 @@ from quartercar.models.tables import equivalent_damping
 from quartercar.optimize.nlp import resolve_travel_limit
 from quartercar.parameters.core import Params, Road
 from quartercar.parameters.laden import laden
+from quartercar.parameters.schema import FIELDS
 from quartercar.parameters.usage import UsageCase, UsageProfile
 from quartercar.response.base import ResponseModel
 from quartercar.response.factory import make_model
@@ -112,10 +113,11 @@ def _factory(model: ModelSpec) -> Callable[[Params], ResponseModel]:
 
 def _road(case: UsageCase, params: Params, spectral: bool) -> Road | RoadProfile:
     road = case.road
+    template = params.study.roads[0]  # the band and realisation settings
     if isinstance(road, str):
-        return params.road.with_class(road)
+        return template.with_class(road)
     if isinstance(road, float):
-        return replace(params.road, sd0=road, name=case.road_label)
+        return replace(template, sd0=road, name=case.road_label)
     if spectral:
         raise ParameterError(
             f"case road {case.road_label!r}: a measured profile needs a time-domain model "
@@ -294,7 +296,7 @@ class UsageProblem:
         (``c1`` [N s/m] or the table's scale), one shared road."""
         if self.damping == TABLE_VARIABLE:
             return damper_scale_sweep(
-                model.params, cs.road, cs.case.speed_kmh, values, options=model.options
+                model.params, cs.road, cs.case.speed_kmh, values, settings=model.settings
             )
         return model.grid([cs.road], [cs.case.speed_kmh], np.asarray(values) / cs.c1kr)[0, 0]
 
@@ -481,12 +483,11 @@ _TABLE_OTHERS = ("c2", "friction")
 
 def _with_values(params: Params, values: dict[str, float]) -> Params:
     """``params`` with vehicle / non-linear fields set to ``values``."""
-    veh = {k: v for k, v in values.items() if hasattr(params.vehicle, k)}
-    nl = {k: v for k, v in values.items() if k not in veh}
-    return replace(
-        params,
-        vehicle=replace(params.vehicle, **veh),
-        nonlinear=replace(params.nonlinear, **nl),
+    return params.updated(
+        {
+            (f"vehicle.{k}" if f"vehicle.{k}" in FIELDS else f"nonlinear.{k}"): v
+            for k, v in values.items()
+        }
     )
 
 

@@ -1,7 +1,7 @@
 """Quarter-car models written as CasADi expressions (linear, non-linear) and the
 ISO 2631-1 comfort weighting that can extend them."""
 
-from quartercar.models.iso2631 import WEIGHTINGS, wk_gain, wk_state_space
+from quartercar.models.iso2631 import wk_gain, wk_state_space
 from quartercar.models.linear import (
     LINEAR_PARAMS,
     LinearQuarterCar,
@@ -10,6 +10,7 @@ from quartercar.models.linear import (
     natural_frequencies,
 )
 from quartercar.models.nonlinear import NONLINEAR_PARAMS, NonlinearQuarterCar, nonlinear_model
+from quartercar.parameters.settings import WEIGHTINGS
 
 __all__ = [
     "LINEAR_PARAMS",

@@ -120,7 +120,3 @@ def wk_state_space() -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
         c = np.hstack([di * c, ci])
         d = di * d
     return a, b, c, float(d)
-
-
-#: Comfort weightings of sigma_a: none, or ISO 2631-1 W_k (:mod:`quartercar.models.iso2631`).
-WEIGHTINGS = ("none", "iso2631")

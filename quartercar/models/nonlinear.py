@@ -259,14 +259,11 @@ class NonlinearQuarterCar:
         )
 
     @staticmethod
-    def params(
-        vehicle: Vehicle, nonlinear: NonlinearParams, friction: float | None = None
-    ) -> np.ndarray:
-        """The parameter vector ``p`` (:data:`NONLINEAR_PARAMS`, then the tables').
-
-        ``friction`` [N], when given, overrides ``nonlinear.friction``.
-        """
-        base = NonlinearQuarterCar._base_params(vehicle, nonlinear, friction)
+    def params(vehicle: Vehicle) -> np.ndarray:
+        """The parameter vector ``p`` of ``vehicle`` and its non-linear
+        characteristics (:data:`NONLINEAR_PARAMS`, then the tables')."""
+        nonlinear = vehicle.nonlinear
+        base = NonlinearQuarterCar._base_params(vehicle)
         extra = []
         if nonlinear.damper_table is not None:
             extra += [[float(nonlinear.damper_scale)], table_coefficients(nonlinear.damper_table)]
@@ -275,9 +272,8 @@ class NonlinearQuarterCar:
         return np.concatenate([base, *extra]) if extra else base
 
     @staticmethod
-    def _base_params(
-        vehicle: Vehicle, nonlinear: NonlinearParams, friction: float | None
-    ) -> np.ndarray:
+    def _base_params(vehicle: Vehicle) -> np.ndarray:
+        nonlinear = vehicle.nonlinear
         b1, b2, b3 = nonlinear.tyre_coeffs(vehicle)
         a2, a3, a4, a5 = nonlinear.spring_coeffs
         values = {
@@ -295,7 +291,7 @@ class NonlinearQuarterCar:
             "b2": b2,
             "b3": b3,
             "delta0": nonlinear.tyre_static_deflection,
-            "friction": nonlinear.friction if friction is None else friction,
+            "friction": nonlinear.friction,
             "friction_smoothing": nonlinear.friction_smoothing,
             "damper_knee": nonlinear.damper_knee,
             "damper_post_knee_ratio": nonlinear.damper_post_knee_ratio,

@@ -32,7 +32,7 @@ from quartercar.errors import ParameterError
 from quartercar.optimize.nlp import resolve_travel_limit
 from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import sweep
-from quartercar.parameters.core import Road, Study
+from quartercar.parameters.core import Road
 from quartercar.response.base import SENSITIVITY_PARAMS, ResponseModel
 from quartercar.units import Result
 
@@ -94,7 +94,6 @@ def optimum_sensitivity(
     road: Road,
     speed_kmh: float,
     weights: tuple[float, float],
-    study: Study | None = None,
     travel_limit: float | None = None,
 ) -> Sensitivity:
     """The optimum and its total derivatives with respect to the parameters.
@@ -117,15 +116,12 @@ def optimum_sensitivity(
         [km/h]
     weights : (float, float)
         ``(w_k, w_b)``.
-    study : Study, optional
-        The gamma grid (default ``params.study``).
     travel_limit : float, optional
-        ``r_zg`` [m] (default ``params.study.travel_limit``).
+        ``r_zg`` [m] (default: the model's ``study.travel_limit``); the
+        gamma grid is the model's study's.
     """
-    params = model.params
-    study = study or params.study
-    r_zg = resolve_travel_limit(study, travel_limit)
-    result = sweep(model, roads=[road], speeds_kmh=[speed_kmh], study=study)
+    r_zg = resolve_travel_limit(model.params.study, travel_limit)
+    result = sweep(model, roads=[road], speeds_kmh=[speed_kmh])
     (opt,) = optimize(model, result, [weights], r_zg)
     fn, theta0, names = model.sensitivity_function(road, speed_kmh)
     theta0 = np.asarray(theta0, dtype=float)

@@ -16,6 +16,7 @@ from quartercar.errors import ParameterError
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Study
+from quartercar.parameters.schema import check
 from quartercar.response.base import ResponseModel
 from quartercar.units import Result
 
@@ -200,30 +201,26 @@ def sweep(
     model: ResponseModel,
     roads: Sequence[Road] | None = None,
     speeds_kmh: Sequence[float] | None = None,
-    study: Study | None = None,
 ) -> SweepResult:
-    """Sigma's on the gamma grid of ``study`` for every road and speed.
+    """Sigma's on the gamma grid of the model's study for every road and speed.
 
     Parameters
     ----------
     model : ResponseModel
         E.g. ``make_model("linear", params)``; its ``params`` give the
-        vehicle, the road settings and the default study.
-    roads : sequence of Road, optional
-        Default: ``study.roads`` with ``model.params.road``'s band settings.
+        vehicle and the study (roads, speeds, the gamma grid).
+    roads : sequence of Road or RoadProfile, optional
+        The roads to sweep; default: the study's roads.
     speeds_kmh : sequence of float, optional
-        Speeds [km/h]; default ``study.speeds_kmh``.
-    study : Study, optional
-        The gamma grid; default ``model.params.study``.
+        Speeds [km/h]; default: the study's speeds.
     """
-    return submit_sweep(model, roads, speeds_kmh, study).result()
+    return submit_sweep(model, roads, speeds_kmh).result()
 
 
 def submit_sweep(
     model: ResponseModel,
     roads: Sequence[Road] | None = None,
     speeds_kmh: Sequence[float] | None = None,
-    study: Study | None = None,
 ) -> Pending[SweepResult]:
     """:func:`sweep` started on the model's executor; ``result()`` waits for it.
 
@@ -236,14 +233,9 @@ def submit_sweep(
             "sweep(model, ...) takes the parameters from the model: drop the params argument"
         )
     params = model.params
-    study = study or params.study
-    if roads is None:
-        roads = [params.road.with_class(r) for r in study.roads]
-    roads = tuple(roads)
-    speeds = tuple(float(v) for v in (speeds_kmh if speeds_kmh is not None else study.speeds_kmh))
-    for v in speeds:
-        if not (math.isfinite(v) and v > 0):
-            raise ParameterError(f"speed must be positive and finite [km/h], got {v!r}")
+    study = params.study
+    roads = tuple(study.roads if roads is None else roads)
+    speeds = study.speeds_kmh if speeds_kmh is None else check("study.speeds_kmh", speeds_kmh)
     g = _gammas(study)
     veh = params.vehicle
 

@@ -19,7 +19,7 @@ from quartercar.io import Progress, signal_policy, to_jsonable, write_files
 from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_name, comparison
 from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
 from quartercar.parameters.assumed import ASSUMED, assumed_in_use
-from quartercar.parameters.core import ISO_CLASSES, Params
+from quartercar.parameters.core import Params
 from quartercar.parameters.provenance import provenance
 
 #: Every output :func:`write_outputs` can write; figures as .png and .pdf.
@@ -71,7 +71,7 @@ _UNITS = {
 def results_json(ps: PaperStudy) -> dict[str, Any]:
     """The content of ``results.json``: every sigma, the optima and the setup."""
     assumed = assumed_in_use(ps.params)
-    record = provenance(ps.params, ps.nonlinear_options)
+    record = provenance(ps.params, ps.settings)
     return {
         "title": "Lozia & Zdanowicz (2016) study reproduced by quartercar",
         "quartercar_version": __version__,
@@ -89,13 +89,14 @@ def results_json(ps: PaperStudy) -> dict[str, Any]:
         "assumed_values": {k: ASSUMED[k] for k in assumed},
         "study": {
             "roads": list(ps.roads),
-            "road_sd0": {r: ISO_CLASSES[r] for r in ps.roads},
+            "road_sd0": {r.name: r.sd0 for r in ps.study.roads},
+            "road_length": ps.study.roads[0].length,
             "speeds_kmh": list(ps.study.speeds_kmh),
             "gammas": ps.gammas,
             "gamma_step": ps.study.gamma_step,
             "weights": [list(w) for w in ps.study.weights],
             "travel_limit": ps.study.travel_limit,
-            "nonlinear_options": ps.nonlinear_options,
+            "settings": ps.settings.to_dict(),
         },
         "models": [
             {
@@ -318,8 +319,9 @@ def report_markdown(ps: PaperStudy) -> str:
         + "; ".join(v.label for v in ps.variants)
         + "."
         + (
-            f" Non-linear model options: {ps.nonlinear_options}."
-            if ps.nonlinear_options and any(v.model == "nonlinear" for v in ps.variants)
+            f" Non-linear model: roads of {ps.study.roads[0].length:g} m, "
+            f"dt = {ps.settings.dt:g} s, settling {ps.settings.settle:g} s."
+            if any(v.model == "nonlinear" for v in ps.variants)
             else ""
         ),
         "",

@@ -44,6 +44,7 @@ from quartercar.optimize.sweep import SweepResult, submit_sweep
 from quartercar.parallel import Pending
 from quartercar.parameters.assumed import case_name, is_paper_case, paper_case
 from quartercar.parameters.core import Params, Study
+from quartercar.parameters.settings import Settings
 from quartercar.response.base import ResponseModel
 from quartercar.response.factory import make_model
 
@@ -109,15 +110,18 @@ def variants(params: Params, keys: Sequence[str] = VARIANT_KEYS) -> tuple[Varian
     return tuple(out)
 
 
-def study_settings(params: Params, quick: bool) -> tuple[Study, dict[str, Any]]:
-    """The study grid and the non-linear model's options, full or quick."""
+def study_params(params: Params, quick: bool) -> Params:
+    """The parameters the study runs with: ``params``, or the quick study's
+    (a coarser gamma grid, roads of at most :data:`QUICK_ROAD_LENGTH` m)."""
+    if not quick:
+        return params
     study = params.study
-    options: dict[str, Any] = {}
-    if quick:
-        if study.gamma_step < QUICK_GAMMA_STEP <= study.gamma_max - study.gamma_min:
-            study = replace(study, gamma_step=QUICK_GAMMA_STEP)
-        options["length"] = min(QUICK_ROAD_LENGTH, params.road.length)
-    return study, options
+    changes: dict[str, Any] = {
+        "road.length": min(QUICK_ROAD_LENGTH, min(r.length for r in study.roads))
+    }
+    if study.gamma_step < QUICK_GAMMA_STEP <= study.gamma_max - study.gamma_min:
+        changes["study.gamma_step"] = QUICK_GAMMA_STEP
+    return params.updated(changes)
 
 
 @dataclass(frozen=True)
@@ -127,11 +131,11 @@ class PaperStudy:
     Attributes
     ----------
     params : Params
-    study : Study
-        The grid actually used (reduced when ``quick``).
+        The parameters the study ran with (the quick study's reduced grid and
+        road length included, :func:`study_params`).
     quick : bool
-    nonlinear_options : dict
-        Options given to ``make_model("nonlinear", ...)`` (e.g. ``length``).
+    settings : Settings
+        The numerical settings of the models.
     variants : tuple of Variant
     sweeps : dict
         Variant key to :class:`~quartercar.optimize.SweepResult`.
@@ -146,13 +150,17 @@ class PaperStudy:
     """
 
     params: Params
-    study: Study
     quick: bool
-    nonlinear_options: dict[str, Any]
+    settings: Settings
     variants: tuple[Variant, ...]
     sweeps: dict[str, SweepResult]
     optima: dict[str, list[Optimum]] = field(default_factory=dict)
     timings: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    @property
+    def study(self) -> Study:
+        """The study run (``params.study``)."""
+        return self.params.study
 
     @property
     def omega01(self) -> float:
@@ -183,8 +191,8 @@ class PaperStudy:
 
     @property
     def roads(self) -> tuple[str, ...]:
-        """ISO classes of the roads studied."""
-        return tuple(self.study.roads)
+        """The names (ISO classes) of the roads studied."""
+        return self.study.road_names
 
     @property
     def gammas(self) -> np.ndarray:
@@ -208,18 +216,19 @@ class PaperStudy:
         if not self.quick:
             return ""
         parts = [f"gamma step {self.study.gamma_step:g} ({len(self.gammas)} values)"]
-        if "length" in self.nonlinear_options:
-            parts.append(f"non-linear road {self.nonlinear_options['length']:g} m")
+        if any(v.model == "nonlinear" for v in self.variants):
+            parts.append(f"non-linear road {self.study.roads[0].length:g} m")
         return "QUICK MODE (reduced study, not the paper's resolution): " + ", ".join(parts)
 
 
 def _variant_model(
-    params: Params, var: Variant, options: dict[str, Any], executor: Executor | None
+    params: Params, var: Variant, settings: Settings, executor: Executor | None
 ) -> ResponseModel:
     """The response model of one variant."""
     if var.model == "linear":
-        return make_model("linear", params)
-    return make_model("nonlinear", params, friction=var.friction, executor=executor, **options)
+        return make_model("linear", params, settings)
+    varied = params.updated({"nonlinear.friction": var.friction})
+    return make_model("nonlinear", varied, settings, executor=executor)
 
 
 def run_study(
@@ -239,7 +248,7 @@ def run_study(
     params : Params, optional
         Default: the paper case.
     quick : bool
-        Reduced study (see :func:`study_settings`).
+        Reduced study (see :func:`study_params`).
     variant_keys : sequence of str
         Which of :data:`VARIANT_KEYS` to run.
     with_optima : bool
@@ -260,9 +269,10 @@ def run_study(
         available).
     """
     params = params or paper_case()
-    study, options = study_settings(params, quick)
+    params = study_params(params, quick)
+    settings = Settings()
     chosen = variants(params, variant_keys)
-    roads = [params.road.with_class(r) for r in study.roads]
+    roads = params.study.roads
     total = len(chosen) * len(roads) * (2 if with_optima else 1)
     done = 0
     sweeps: dict[str, SweepResult] = {}
@@ -277,9 +287,8 @@ def run_study(
         """The study of the variants finished (a copy: the run goes on)."""
         return PaperStudy(
             params=params,
-            study=study,
             quick=quick,
-            nonlinear_options=options,
+            settings=settings,
             variants=tuple(v for v in chosen if v.key in sweeps),
             sweeps=dict(sweeps),
             optima=dict(optima),
@@ -294,9 +303,9 @@ def run_study(
         for var in sorted(chosen, key=lambda v: v.model == "linear"):
             step(f"{var.label}: building the model")
             t0 = time.perf_counter()
-            model = _variant_model(params, var, options, executor)
+            model = _variant_model(params, var, settings, executor)
             for i, road in enumerate(roads):
-                pending[(var.key, i)] = submit_sweep(model, roads=[road], study=study)
+                pending[(var.key, i)] = submit_sweep(model, roads=[road])
             built[var.key] = (model, time.perf_counter() - t0)
         for var in chosen:
             model, t_sweep = built[var.key]
@@ -314,7 +323,7 @@ def run_study(
                 if with_optima:
                     step(f"{var.label}, road {road.name}: optimum")
                     t0 = time.perf_counter()
-                    found += optimize(model, part, study.weights, study.travel_limit)
+                    found += optimize(model, part, params.study.weights, params.study.travel_limit)
                     t_opt += time.perf_counter() - t0
                     done += 1
             sweeps[var.key] = replace(

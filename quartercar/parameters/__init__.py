@@ -20,6 +20,7 @@ from quartercar.parameters.core import (
 from quartercar.parameters.fitting import PolynomialFit, TyreFit, fit_spring, fit_tyre
 from quartercar.parameters.laden import laden, laden_equilibrium
 from quartercar.parameters.loader import load_params, params_from_dict
+from quartercar.parameters.settings import Settings
 from quartercar.parameters.tables import MeasuredTable, read_table
 from quartercar.parameters.usage import UsageCase, UsageProfile, load_usage
 
@@ -31,6 +32,7 @@ __all__ = [
     "Params",
     "PolynomialFit",
     "Road",
+    "Settings",
     "Study",
     "TyreFit",
     "UsageCase",

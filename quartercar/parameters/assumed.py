@@ -33,10 +33,10 @@ def paper_case() -> Params:
     v_eps = 0.01 m/s and a symmetric linear damper.
     """
     return Params(
-        vehicle=Vehicle(m1=578.0, m2=69.5, k1=40_000.0, k2=200_000.0, c2=150.0),
-        nonlinear=NonlinearParams(),
-        road=Road.iso("C"),
-        study=Study(),
+        vehicle=Vehicle(
+            m1=578.0, m2=69.5, k1=40_000.0, k2=200_000.0, c2=150.0, nonlinear=NonlinearParams()
+        ),
+        study=Study(roads=tuple(Road.iso(c) for c in "BCD")),
     )
 
 
@@ -51,7 +51,7 @@ def is_paper_case(params: Params) -> bool:
         The parameters of a run.
     """
     base = paper_case()
-    return params.vehicle == base.vehicle and params.nonlinear == base.nonlinear
+    return params.vehicle == base.vehicle
 
 
 def case_name(params: Params) -> str:
@@ -81,17 +81,18 @@ def assumed_in_use(params: Params) -> list[str]:
             used.append(key)
             continue
         if table == "road":
-            if params.road.name in ISO_CLASSES or params.study.roads:
+            if any(r.name in ISO_CLASSES for r in params.study.roads):
                 used.append(key)
             continue
         if table == "nonlinear" and name == "damper":
-            nl = params.nonlinear
+            nl = params.vehicle.nonlinear
             linear = nl.compression_factor == nl.rebound_factor == nl.damper_post_knee_ratio == 1.0
             if nl.damper_table is None and linear:
                 used.append(key)
             continue
-        if name == "spring_coeffs" and params.nonlinear.spring_table is not None:
+        if name == "spring_coeffs" and params.vehicle.nonlinear.spring_table is not None:
             continue
-        if getattr(getattr(params, table), name) == getattr(getattr(base, table), name):
+        section = {"vehicle": lambda p: p.vehicle, "nonlinear": lambda p: p.vehicle.nonlinear}
+        if getattr(section[table](params), name) == getattr(section[table](base), name):
             used.append(key)
     return used

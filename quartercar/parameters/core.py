@@ -1,4 +1,4 @@
-"""Parameters: vehicle, non-linear characteristics, road and study settings.
+"""Parameters: the vehicle (physics) and the study (the experiment), with its roads.
 
 All parameters are frozen dataclasses in SI units (speeds in km/h, as the
 paper), validated on construction. :func:`paper_case` returns the case of
@@ -10,10 +10,12 @@ that the paper's text lost and that quartercar assumes (docs/model.md) are liste
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
-from typing import Any
+from typing import Any, ClassVar
 
 from quartercar.errors import ParameterError
+from quartercar.parameters.schema import FIELDS, check, check_choice, check_fields, field_of
 from quartercar.parameters.tables import MeasuredTable
 
 #: ISO 8608 road classes: ``S_d(Omega0)`` in m^3/rad at ``Omega0 = 1 rad/m``
@@ -35,119 +37,23 @@ ISO_CLASSES: dict[str, float] = {
 #: step of 2e-9 instead of 2e-2).
 MAX_GAMMA_POINTS = 10_001
 
-
-#: Plausible range ``(low, high, unit)`` of every bounded parameter, checked on
-#: construction (a value outside is a typo or a unit slip, e.g. grams for
-#: kilograms). The bounds are generous: any road vehicle, from a light
-#: trailer to a heavy truck axle, lies well inside them.
-RANGES: dict[str, tuple[float, float, str]] = {
-    "vehicle.m1": (1.0, 1e4, "kg"),
-    "vehicle.m2": (1.0, 1e4, "kg"),
-    "vehicle.k1": (1e2, 1e8, "N/m"),
-    "vehicle.k2": (1e2, 1e8, "N/m"),
-    "vehicle.c2": (0.0, 1e5, "N s/m"),
-    "vehicle.contact_length": (0.0, 1.0, "m"),
-    "vehicle.g": (1.0, 30.0, "m/s^2"),
-    "nonlinear.tyre_b3": (-1e10, 1e10, "N/m^3"),
-    "nonlinear.tyre_static_deflection": (1e-4, 0.5, "m"),
-    "nonlinear.friction_smoothing": (1e-5, 1.0, "m/s"),
-    "nonlinear.damper_knee": (1e-3, 10.0, "m/s"),
-    "nonlinear.damper_post_knee_ratio": (0.01, 10.0, "-"),
-    "nonlinear.compression_factor": (0.01, 10.0, "-"),
-    "nonlinear.rebound_factor": (0.01, 10.0, "-"),
-    "nonlinear.damper_smoothing": (0.0, 1.0, "m/s"),
-    "nonlinear.contact_smoothing": (0.0, 0.01, "m"),
-    "road.sd0": (1e-9, 1.0, "m^3/rad"),
-    "road.waviness": (0.5, 5.0, "-"),
-    "road.wavelength_min": (0.0, 1e3, "m"),
-    "road.length": (1.0, 1e6, "m"),
-    "study.gamma_max": (0.0, 10.0, "-"),
-    "study.travel_limit": (1e-3, 1.0, "m"),
-}
-
 #: Largest ``|a_n| (0.1 m)^n`` [N] of a spring polynomial term: 10 MN at 10 cm.
 SPRING_TERM_MAX = 1e7
-
-#: Largest speed [km/h] of a study.
-SPEED_MAX_KMH = 500.0
 
 #: Largest dry friction ``F_T`` as a fraction of the sprung mass's static load ``m1 g``.
 FRICTION_MAX_FRACTION = 0.5
 
 
-def _check_ranges(obj: object) -> None:
-    """Each field of ``obj`` listed in :data:`RANGES` inside its plausible range."""
-    section = getattr(obj, "_section", type(obj).__name__)
-    for key, (low, high, unit) in RANGES.items():
-        table, _, name = key.partition(".")
-        if table != section:
-            continue
-        value = getattr(obj, name)
-        if not low <= value <= high:
-            raise ParameterError(
-                f"{key} = {value:g} {unit} is outside its plausible range "
-                f"{low:g} to {high:g} {unit}"
-            )
-
-
-def check_friction(friction: float, vehicle: Vehicle, name: str = "nonlinear.friction") -> None:
-    """Dry friction ``F_T`` [N] at most :data:`FRICTION_MAX_FRACTION` of ``m1 g``.
-
-    Raises
-    ------
-    ParameterError
-        Naming ``name`` and the largest friction allowed for this vehicle.
-    """
-    limit = FRICTION_MAX_FRACTION * vehicle.m1 * vehicle.g
-    if friction > limit:
-        raise ParameterError(
-            f"{name} = {friction:g} N exceeds {FRICTION_MAX_FRACTION:g} m1 g = {limit:.4g} N "
-            "(a damper that friction locks; expected a few hundred N)"
-        )
-
-
-#: Largest allowed ``|w_k + w_b - 1|`` of a weight set.
-WEIGHT_SUM_TOLERANCE = 1e-9
-
-
-def _check_positive(obj: object, *names: str, allow_inf: bool = False) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        _check_real(obj, name, value)
-        if not (value > 0) or (math.isinf(value) and not allow_inf):
-            raise ParameterError(
-                f"{_qual(obj, name)} must be a positive finite number, got {value!r}"
-            )
-
-
-def _check_nonnegative(obj: object, *names: str) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        _check_real(obj, name, value)
-        if not (value >= 0) or math.isinf(value):
-            raise ParameterError(
-                f"{_qual(obj, name)} must be a non-negative finite number, got {value!r}"
-            )
-
-
-def _check_real(obj: object, name: str, value: Any) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{_qual(obj, name)} must be a number, got {value!r}")
-    if math.isnan(value):
-        raise ParameterError(f"{_qual(obj, name)} must be a number, got NaN")
-
-
-def _qual(obj: object, name: str) -> str:
-    section = getattr(obj, "_section", type(obj).__name__)
-    return f"{section}.{name}"
-
-
 @dataclass(frozen=True)
 class Vehicle:
-    """Quarter-car vehicle parameters (linear part).
+    """A quarter car: the physics of one corner of a car.
 
-    Every value must lie in its plausible range (:data:`RANGES`), and the
-    derived ``omega01`` and ``c1kr`` must be finite and positive.
+    Masses, spring, tyre, and (in ``nonlinear``) the non-linear spring,
+    damper, friction and tyre. Every value must lie in its plausible range
+    (:data:`~quartercar.parameters.schema.FIELDS`); the derived ``omega01``
+    and ``c1kr`` must be finite and positive, the tyre characteristic must
+    exist and the dry friction must not exceed :data:`FRICTION_MAX_FRACTION`
+    of ``m1 g``.
 
     Parameters
     ----------
@@ -166,6 +72,8 @@ class Vehicle:
         fixed-footprint enveloping filter; zero switches the filter off.
     g : float
         Gravitational acceleration [m/s^2], 1 to 30.
+    nonlinear : NonlinearParams
+        The non-linear characteristics (default: the paper case's).
     """
 
     m1: float
@@ -175,12 +83,17 @@ class Vehicle:
     c2: float
     contact_length: float = 0.20
     g: float = 9.81
-    _section = "vehicle"
+    nonlinear: NonlinearParams = field(default_factory=lambda: NonlinearParams())
+    _section: ClassVar[str] = "vehicle"
+    #: The vehicle's kind (a quarter car: one corner).
+    kind: ClassVar[str] = "quarter"
 
     def __post_init__(self) -> None:
-        _check_positive(self, "m1", "m2", "k1", "k2", "g")
-        _check_nonnegative(self, "c2", "contact_length")
-        _check_ranges(self)
+        check_fields(self)
+        if not isinstance(self.nonlinear, NonlinearParams):
+            raise ParameterError(
+                f"vehicle.nonlinear must be a NonlinearParams, got {type(self.nonlinear).__name__}"
+            )
         # omega01 and c1kr = 2 m1 omega01 (as quartercar.models.linear computes them)
         b = self.m1 * (self.k1 + self.k2) + self.m2 * self.k1
         disc = math.sqrt(max(b * b - 4.0 * self.m1 * self.m2 * self.k1 * self.k2, 0.0))
@@ -191,6 +104,20 @@ class Vehicle:
                 f"vehicle: the derived omega01 = {omega01:g} rad/s and c1kr = {c1kr:g} N s/m "
                 "must be finite and positive (check m1, m2, k1, k2)"
             )
+        # the tyre characteristic must exist for this vehicle, and friction must not lock it
+        self.nonlinear.tyre_coeffs(self)
+        limit = FRICTION_MAX_FRACTION * self.m1 * self.g
+        if self.nonlinear.friction > limit:
+            raise ParameterError(
+                f"nonlinear.friction = {self.nonlinear.friction:g} N exceeds "
+                f"{FRICTION_MAX_FRACTION:g} m1 g = {limit:.4g} N "
+                "(a damper that friction locks; expected a few hundred N)",
+                path="nonlinear.friction",
+            )
+
+    def with_nonlinear(self, nonlinear: NonlinearParams) -> Vehicle:
+        """This vehicle with other non-linear characteristics."""
+        return replace(self, nonlinear=nonlinear)
 
     @property
     def l_op(self) -> float:
@@ -219,7 +146,7 @@ class NonlinearParams:
     friction : float
         Dry sliding friction force ``F_T`` [N] (zero switches it off), at
         most half the sprung mass's static load, ``0.5 m1 g``
-        (:data:`FRICTION_MAX_FRACTION`, checked by :class:`Params`).
+        (:data:`FRICTION_MAX_FRACTION`, checked by :class:`Vehicle`).
     friction_smoothing : float
         ``v_eps`` [m/s], 1e-5 to 1, of the smoothed sign ``tanh(sdot / v_eps)``.
     damper_knee : float
@@ -267,42 +194,25 @@ class NonlinearParams:
     damper_table: MeasuredTable | None = None
     damper_scale: float = 1.0
     spring_table: MeasuredTable | None = None
-    _section = "nonlinear"
+    _section: ClassVar[str] = "nonlinear"
 
     def __post_init__(self) -> None:
-        coeffs = self.spring_coeffs
-        if not isinstance(coeffs, (tuple, list)) or len(coeffs) != 4:
-            raise ParameterError(
-                "nonlinear.spring_coeffs must be a list of 4 numbers [a2, a3, a4, a5], "
-                f"got {coeffs!r}"
-            )
-        for i, c in enumerate(coeffs):
-            if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
-                raise ParameterError(
-                    f"nonlinear.spring_coeffs[{i}] must be a finite number, got {c!r}"
-                )
-        object.__setattr__(self, "spring_coeffs", tuple(float(c) for c in coeffs))
-        _check_real(self, "tyre_b3", self.tyre_b3)
-        if not math.isfinite(self.tyre_b3):
-            raise ParameterError(f"nonlinear.tyre_b3 must be finite, got {self.tyre_b3!r}")
-        _check_positive(self, "tyre_static_deflection", "friction_smoothing", "damper_knee")
-        _check_positive(self, "damper_post_knee_ratio", "compression_factor", "rebound_factor")
-        _check_nonnegative(self, "friction", "damper_smoothing", "contact_smoothing")
-        _check_ranges(self)
+        check_fields(self)
         for n, c in enumerate(self.spring_coeffs, start=2):
             if abs(c) * 0.1**n > SPRING_TERM_MAX:
                 raise ParameterError(
                     f"nonlinear.spring_coeffs[{n - 2}] = a{n} = {c:g} N/m^{n} is outside its "
                     f"plausible range |a{n}| <= {SPRING_TERM_MAX / 0.1**n:g} N/m^{n} "
-                    f"({SPRING_TERM_MAX:g} N at 10 cm)"
+                    f"({SPRING_TERM_MAX:g} N at 10 cm)",
+                    path="nonlinear.spring_coeffs",
                 )
-        _check_positive(self, "damper_scale")
         for name, kind in (("damper_table", "damper"), ("spring_table", "spring")):
             table = getattr(self, name)
             if table is not None and not (isinstance(table, MeasuredTable) and table.kind == kind):
                 raise ParameterError(
                     f"nonlinear.{name} must be a {kind} MeasuredTable (or None), "
-                    f"got {type(table).__name__}"
+                    f"got {type(table).__name__}",
+                    path=f"nonlinear.{name}",
                 )
 
     def tyre_coeffs(self, vehicle: Vehicle) -> tuple[float, float, float]:
@@ -380,31 +290,21 @@ class Road:
     band_hz: float = 80.0
     length: float = 2000.0
     seed: int = 1
-    _section = "road"
+    _section: ClassVar[str] = "road"
 
     def __post_init__(self) -> None:
-        _check_positive(self, "sd0", "waviness", "length")
-        _check_nonnegative(self, "wavelength_min")
-        _check_positive(self, "wavelength_max", "band_hz", allow_inf=True)
-        _check_ranges(self)
+        check_fields(self)
         if not self.wavelength_max > self.wavelength_min:
             raise ParameterError(
                 "road.wavelength_max must be greater than road.wavelength_min, got "
-                f"{self.wavelength_max!r} <= {self.wavelength_min!r}"
+                f"{self.wavelength_max!r} <= {self.wavelength_min!r}",
+                path="road.wavelength_max",
             )
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise ParameterError(f"road.seed must be a non-negative integer, got {self.seed!r}")
-        if not isinstance(self.name, str) or not self.name:
-            raise ParameterError(f"road.name must be a non-empty string, got {self.name!r}")
 
     @classmethod
     def iso(cls, road_class: str, **kwargs: Any) -> Road:
         """Road of ISO 8608 class ``road_class`` ("A" to "H")."""
-        key = road_class.upper() if isinstance(road_class, str) else road_class
-        if key not in ISO_CLASSES:
-            raise ParameterError(
-                f"road class must be one of {', '.join(ISO_CLASSES)}, got {road_class!r}"
-            )
+        key = check("road.class", road_class)
         return cls(sd0=ISO_CLASSES[key], name=key, **kwargs)
 
     def with_class(self, road_class: str) -> Road:
@@ -415,100 +315,71 @@ class Road:
 
 @dataclass(frozen=True)
 class Study:
-    """Settings of a damping study (paper sections 6-7).
+    """The experiment run on a vehicle (paper sections 6-7): its roads, speeds,
+    damping grid, criteria weights and travel limit.
 
     Parameters
     ----------
     speeds_kmh : tuple of float
         Vehicle speeds V [km/h], each above 0 and at most 500.
-    roads : tuple of str
-        ISO classes of the roads studied.
+    roads : tuple of Road
+        The roads studied (ISO class letters are taken as :meth:`Road.iso`
+        with the default band and realisation settings).
     gamma_min, gamma_max, gamma_step : float
         Grid of relative damping ``gamma = c1 / c1kr`` [-], ``gamma_max`` at
         most 10.
     weights : tuple of (float, float)
         Weight sets ``(w_k, w_b)`` for comfort and safety, each in [0, 1],
-        with ``w_k + w_b = 1`` (to :data:`WEIGHT_SUM_TOLERANCE`), so that Qz
-        is a percentage.
+        with ``w_k + w_b = 1`` (to
+        :data:`~quartercar.parameters.schema.WEIGHT_SUM_TOLERANCE`), so that
+        Qz is a percentage.
     travel_limit : float
         Suspension displacement limit ``r_zg`` [m], 1e-3 to 1; the
         constraint is ``6 sigma_uz <= r_zg``.
     """
 
     speeds_kmh: tuple[float, ...] = (30.0, 60.0, 90.0, 120.0)
-    roads: tuple[str, ...] = ("B", "C", "D")
+    roads: tuple[Road, ...] = field(default_factory=lambda: tuple(Road.iso(c) for c in "BCD"))
     gamma_min: float = 0.10
     gamma_max: float = 0.60
     gamma_step: float = 0.02
     weights: tuple[tuple[float, float], ...] = ((0.5, 0.5), (0.4, 0.6))
     travel_limit: float = 0.12
-    _section = "study"
+    _section: ClassVar[str] = "study"
 
     def __post_init__(self) -> None:
-        speeds = _as_tuple(self, "speeds_kmh", self.speeds_kmh)
-        if not speeds:
-            raise ParameterError("study.speeds_kmh must hold at least one speed [km/h]")
-        for v in speeds:
-            if (
-                isinstance(v, bool)
-                or not isinstance(v, (int, float))
-                or not (math.isfinite(v) and v > 0)
-            ):
-                raise ParameterError(
-                    f"study.speeds_kmh must hold positive finite speeds [km/h], got {v!r}"
-                )
-            if v > SPEED_MAX_KMH:
-                raise ParameterError(
-                    f"study.speeds_kmh: {v:g} km/h is outside the plausible range 0 to "
-                    f"{SPEED_MAX_KMH:g} km/h"
-                )
-        object.__setattr__(self, "speeds_kmh", tuple(float(v) for v in speeds))
-        roads = _as_tuple(self, "roads", self.roads)
-        if not roads:
-            raise ParameterError("study.roads must hold at least one ISO class")
-        for r in roads:
-            if not isinstance(r, str) or r.upper() not in ISO_CLASSES:
-                raise ParameterError(
-                    f"study.roads must hold ISO classes {', '.join(ISO_CLASSES)}, got {r!r}"
-                )
-        object.__setattr__(self, "roads", tuple(r.upper() for r in roads))
-        _check_positive(self, "gamma_min", "gamma_max", "gamma_step", "travel_limit")
-        _check_ranges(self)
+        roads = self.roads
+        if not isinstance(roads, (tuple, list)) or not roads:
+            raise ParameterError(
+                f"study.roads must hold at least one road, got {roads!r}", path="study.roads"
+            )
+        roads = tuple(r if isinstance(r, Road) else Road.iso(_road_class(r)) for r in roads)
+        object.__setattr__(self, "roads", roads)
+        names = [r.name for r in roads]
+        if len(set(names)) != len(names):
+            raise ParameterError(
+                f"study.roads must name each road once, got {names}", path="study.roads"
+            )
+        check_fields(self, skip=("roads",))
         if not self.gamma_max > self.gamma_min:
             raise ParameterError(
                 "study.gamma_max must be greater than study.gamma_min, got "
-                f"gamma_min={self.gamma_min!r}, gamma_max={self.gamma_max!r}"
+                f"gamma_min={self.gamma_min!r}, gamma_max={self.gamma_max!r}",
+                path="study.gamma_max",
             )
         if self.gamma_step > self.gamma_max - self.gamma_min:
             raise ParameterError(
-                f"study.gamma_step must not exceed gamma_max - gamma_min, got {self.gamma_step!r}"
+                f"study.gamma_step must not exceed gamma_max - gamma_min, got {self.gamma_step!r}",
+                path="study.gamma_step",
             )
         n_grid = (self.gamma_max - self.gamma_min) / self.gamma_step + 1
         if n_grid > MAX_GAMMA_POINTS:
             raise ParameterError(
                 f"study.gamma_step gives {n_grid:.3g} grid points; at most "
                 f"{MAX_GAMMA_POINTS} are allowed (expected a step of at least "
-                f"{(self.gamma_max - self.gamma_min) / (MAX_GAMMA_POINTS - 1):.3g})"
+                f"{(self.gamma_max - self.gamma_min) / (MAX_GAMMA_POINTS - 1):.3g})",
+                path="study.gamma_step",
             )
-        weights = _as_tuple(self, "weights", self.weights)
-        if not weights:
-            raise ParameterError("study.weights must hold at least one pair [w_k, w_b]")
-        checked = []
-        for pair in weights:
-            if not isinstance(pair, (tuple, list)) or len(pair) != 2:
-                raise ParameterError(f"study.weights must hold pairs [w_k, w_b], got {pair!r}")
-            for w in pair:
-                if isinstance(w, bool) or not isinstance(w, (int, float)) or not (0.0 <= w <= 1.0):
-                    raise ParameterError(
-                        f"study.weights: each weight must lie in [0, 1], got {pair!r}"
-                    )
-            if abs(pair[0] + pair[1] - 1.0) > WEIGHT_SUM_TOLERANCE:
-                raise ParameterError(
-                    f"study.weights: w_k + w_b must equal 1 (Qz is a percentage), "
-                    f"got {pair[0]:g} + {pair[1]:g} = {pair[0] + pair[1]:g}"
-                )
-            checked.append((float(pair[0]), float(pair[1])))
-        object.__setattr__(self, "weights", tuple(checked))
 
     @property
     def gammas(self) -> tuple[float, ...]:
@@ -519,23 +390,50 @@ class Study:
             grid.append(self.gamma_max)
         return tuple(grid)
 
+    @property
+    def road_names(self) -> tuple[str, ...]:
+        """The names of the roads (their ISO classes, or ``custom``)."""
+        return tuple(r.name for r in self.roads)
 
-def _as_tuple(obj: object, name: str, value: Any) -> tuple:
-    if isinstance(value, (tuple, list)):
-        return tuple(value)
-    raise ParameterError(f"{_qual(obj, name)} must be a list, got {value!r}")
+    def road(self, name: str) -> Road:
+        """The study's road called ``name`` (an ISO class letter, any case).
+
+        Raises
+        ------
+        ParameterError
+            If the study has no such road (naming those it has).
+        """
+        for r in self.roads:
+            if r.name in (name, str(name).upper()):
+                return r
+        raise ParameterError(
+            f"road {name!r} is not among the study's roads {', '.join(self.road_names)}",
+            path="study.roads",
+        )
+
+    def with_roads(self, names: Sequence[str]) -> Study:
+        """This study on the ISO classes ``names``, with the band and realisation
+        settings of its first road."""
+        template = self.roads[0]
+        return replace(self, roads=tuple(template.with_class(n) for n in names))
+
+
+def _road_class(value: Any) -> str:
+    """An ISO class letter given for ``study.roads`` (upper-cased)."""
+    return check_choice(field_of("study.roads"), value)
 
 
 @dataclass(frozen=True)
 class Params:
-    """Everything a run needs: vehicle, non-linear characteristics, road, study.
+    """A case: the vehicle (physics) and the study (the experiment run on it).
 
     Parameters
     ----------
     vehicle : Vehicle
-    nonlinear : NonlinearParams
-    road : Road
+        Masses, springs, dampers, tyres, friction and the non-linear
+        characteristics.
     study : Study
+        Roads, speeds, the damping grid, weights and the travel limit.
     source : str or None
         The parameter file the values came from (None: built in Python); not
         part of equality.
@@ -544,24 +442,61 @@ class Params:
     """
 
     vehicle: Vehicle
-    nonlinear: NonlinearParams = field(default_factory=NonlinearParams)
-    road: Road = field(default_factory=lambda: Road.iso("C"))
     study: Study = field(default_factory=Study)
     source: str | None = field(default=None, compare=False)
     source_sha256: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        for name, cls in (
-            ("vehicle", Vehicle),
-            ("nonlinear", NonlinearParams),
-            ("road", Road),
-            ("study", Study),
-        ):
+        for name, cls in (("vehicle", Vehicle), ("study", Study)):
             if not isinstance(getattr(self, name), cls):
                 raise ParameterError(f"Params.{name} must be a {cls.__name__}")
-        # the tyre characteristic must exist for this vehicle
-        self.nonlinear.tyre_coeffs(self.vehicle)
-        check_friction(self.nonlinear.friction, self.vehicle)
+
+    @property
+    def nonlinear(self) -> NonlinearParams:
+        """The vehicle's non-linear characteristics (``vehicle.nonlinear``)."""
+        return self.vehicle.nonlinear
+
+    def updated(self, changes: Mapping[str, Any]) -> Params:
+        """These parameters with the values at the field paths of ``changes``.
+
+        Parameters
+        ----------
+        changes : mapping of str to value
+            ``{"nonlinear.friction": 0.0, "road.length": 300.0, ...}``: paths
+            of :data:`~quartercar.parameters.schema.FIELDS` in the tables
+            ``vehicle``, ``nonlinear``, ``road`` (applied to every road of
+            the study) and ``study`` (``study.roads`` names ISO classes,
+            which take the band and realisation settings of the first road).
+            ``None`` values are skipped (a flag that was not given).
+
+        Raises
+        ------
+        ParameterError
+            For an unknown path or a bad value; ``exc.path`` names the field.
+        """
+        by_table: dict[str, dict[str, Any]] = {}
+        for path, value in changes.items():
+            if value is None:
+                continue
+            table = path.partition(".")[0]
+            if path not in FIELDS or table not in ("vehicle", "nonlinear", "road", "study"):
+                raise ParameterError(f"{path} is not a parameter of a case", path=path)
+            by_table.setdefault(table, {})[path.partition(".")[2]] = value
+        vehicle, study = self.vehicle, self.study
+        if "nonlinear" in by_table:
+            nonlinear = replace(vehicle.nonlinear, **by_table["nonlinear"])
+            vehicle = replace(vehicle, nonlinear=nonlinear)
+        if "vehicle" in by_table:
+            vehicle = replace(vehicle, **by_table["vehicle"])
+        study_changes = dict(by_table.get("study", {}))
+        names = study_changes.pop("roads", None)
+        if names is not None:
+            study = study.with_roads(check("study.roads", names))
+        if study_changes:
+            study = replace(study, **study_changes)
+        if "road" in by_table:
+            study = replace(study, roads=tuple(replace(r, **by_table["road"]) for r in study.roads))
+        return replace(self, vehicle=vehicle, study=study)
 
 
 def field_names(cls: type) -> list[str]:

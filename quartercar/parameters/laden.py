@@ -32,6 +32,7 @@ from numpy.polynomial import polynomial as P
 
 from quartercar.errors import ParameterError
 from quartercar.parameters.core import Params
+from quartercar.parameters.schema import check
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,8 @@ def laden_equilibrium(params: Params, extra_mass: float) -> LadenEquilibrium:
         Payload on the sprung mass [kg], >= 0.
     """
     dm = _check_mass(extra_mass)
-    veh, nl = params.vehicle, params.nonlinear
+    veh = params.vehicle
+    nl = veh.nonlinear
     g = veh.g
     # spring, dynamic part about the empty equilibrium: [0, k1, a2, ..., a5]
     spring = np.array([0.0, veh.k1, *nl.spring_coeffs])
@@ -119,13 +121,7 @@ def laden_equilibrium(params: Params, extra_mass: float) -> LadenEquilibrium:
 
 
 def _check_mass(extra_mass: float) -> float:
-    if (
-        isinstance(extra_mass, bool)
-        or not isinstance(extra_mass, (int, float))
-        or not (math.isfinite(extra_mass) and extra_mass >= 0)
-    ):
-        raise ParameterError(f"extra_mass must be a finite number >= 0 [kg], got {extra_mass!r}")
-    return float(extra_mass)
+    return check("case.extra_mass", extra_mass)
 
 
 def laden(params: Params, extra_mass: float, nonlinear: bool = True) -> Params:
@@ -154,8 +150,8 @@ def laden(params: Params, extra_mass: float, nonlinear: bool = True) -> Params:
     if not nonlinear:
         return replace(params, vehicle=replace(veh, m1=veh.m1 + dm))
     eq = laden_equilibrium(params, dm)
-    vehicle = replace(veh, m1=veh.m1 + dm, k1=eq.k1, k2=eq.k2)
     nl = replace(
-        params.nonlinear, spring_coeffs=eq.spring_coeffs, tyre_static_deflection=eq.tyre_deflection
+        veh.nonlinear, spring_coeffs=eq.spring_coeffs, tyre_static_deflection=eq.tyre_deflection
     )
-    return replace(params, vehicle=vehicle, nonlinear=nl)
+    vehicle = replace(veh, m1=veh.m1 + dm, k1=eq.k1, k2=eq.k2, nonlinear=nl)
+    return replace(params, vehicle=vehicle)

@@ -22,15 +22,18 @@ def provenance(params: Params, options: Any = None) -> dict[str, Any]:
     ----------
     params : Params
         The parameters used (with the file they were read from, if any).
-    options : SimulationOptions, dict or None
-        The model options (friction, dt, length, seed, comfort weighting).
+    options : Settings, dict or None
+        The numerical settings and model options the run used (the model,
+        dt, settling time, comfort weighting); friction, road length and
+        seed are in ``params``.
 
     Returns
     -------
     dict
         ``case`` (``"paper case"`` or ``"custom case"``), ``assumed`` (the
-        assumed values in use), ``parameters`` (the full set: vehicle,
-        nonlinear, road, study, SI units), ``parameter_file`` (``path`` and
+        assumed values in use), ``parameters`` (the full set: the vehicle
+        with its non-linear characteristics, and the study with its roads,
+        SI units), ``parameter_file`` (``path`` and
         ``sha256``, or None), ``model_options``, the quartercar, CasADi and
         numpy versions, and ``time_utc`` (ISO 8601).
     """

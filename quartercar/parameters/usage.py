@@ -25,7 +25,6 @@ line and, for an unknown key, the closest known one.
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -33,10 +32,11 @@ from typing import Any
 
 from quartercar.errors import ParameterError
 from quartercar.parameters.core import ISO_CLASSES, NonlinearParams, Vehicle, field_names
-from quartercar.parameters.loader import _line_of, _suggest, read_toml
+from quartercar.parameters.schema import check
+from quartercar.parameters.tomlfile import TomlFile, read_toml, suggest
 
 #: Keys of [vehicle] and [nonlinear] that can be design variables (numbers).
-VEHICLE_VARIABLES: tuple[str, ...] = tuple(field_names(Vehicle))
+VEHICLE_VARIABLES: tuple[str, ...] = tuple(n for n in field_names(Vehicle) if n != "nonlinear")
 NONLINEAR_VARIABLES: tuple[str, ...] = tuple(
     n
     for n in field_names(NonlinearParams)
@@ -51,12 +51,11 @@ DAMPING_VARIABLES: tuple[str, ...] = ("c1", "damper_scale")
 _DESIGN_KEYS = ("variables", "weights", "travel_limit", "lift_off_probability", "bounds")
 _CASE_KEYS = ("road", "sd0", "profile", "speed_kmh", "extra_mass", "probability")
 _TOP_KEYS = ("design", "case")
-_WEIGHT_TOL = 1e-9
 
 
 def _number(value: Any, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
-        raise ParameterError(f"{what} must be a number, got {value!r}")
+        raise ParameterError(f"{what} must be a number, got {value!r}", path=what)
     return float(value)
 
 
@@ -92,27 +91,11 @@ class UsageCase:
                     "(use sd0 = ... for a roughness, profile = ... for a measured road)"
                 )
             object.__setattr__(self, "road", road.upper())
-        elif isinstance(road, Path):
-            pass
-        else:
-            sd0 = _number(road, "case.sd0")
-            if not (math.isfinite(sd0) and sd0 > 0):
-                raise ParameterError(
-                    f"case.sd0 must be positive and finite [m^3/rad], got {road!r}"
-                )
-            object.__setattr__(self, "road", sd0)
-        v = _number(self.speed_kmh, "case.speed_kmh")
-        if not (math.isfinite(v) and v > 0):
-            raise ParameterError(f"case.speed_kmh must be positive and finite [km/h], got {v!r}")
-        dm = _number(self.extra_mass, "case.extra_mass")
-        if not (math.isfinite(dm) and dm >= 0):
-            raise ParameterError(f"case.extra_mass must be >= 0 and finite [kg], got {dm!r}")
-        p = _number(self.probability, "case.probability")
-        if not (math.isfinite(p) and p >= 0):
-            raise ParameterError(f"case.probability must be >= 0 and finite, got {p!r}")
-        object.__setattr__(self, "speed_kmh", v)
-        object.__setattr__(self, "extra_mass", dm)
-        object.__setattr__(self, "probability", p)
+        elif not isinstance(road, Path):
+            object.__setattr__(self, "road", check("case.sd0", road))
+        object.__setattr__(self, "speed_kmh", check("case.speed_kmh", self.speed_kmh))
+        object.__setattr__(self, "extra_mass", check("case.extra_mass", self.extra_mass))
+        object.__setattr__(self, "probability", check("case.probability", self.probability))
 
     @property
     def road_label(self) -> str:
@@ -172,25 +155,10 @@ class UsageProfile:
         object.__setattr__(self, "cases", cases)
         self._check_variables()
         self._check_bounds()
-        w = self.weights
-        if not isinstance(w, Sequence) or isinstance(w, str) or len(w) != 2:
-            raise ParameterError(f"design.weights must be a pair [w_k, w_b], got {w!r}")
-        wk, wb = (_number(v, "design.weights") for v in w)
-        if not (0 <= wk <= 1 and 0 <= wb <= 1) or abs(wk + wb - 1) > _WEIGHT_TOL:
-            raise ParameterError(
-                f"design.weights must be two numbers in [0, 1] summing to 1, got {list(w)!r}"
-            )
-        object.__setattr__(self, "weights", (wk, wb))
-        if self.travel_limit is not None:
-            r = _number(self.travel_limit, "design.travel_limit")
-            if not (math.isfinite(r) and r > 0):
-                raise ParameterError(f"design.travel_limit must be positive [m], got {r!r}")
-            object.__setattr__(self, "travel_limit", r)
-        if self.lift_off_probability is not None:
-            p = _number(self.lift_off_probability, "design.lift_off_probability")
-            if not 0 < p < 0.5:
-                raise ParameterError(f"design.lift_off_probability must lie in (0, 0.5), got {p!r}")
-            object.__setattr__(self, "lift_off_probability", p)
+        object.__setattr__(self, "weights", check("design.weights", self.weights))
+        for name in ("travel_limit", "lift_off_probability"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, check(f"design.{name}", getattr(self, name)))
 
     def _check_variables(self) -> None:
         names = self.variables
@@ -200,7 +168,7 @@ class UsageProfile:
             )
         for n in names:
             if n not in DESIGN_VARIABLES:
-                hint = _suggest(str(n), list(DESIGN_VARIABLES))
+                hint = suggest(str(n), list(DESIGN_VARIABLES))
                 raise ParameterError(
                     f"design.variables: unknown variable {n!r}{hint}; expected c1 or a "
                     "numeric [vehicle] / [nonlinear] key"
@@ -221,7 +189,7 @@ class UsageProfile:
             if name not in self.variables:
                 raise ParameterError(
                     f"design.bounds.{name}: not a design variable"
-                    f"{_suggest(name, list(self.variables))}; the variables are "
+                    f"{suggest(name, list(self.variables))}; the variables are "
                     f"{', '.join(self.variables)}"
                 )
             if isinstance(pair, str) or not isinstance(pair, Sequence) or len(pair) != 2:
@@ -269,26 +237,6 @@ def load_usage(path: str | Path) -> UsageProfile:
     return usage_from_dict(data, source=str(p), text=text, folder=p.parent)
 
 
-def _case_line(text: str | None, index: int, key: str) -> str:
-    """' (line N)' of ``key`` in the ``index``-th ``[[case]]`` table, or ''."""
-    if not text:
-        return ""
-    seen = -1
-    inside = False
-    for n, line in enumerate(text.splitlines(), start=1):
-        s = line.strip()
-        if re.match(r"^\[\[\s*case\s*\]\]", s):
-            seen += 1
-            inside = seen == index
-            continue
-        if s.startswith("["):
-            inside = False
-            continue
-        if inside and re.match(rf"^{re.escape(key)}\s*=", s):
-            return f" (line {n})"
-    return ""
-
-
 def usage_from_dict(
     data: Mapping[str, Any],
     source: str = "<dict>",
@@ -308,25 +256,23 @@ def usage_from_dict(
     folder : Path, optional
         Folder that relative profile paths start from.
     """
+    file = TomlFile(source, text)
     for key in data:
         if key not in _TOP_KEYS:
             raise ParameterError(
-                f"{source}: unknown table [{key}]{_line_of(text, key, key)}"
-                f"{_suggest(key, list(_TOP_KEYS))}; expected [design] and [[case]] tables"
+                f"{source}: unknown table [{key}]{suggest(key, list(_TOP_KEYS))}; "
+                "expected [design] and [[case]] tables"
             )
     design = data.get("design", {})
     if not isinstance(design, dict):
         raise ParameterError(f"{source}: design must be a table [design]")
     for key in design:
         if key not in _DESIGN_KEYS:
-            raise ParameterError(
-                f"{source}: unknown key design.{key}{_line_of(text, 'design', key)}"
-                f"{_suggest(key, list(_DESIGN_KEYS))}; expected one of {', '.join(_DESIGN_KEYS)}"
-            )
+            raise file.unknown("design", key, _DESIGN_KEYS)
     raw_cases = data.get("case")
     if not isinstance(raw_cases, list) or not raw_cases:
         raise ParameterError(f"{source}: expected at least one [[case]] table")
-    cases = [_case(c, i, source, text, folder) for i, c in enumerate(raw_cases)]
+    cases = [_case(c, i, file, folder) for i, c in enumerate(raw_cases)]
     bounds = design.get("bounds", {})
     if not isinstance(bounds, dict):
         raise ParameterError(f"{source}: design.bounds must be a table [design.bounds]")
@@ -335,7 +281,7 @@ def usage_from_dict(
         if k in kwargs:
             if not isinstance(kwargs[k], list):
                 raise ParameterError(
-                    f"{source}: design.{k}{_line_of(text, 'design', k)} must be a list, "
+                    f"{source}: design.{k}{file.line('design', k)} must be a list, "
                     f"got {kwargs[k]!r}"
                 )
             kwargs[k] = tuple(kwargs[k])
@@ -343,29 +289,24 @@ def usage_from_dict(
         return UsageProfile(cases=tuple(cases), bounds=bounds, **kwargs)
     except ParameterError as exc:
         msg = str(exc)
-        m = re.match(r"^(design|case)\.(\w+)(?:\.(\w+))?", msg)
-        line = ""
-        if m and m.group(1) == "design":
-            if m.group(2) == "bounds" and m.group(3):
-                line = _line_of(text, "design.bounds", m.group(3))
-            else:
-                line = _line_of(text, "design", m.group(2))
-        elif m:  # probabilities: name the first case's key
-            line = _case_line(text, 0, m.group(2))
-        raise ParameterError(f"{source}: {msg}{line}") from None
+        if msg.startswith("design.bounds."):  # the key of [design.bounds]
+            name = msg.split(" ", 1)[0].split(".")[2].rstrip(":")
+            raise ParameterError(
+                f"{source}: {msg}{file.line('design.bounds', name)}", path=exc.path
+            ) from None
+        # a case's key (the probabilities' sum) is placed at the first case
+        raise file.placed(exc, index=0 if msg.startswith("case.") else None) from None
 
 
-def _case(tab: Any, index: int, source: str, text: str | None, folder: Path | None) -> UsageCase:
+def _case(tab: Any, index: int, file: TomlFile, folder: Path | None) -> UsageCase:
     """One ``[[case]]`` table, checked, with errors naming it and its line."""
-    where = f"{source}: case {index + 1}"
+    where = f"{file.source}: case {index + 1}"
+    case_file = TomlFile(where, file.text)
     if not isinstance(tab, dict):
         raise ParameterError(f"{where}: expected a [[case]] table")
     for key in tab:
         if key not in _CASE_KEYS:
-            raise ParameterError(
-                f"{where}: unknown key case.{key}{_case_line(text, index, key)}"
-                f"{_suggest(key, list(_CASE_KEYS))}; expected one of {', '.join(_CASE_KEYS)}"
-            )
+            raise case_file.unknown("case", key, _CASE_KEYS, index)
     given = [k for k in ("road", "sd0", "profile") if k in tab]
     if len(given) != 1:
         raise ParameterError(
@@ -377,7 +318,7 @@ def _case(tab: Any, index: int, source: str, text: str | None, folder: Path | No
     if kind == "profile":
         if not isinstance(road, str):
             raise ParameterError(
-                f"{where}: case.profile{_case_line(text, index, 'profile')} must be a file "
+                f"{where}: case.profile{file.line('case', 'profile', index)} must be a file "
                 f"name, got {road!r}"
             )
         road = Path(road) if folder is None or Path(road).is_absolute() else folder / road
@@ -391,6 +332,4 @@ def _case(tab: Any, index: int, source: str, text: str | None, folder: Path | No
             probability=tab.get("probability", 1.0),
         )
     except ParameterError as exc:
-        msg = str(exc)
-        key = msg.split(" ", 1)[0].split(".", 1)[-1]
-        raise ParameterError(f"{where}: {msg}{_case_line(text, index, key)}") from None
+        raise case_file.placed(exc, index=index) from None

@@ -7,7 +7,6 @@ from quartercar.response.factory import make_model
 from quartercar.response.spectral import LinearSpectral, SpectralSettings
 from quartercar.response.timedomain import (
     SimulatedModel,
-    SimulationOptions,
     SimulationResult,
     simulate,
 )
@@ -17,7 +16,6 @@ __all__ = [
     "LinearSpectral",
     "ResponseModel",
     "SimulatedModel",
-    "SimulationOptions",
     "SimulationResult",
     "SpectralSettings",
     "make_model",

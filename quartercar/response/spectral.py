@@ -38,10 +38,12 @@ import casadi as ca
 import numpy as np
 
 from quartercar.errors import ParameterError, QuartercarWarning
-from quartercar.models.iso2631 import WEIGHTINGS, wk_gain2
+from quartercar.models.iso2631 import wk_gain2
 from quartercar.models.linear import LINEAR_PARAMS, critical_damping, linear_model
 from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Vehicle
+from quartercar.parameters.schema import check
+from quartercar.parameters.settings import Settings
 from quartercar.road.spectrum import temporal_band, temporal_psd
 
 #: Names, in order, of the parameter vector of the spectral Functions. Speed
@@ -203,8 +205,7 @@ def sigma_jet_function(
 
 def _spectral_functions(settings: SpectralSettings, weighting: str, jet: bool) -> ca.Function:
     """The sigma Function, or (``jet``) the Function of sigma and its derivatives."""
-    if weighting not in WEIGHTINGS:
-        raise ParameterError(f"weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
+    weighting = check("settings.weighting", weighting)
     model = linear_model()
     n_p = len(SPECTRAL_PARAMS)
     s = ca.SX.sym("s")
@@ -298,11 +299,12 @@ class LinearSpectral:
     Parameters
     ----------
     params : Params
-        Vehicle (and road band settings).
-    settings : SpectralSettings
+        The vehicle and the study (whose roads carry their band settings).
+    settings : Settings, optional
+        The numerical settings; of them, the spectral model uses the comfort
+        ``weighting`` (``"iso2631"``: the W_k-weighted sigma_a).
+    quadrature : SpectralSettings
         Quadrature settings.
-    weighting : str
-        ``"none"``, or ``"iso2631"`` for the W_k-weighted sigma_a.
     """
 
     name = "linear"
@@ -313,13 +315,21 @@ class LinearSpectral:
     def __init__(
         self,
         params: Params,
-        settings: SpectralSettings = SpectralSettings(),
-        weighting: str = "none",
+        settings: Settings | None = None,
+        quadrature: SpectralSettings = SpectralSettings(),
     ) -> None:
+        settings = Settings() if settings is None else settings
+        if not isinstance(settings, Settings):
+            raise ParameterError(f"settings must be a Settings, got {type(settings).__name__}")
         self.params = params
         self.settings = settings
-        self.weighting = weighting
-        self._fn = spectral_sigma_function(settings, weighting)
+        self.quadrature = quadrature
+        self._fn = spectral_sigma_function(quadrature, settings.weighting)
+
+    @property
+    def weighting(self) -> str:
+        """The comfort weighting of sigma_a (``settings.weighting``)."""
+        return self.settings.weighting
 
     def case_jet_function(self, road: Road, speed_kmh: float) -> None:
         """None: :meth:`jet_function` serves every case."""
@@ -337,10 +347,10 @@ class LinearSpectral:
         params : Params
             E.g. the vehicle with a payload.
         """
-        return LinearSpectral(params, self.settings, self.weighting)
+        return LinearSpectral(params, self.settings, self.quadrature)
 
     def _p(self, road: Road, speed_kmh: float) -> np.ndarray:
-        return spectral_params(self.params.vehicle, road, speed_kmh / 3.6, self.settings)
+        return spectral_params(self.params.vehicle, road, speed_kmh / 3.6, self.quadrature)
 
     def grid(
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
@@ -366,7 +376,7 @@ class LinearSpectral:
 
     def jet_function(self) -> ca.Function:
         """``(gamma, p) -> (sigma, sigma', sigma'')`` for the NLP's exact derivatives."""
-        return sigma_jet_function(self.settings, self.weighting)
+        return sigma_jet_function(self.quadrature, self.weighting)
 
     def sensitivity_function(
         self, road: Road, speed_kmh: float

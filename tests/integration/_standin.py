@@ -1,7 +1,7 @@
 """A fast stand-in for the non-linear model in tests of the study's plumbing.
 
 ``StandInNonlinear`` satisfies the SigmaModel interface that
-``make_model("nonlinear", params, friction=F_T, **options)`` will return
+``make_model("nonlinear", params.updated({"nonlinear.friction": F_T}), **options)`` will return
 (``name``, ``friction``, ``grid``, ``submit_grid``, ``function``). It is the linear spectral
 model with dry friction imitated as extra damping (``gamma + 0.1 F_T / 150``)
 and sigma_uz scaled down, so that the figures and the report have two

@@ -39,7 +39,9 @@ def _legend_texts(ax) -> list[str]:
 
 
 def test_pareto_labels_do_not_overlap(paper) -> None:
-    front = pareto_front(make_model("linear", paper), paper.road.with_class("C"), 60.0, 11)
+    front = pareto_front(
+        make_model("linear", paper), paper.study.roads[0].with_class("C"), 60.0, 11
+    )
     fig, ax = new_figure(figsize=(6.5, 4.5))
     plot_pareto([front], ax)
     fig.tight_layout()

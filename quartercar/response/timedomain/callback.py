@@ -11,7 +11,7 @@ import numpy as np
 
 from quartercar.errors import guarded
 from quartercar.parameters.core import Params, Road
-from quartercar.response.timedomain.options import SimulationOptions, resolve_options
+from quartercar.parameters.settings import Settings
 from quartercar.response.timedomain.run import (
     _check_dt,
     _finish,
@@ -126,8 +126,7 @@ def simulated_sigma_function(
     speed_kmh: float = 30.0,
     *,
     model: str = "nonlinear",
-    options: SimulationOptions | None = None,
-    **changes: Any,
+    settings: Settings | None = None,
 ) -> ca.Function:
     """The CasADi Function ``gamma -> [sigma_a, sigma_F, sigma_uz]`` (3x1).
 
@@ -139,6 +138,6 @@ def simulated_sigma_function(
     :func:`simulate`.
     """
     _refuse_damper_table(params, model, "a sigma(gamma) function")
-    setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
+    setup = _setup(params, road, speed_kmh, model, settings)
     _check_dt(setup, setup.c1kr * 0.1)
     return _SigmaCallback(setup)

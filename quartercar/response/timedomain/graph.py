@@ -107,22 +107,14 @@ from functools import cache
 
 import casadi as ca
 
-from quartercar.errors import ParameterError
-from quartercar.models.iso2631 import WEIGHTINGS, wk_state_space
+from quartercar.models.iso2631 import wk_state_space
 from quartercar.models.linear import LINEAR_PARAMS, linear_model
 from quartercar.models.nonlinear import NONLINEAR_PARAMS, nonlinear_model
+from quartercar.parameters.settings import DEFAULT_DT, DEFAULT_SETTLE  # noqa: F401
 from quartercar.response.timedomain.compile import compiled
-
-#: Default integrator step [s] (see the convergence test).
-DEFAULT_DT = 2e-3
-
 
 #: Largest number of RK4 steps of one run (the road samples take 32 bytes a step).
 MAX_STEPS = 100_000_000
-
-
-#: Default settling time [s] before the statistics start.
-DEFAULT_SETTLE = 10.0
 
 
 #: Steps inlined into one SX block.
@@ -204,8 +196,6 @@ def _model_functions(model: str) -> tuple[ca.Function, int]:
 @cache
 def _filter(weighting: str) -> tuple[ca.DM, ca.DM, ca.DM] | None:
     """``(A, B, C)`` of the comfort filter of ``weighting`` (None for ``"none"``)."""
-    if weighting not in WEIGHTINGS:
-        raise ParameterError(f"weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
     if weighting == "none":
         return None
     a, b, c, d = wk_state_space()

@@ -6,18 +6,17 @@ direction, and their mixed second derivative, in one run.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
 from quartercar.errors import ParameterError
 from quartercar.models.nonlinear import general_structure
 from quartercar.parameters.core import Params, Road
+from quartercar.parameters.schema import check
+from quartercar.parameters.settings import Settings
 from quartercar.response.timedomain.graph import _N_Q, _SUMS, _U, CHUNK_STEPS, _jet_chunk
-from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import (
     _check_dt,
-    _check_number,
     _drive,
     _finish,
     _has_damper_table,
@@ -138,14 +137,13 @@ class SigmaJet:
         speed_kmh: float = 30.0,
         *,
         model: str = "nonlinear",
-        options: SimulationOptions | None = None,
+        settings: Settings | None = None,
         damper_table: bool = False,
-        **changes: Any,
     ) -> None:
         if not damper_table:
             _refuse_damper_table(params, model, "derivatives in gamma (SigmaJet)")
         self.gamma_free = _has_damper_table(params, model)
-        self.setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
+        self.setup = _setup(params, road, speed_kmh, model, settings)
         self.p = self.setup.p
         self.c1kr = self.setup.c1kr
         _check_dt(self.setup, self.c1kr * 0.1)
@@ -168,7 +166,7 @@ class SigmaJet:
         takes ``theta = gamma``. ``p`` overrides the model's parameter vector
         (``c1kr`` stays that of the nominal vehicle).
         """
-        g = _check_number("gamma", gamma, unit=" [-]")
+        g = check("run.gamma", gamma)
         if direction is None and self.gamma_free:
             raise ParameterError(
                 "the gamma direction does not apply with a damper table (c1 does not "

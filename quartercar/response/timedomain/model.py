@@ -49,7 +49,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from concurrent.futures import Executor
-from dataclasses import replace
 from typing import Any
 
 import casadi as ca
@@ -60,10 +59,10 @@ from quartercar.models.linear import critical_damping
 from quartercar.models.nonlinear import NONLINEAR_PARAMS
 from quartercar.parallel import Pending, submit_all
 from quartercar.parameters.core import Params, Road
+from quartercar.parameters.settings import Settings
 from quartercar.response.base import SENSITIVITY_PARAMS
 from quartercar.response.timedomain.callback import simulated_sigma_function
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
-from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import simulate_sweep
 from quartercar.road.profiles import profile_derivative
 
@@ -75,10 +74,10 @@ TASKS_PER_WORKER = 8
 
 def _sweep_cases(task: tuple) -> np.ndarray:
     """Sigma's of a batch of ``(road, speed, gammas)`` pieces, stacked."""
-    params, pieces, model, options = task
+    params, pieces, model, settings = task
     return np.concatenate(
         [
-            simulate_sweep(params, road, speed, gammas, model=model, options=options)
+            simulate_sweep(params, road, speed, gammas, model=model, settings=settings)
             for road, speed, gammas in pieces
         ]
     )
@@ -97,39 +96,29 @@ class SimulatedModel:
     Parameters
     ----------
     params : Params
+        The vehicle (dry friction included) and the study; its roads carry
+        their length and seed.
     model : str
         ``"nonlinear"`` or ``"linear"``.
-    options : SimulationOptions, optional
-        Friction, step, road length, settling time, seed, comfort weighting.
+    settings : Settings, optional
+        The RK4 step, the settling time and the comfort weighting.
     executor : concurrent.futures.Executor, optional
         Runs the (road, speed) cases of a sweep in parallel.
-    **changes
-        Single options changed on top of ``options`` (e.g. ``friction=0.0``).
-
-    Attributes
-    ----------
-    friction : float
-        Dry friction F_T [N] in the model (0 for the linear model).
     """
 
     def __init__(
         self,
         params: Params,
         model: str = "nonlinear",
-        options: SimulationOptions | None = None,
+        settings: Settings | None = None,
         executor: Executor | None = None,
-        **changes: Any,
     ) -> None:
-        opts = resolve_options(options, **changes)
-        if model == "linear":
-            opts = replace(opts, friction=0.0)
-        elif opts.friction is None:
-            opts = replace(opts, friction=float(params.nonlinear.friction))
+        settings = Settings() if settings is None else settings
+        if not isinstance(settings, Settings):
+            raise ParameterError(f"settings must be a Settings, got {type(settings).__name__}")
         self.params = params
         self.name = model
-        self.options = opts
-        self.friction = float(opts.friction)
-        self.weighting = opts.weighting
+        self.settings = settings
         self.executor = executor
         self._functions: dict[tuple[Road, float], tuple[ca.Function, ca.Function]] = {}
         self._grids: dict[tuple[Road, float], tuple[np.ndarray, np.ndarray]] = {}
@@ -137,20 +126,30 @@ class SimulatedModel:
 
     time_domain = True
 
+    @property
+    def friction(self) -> float:
+        """Dry friction F_T [N] in the model (0 for the linear model, which has none)."""
+        return 0.0 if self.name == "linear" else float(self.params.vehicle.nonlinear.friction)
+
+    @property
+    def weighting(self) -> str:
+        """The comfort weighting of sigma_a (``settings.weighting``)."""
+        return self.settings.weighting
+
     def with_params(self, params: Params) -> SimulatedModel:
-        """The same model (options, executor) for other parameters.
+        """The same model (settings, executor) for other parameters.
 
         Parameters
         ----------
         params : Params
             E.g. the vehicle with a payload.
         """
-        return SimulatedModel(params, self.name, self.options, self.executor)
+        return SimulatedModel(params, self.name, self.settings, self.executor)
 
     def detached(self) -> SimulatedModel:
         """A copy without the executor and the callbacks (to send to a worker
         process), with the grids swept so far (for :meth:`case_jet_function`)."""
-        out = SimulatedModel(self.params, self.name, self.options)
+        out = SimulatedModel(self.params, self.name, self.settings)
         out._grids = dict(self._grids)
         return out
 
@@ -210,7 +209,7 @@ class SimulatedModel:
         work = [(r, v, c) for r, v in cases for c in chunks]
         n_tasks = min(len(work), TASKS_PER_WORKER * workers)
         batches = [work[a[0] : a[-1] + 1] for a in np.array_split(np.arange(len(work)), n_tasks)]
-        tasks = [(self.params, b, self.name, self.options) for b in batches]
+        tasks = [(self.params, b, self.name, self.settings) for b in batches]
         pending = submit_all(_sweep_cases, tasks, self.executor)
         return pending.then(lambda out: self._store_grid(tuple(roads), tuple(speeds_kmh), g, out))
 
@@ -230,7 +229,7 @@ class SimulatedModel:
         key = (road, float(speed_kmh))
         if key not in self._functions:
             fn = simulated_sigma_function(
-                self.params, road, speed_kmh, model=self.name, options=self.options
+                self.params, road, speed_kmh, model=self.name, settings=self.settings
             )
             gamma = ca.MX.sym("gamma")
             p = ca.MX.sym("p", 0)
@@ -279,10 +278,9 @@ class SimulatedSensitivity:
     def __init__(self, model: SimulatedModel, road: Road, speed_kmh: float) -> None:
         if not isinstance(road, Road):
             raise ParameterError("sensitivities need a random road (a quartercar Road)")
-        opts = model.options
-        changes = {"length": opts.length, "seed": opts.seed}
-        road = replace(road, **{k: v for k, v in changes.items() if v is not None})
-        self.jet = SigmaJet(model.params, road, speed_kmh, model=model.name, options=opts)
+        self.jet = SigmaJet(
+            model.params, road, speed_kmh, model=model.name, settings=model.settings
+        )
         veh = model.params.vehicle
         friction = model.friction
         self.theta0 = np.array(
@@ -314,7 +312,7 @@ class SimulatedSensitivity:
         dc1kr = np.asarray(dkr([veh.m1, veh.m2, veh.k1, veh.k2])).ravel()
         if model.name == "nonlinear":
             idx = {n: i for i, n in enumerate(NONLINEAR_PARAMS)}
-            d0 = model.params.nonlinear.tyre_static_deflection
+            d0 = model.params.vehicle.nonlinear.tyre_static_deflection
         else:
             idx = {n: i for i, n in enumerate(("m1", "m2", "k1", "k2", "c2", "g"))}
             d0 = None

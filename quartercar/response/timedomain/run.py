@@ -19,7 +19,9 @@ import numpy as np
 from quartercar.errors import ParameterError, QuartercarWarning, SimulationDivergedError
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.models.nonlinear import DAMPER_SCALE_INDEX, NonlinearQuarterCar, structure_key
-from quartercar.parameters.core import Params, Road, check_friction
+from quartercar.parameters.core import Params, Road
+from quartercar.parameters.schema import check
+from quartercar.parameters.settings import Settings
 from quartercar.response.shock import crest_factor_note, shock_metrics
 from quartercar.response.timedomain.graph import (
     _LIN_PARAMS,
@@ -35,7 +37,6 @@ from quartercar.response.timedomain.graph import (
     _n_acc,
     _tangent_chunk,
 )
-from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.trace import Trace, make_trace, run_trace
 from quartercar.road.profiles import RoadProfile, random_profile
 from quartercar.units import Result
@@ -151,21 +152,11 @@ class _Setup:
     t0: float = 0.0  # [s]
 
 
-def _model_params(params: Params, model: str, friction: float | None) -> np.ndarray:
+def _model_params(params: Params, model: str) -> np.ndarray:
     if model == "nonlinear":
-        return NonlinearQuarterCar.params(params.vehicle, params.nonlinear, friction)
+        return NonlinearQuarterCar.params(params.vehicle)
     v = params.vehicle
     return np.array([getattr(v, n) for n in _LIN_PARAMS], dtype=float)
-
-
-def _check_number(name: str, value: Any, *, positive: bool = True, unit: str = "") -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{name} must be a number{unit}, got {value!r}")
-    ok = math.isfinite(value) and (value > 0 if positive else value >= 0)
-    if not ok:
-        kind = "positive" if positive else "non-negative"
-        raise ParameterError(f"{name} must be a {kind} finite number{unit}, got {value!r}")
-    return float(value)
 
 
 #: Shortest statistics window, in periods of the lowest natural frequency f01.
@@ -201,22 +192,20 @@ def _setup(
     road: Road | RoadProfile | None,
     speed_kmh: float,
     model: str,
-    options: SimulationOptions,
+    settings: Settings | None,
 ) -> _Setup:
     if not isinstance(params, Params):
         raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
     if model not in MODELS:
         raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
-    if not isinstance(options, SimulationOptions):
-        raise ParameterError(f"options must be a SimulationOptions, got {type(options).__name__}")
-    speed_kmh = _check_number("speed_kmh", speed_kmh, unit=" [km/h]")
-    dt, settle, length, weighting = options.dt, options.settle, options.length, options.weighting
-    friction = options.friction
+    settings = Settings() if settings is None else settings
+    if not isinstance(settings, Settings):
+        raise ParameterError(f"settings must be a Settings, got {type(settings).__name__}")
+    speed_kmh = check("run.speed_kmh", speed_kmh)
+    dt, settle, weighting = settings.dt, settings.settle, settings.weighting
     speed = speed_kmh / 3.6
-    road = params.road if road is None else road
+    road = params.study.roads[0] if road is None else road
     if isinstance(road, Road):
-        changes = {"length": length, "seed": options.seed}
-        road = replace(road, **{k: v for k, v in changes.items() if v is not None})
         profile = random_profile(road, speed, params.vehicle.contact_length)
     elif isinstance(road, RoadProfile):
         profile = road
@@ -224,17 +213,14 @@ def _setup(
         raise ParameterError(f"road must be a Road or a RoadProfile, got {type(road).__name__}")
 
     v = params.vehicle
-    if friction is not None:
-        check_friction(friction, v, "friction")
-    p = _model_params(params, model, friction)
+    p = _model_params(params, model)
     c1kr = float(critical_damping(v.m1, v.m2, v.k1, v.k2))
     n_settle = round(settle / dt)
+    run_length = profile.length
     if profile.periodic:
-        run_length = profile.length if length is None else length
         n_counted = round(run_length / (speed * dt))
         t0 = -n_settle * dt
     else:
-        run_length = profile.length if length is None else length
         n_counted = round(run_length / (speed * dt)) - n_settle
         t0 = 0.0
     if n_counted < 2:
@@ -259,7 +245,7 @@ def _setup(
     q = np.array([dt, float(n_settle), float(steps)])
     U = samples[1:].reshape(-1, 4)
     return _Setup(
-        model if model == "linear" else structure_key(params.nonlinear),
+        model if model == "linear" else structure_key(params.vehicle.nonlinear),
         p,
         c1kr,
         dt,
@@ -320,7 +306,7 @@ def _jacobian(model: str) -> ca.Function:
 
 
 def _c1(setup: _Setup, gamma: Any) -> float:
-    g = _check_number("gamma", gamma, unit=" [-]")
+    g = check("run.gamma", gamma)
     return g * setup.c1kr
 
 
@@ -408,22 +394,21 @@ def simulate(
     gamma: float | None = None,
     *,
     model: str = "nonlinear",
-    options: SimulationOptions | None = None,
+    settings: Settings | None = None,
     gradient: bool = False,
     trace: bool = False,
     decimate: int | None = None,
-    **changes: Any,
 ) -> SimulationResult:
     """Simulate one run and return its statistics, shock metrics and, if asked, its trace.
 
     Parameters
     ----------
     params : Params
-        Vehicle and non-linear characteristics (``params.road`` is the default
-        road).
+        The vehicle, its non-linear characteristics (dry friction included)
+        and the study, whose first road is the default road.
     road : Road or RoadProfile, optional
-        A random road (realised with its seed and ``length``) or a profile
-        (e.g. :meth:`RoadProfile.from_csv`).
+        A random road (realised with its ``seed`` over its ``length``) or a
+        profile (e.g. :meth:`RoadProfile.from_csv`).
     speed_kmh : float
         Vehicle speed [km/h].
     gamma : float, optional
@@ -432,9 +417,9 @@ def simulate(
         (``params.nonlinear.damper_table``), which replaces the viscous
         damper; its force is scaled by ``params.nonlinear.damper_scale``.
     model : {"nonlinear", "linear"}
-    options : SimulationOptions, optional
-        Friction, step, road length, settling time, seed and comfort
-        weighting (default: :class:`SimulationOptions` defaults).
+    settings : Settings, optional
+        The RK4 step, the settling time and the comfort weighting (default:
+        :class:`~quartercar.parameters.settings.Settings`'s defaults).
     gradient : bool
         Also compute ``d sigma / d gamma`` by forward-mode AD (then without
         shock metrics).
@@ -444,9 +429,6 @@ def simulate(
     decimate : int, optional
         Keep every ``decimate``-th step in the trace (implies ``trace``);
         the shock metrics always use every step.
-    **changes
-        Single options changed on top of ``options`` (e.g. ``friction=0.0``,
-        ``dt=1e-3``); a value of ``None`` keeps the option.
 
     Raises
     ------
@@ -461,7 +443,7 @@ def simulate(
         If the tyre is off the road more than :data:`LIFT_OFF_WARN` of the time.
     """
     t_start = time.perf_counter()
-    setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
+    setup = _setup(params, road, speed_kmh, model, settings)
     if _has_damper_table(params, model):
         c1 = _table_c1(gamma, gradient)
     else:
@@ -510,7 +492,7 @@ def _has_damper_table(params: Params, model: str) -> bool:
     return (
         model != "linear"
         and isinstance(params, Params)
-        and (params.nonlinear.damper_table is not None)
+        and (params.vehicle.nonlinear.damper_table is not None)
     )
 
 
@@ -544,8 +526,7 @@ def simulate_sweep(
     gammas: Any,
     *,
     model: str = "nonlinear",
-    options: SimulationOptions | None = None,
-    **changes: Any,
+    settings: Settings | None = None,
 ) -> np.ndarray:
     """``[sigma_a, sigma_F, sigma_uz]`` for each ``gamma``, shape ``(n, 3)``.
 
@@ -553,7 +534,7 @@ def simulate_sweep(
     numbers); the arguments are those of :func:`simulate`.
     """
     _refuse_damper_table(params, model, "a gamma sweep")
-    setup = _setup(params, road, speed_kmh, model, resolve_options(options, **changes))
+    setup = _setup(params, road, speed_kmh, model, settings)
     g = _one_d("gammas", gammas)
     return _sweep_runs([(setup, _c1(setup, float(gi))) for gi in g])
 
@@ -581,8 +562,7 @@ def damper_scale_sweep(
     speed_kmh: float,
     scales: Any,
     *,
-    options: SimulationOptions | None = None,
-    **changes: Any,
+    settings: Settings | None = None,
 ) -> np.ndarray:
     """``[sigma_a, sigma_F, sigma_uz]`` for each damper-table scale, shape ``(n, 3)``.
 
@@ -597,10 +577,10 @@ def damper_scale_sweep(
             "a damper-scale sweep needs a damper table (nonlinear.damper_table); "
             "sweep gamma instead"
         )
-    setup = _setup(params, road, speed_kmh, "nonlinear", resolve_options(options, **changes))
+    setup = _setup(params, road, speed_kmh, "nonlinear", settings)
     runs = []
     for si in _one_d("scales", scales):
         p = setup.p.copy()
-        p[DAMPER_SCALE_INDEX] = _check_number("damper_scale", float(si), unit=" [-]")
+        p[DAMPER_SCALE_INDEX] = check("nonlinear.damper_scale", float(si))
         runs.append((replace(setup, p=p), 0.0))  # c1 does not enter a table model
     return _sweep_runs(runs)

@@ -29,8 +29,8 @@ def test_damper_factors_keep_the_mean() -> None:
 @pytest.mark.parametrize(("cls", "speed"), [("C", 60.0), ("D", 90.0)])
 def test_nlp_agrees_with_2d_grid(paper, cls: str, speed: float) -> None:
     road = Road.iso(cls, length=300.0)
-    alone = replace(paper.study, speeds_kmh=(speed,))  # the WP shifts of this speed only
-    opt, grid = optimize_asymmetric(paper, road, speed, WEIGHTS, study=alone)
+    alone = replace(paper, study=replace(paper.study, speeds_kmh=(speed,)))  # this speed's WP
+    opt, grid = optimize_asymmetric(alone, road, speed, WEIGHTS)
     assert opt.solver_status == "Solve_Succeeded" and opt.feasible
     i, j = grid.best()
     assert abs(opt.gamma - grid.gammas[i]) <= 0.02 + 1e-12
@@ -60,7 +60,7 @@ def test_gradient_in_gamma_and_ratio(paper) -> None:
     def sim(gamma: float, s: float) -> np.ndarray:
         kc, kr = damper_factors(math.exp(s))
         nl = replace(paper.nonlinear, compression_factor=kc, rebound_factor=kr)
-        return simulate(replace(paper, nonlinear=nl), road, 60.0, gamma).sigmas
+        return simulate(_with_nonlinear(paper, nl), road, 60.0, gamma).sigmas
 
     assert np.allclose(sig, sim(*x), rtol=1e-12)
     h = 1e-5
@@ -74,15 +74,13 @@ def test_gradient_in_gamma_and_ratio(paper) -> None:
 
 
 def test_grid_holds_the_symmetric_damper(paper) -> None:
-    study = replace(paper.study, gamma_step=0.1)
+    coarse = paper.updated({"study.gamma_step": 0.1})
     road = Road.iso("B", length=300.0)
-    grid = asymmetric_grid(paper, road, 30.0, WEIGHTS, n_ratio=5, study=study)
+    grid = asymmetric_grid(coarse, road, 30.0, WEIGHTS, n_ratio=5)
     assert grid.ratios[2] == 1.0 and grid.ratios[0] == pytest.approx(0.25)
     sym = simulate(paper, road, 30.0, 0.3).sigmas
     assert np.allclose(grid.sigma[2, 2], sym, rtol=1e-12)
-    dom = asymmetric_grid(
-        paper, road, 30.0, WEIGHTS, n_ratio=5, study=study, normalisation_mode="domain"
-    )
+    dom = asymmetric_grid(coarse, road, 30.0, WEIGHTS, n_ratio=5, normalisation_mode="domain")
     assert dom.norm.sigma_a_max == pytest.approx(grid.sigma[:, :, 0].max())
 
 
@@ -90,19 +88,23 @@ def test_qz_shifts_run_over_the_study_speeds(paper) -> None:
     """At r = 1 the grid's Qz is the one-variable Qz of a sweep over the same speeds."""
     from quartercar.criteria import qz_grid
 
-    study = replace(paper.study, gamma_step=0.1, speeds_kmh=(30.0, 90.0))
+    params = paper.updated({"study.gamma_step": 0.1, "study.speeds_kmh": (30.0, 90.0)})
     road = Road.iso("D", length=300.0)
-    res = sweep(SimulatedModel(paper), roads=[road], study=study)
+    res = sweep(SimulatedModel(params), roads=[road])
     reference = qz_grid(res, [WEIGHTS])[0, :, 0]  # (n_speeds, n_gamma)
-    for j, speed in enumerate(study.speeds_kmh):
-        grid = asymmetric_grid(paper, road, speed, WEIGHTS, n_ratio=3, study=study)
+    for j, speed in enumerate(params.study.speeds_kmh):
+        grid = asymmetric_grid(params, road, speed, WEIGHTS, n_ratio=3)
         assert np.allclose(grid.qz[:, 1], reference[j], rtol=1e-10)
-    alone = asymmetric_grid(
-        paper, road, 30.0, WEIGHTS, n_ratio=3, study=replace(study, speeds_kmh=(30.0,))
-    )
+    one_speed = params.updated({"study.speeds_kmh": (30.0,)})
+    alone = asymmetric_grid(one_speed, road, 30.0, WEIGHTS, n_ratio=3)
     assert alone.norm.shift_a >= grid.norm.shift_a  # fewer speeds, a larger (or equal) shift
 
 
 def test_bad_ratio_bounds(paper) -> None:
     with pytest.raises(ParameterError, match="ratio_bounds"):
         asymmetric_grid(paper, Road.iso("B", length=300.0), 30.0, WEIGHTS, ratio_bounds=(2, 4))
+
+
+def _with_nonlinear(params, nonlinear):
+    """``params`` whose vehicle has the non-linear characteristics ``nonlinear``."""
+    return replace(params, vehicle=params.vehicle.with_nonlinear(nonlinear))

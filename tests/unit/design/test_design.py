@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import functools
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -36,24 +35,32 @@ def test_pareto_front_is_a_trade_off(paper) -> None:
 SHORT = 150.0
 
 
-def _study(paper):
-    return replace(paper.study, speeds_kmh=(30.0, 90.0), roads=("B", "D"), gamma_step=0.1)
+def _short(paper):
+    """The paper case on short roads B and D at 30 and 90 km/h, on a coarse grid."""
+    return paper.updated(
+        {
+            "study.speeds_kmh": (30.0, 90.0),
+            "study.roads": ("B", "D"),
+            "study.gamma_step": 0.1,
+            "road.length": SHORT,
+        }
+    )
 
 
 def test_friction_sweep_honours_friction_and_is_executor_invariant(paper) -> None:
-    study = _study(paper)
-    factory = functools.partial(make_model, "nonlinear", length=SHORT)
-    serial = friction_sweep(factory, paper, [0.0, 150.0], study=study)
+    params = _short(paper)
+    factory = functools.partial(make_model, "nonlinear")
+    serial = friction_sweep(factory, params, [0.0, 150.0])
     with ProcessPoolExecutor(2) as ex:
-        parallel = friction_sweep(factory, paper, [0.0, 150.0], study=study, executor=ex)
+        parallel = friction_sweep(factory, params, [0.0, 150.0], executor=ex)
     with ThreadPoolExecutor(2) as ex, pytest.raises(ParameterError, match="thread-safe"):
-        friction_sweep(factory, paper, [0.0, 150.0], study=study, executor=ex)
+        friction_sweep(factory, params, [0.0, 150.0], executor=ex)
     assert serial.gamma.shape == (2, 2, 2)
     np.testing.assert_array_equal(serial.gamma, parallel.gamma)
     # each row is the optimum of a model built with that friction: the same as optimize()
     for i, f_t in enumerate(serial.friction):
-        model = make_model("nonlinear", paper, friction=float(f_t), length=SHORT)
-        res = sweep(model, roads=[paper.road.with_class("B")], speeds_kmh=[30.0], study=study)
+        model = make_model("nonlinear", params.updated({"nonlinear.friction": float(f_t)}))
+        res = sweep(model, roads=[params.study.roads[0]], speeds_kmh=[30.0])
         (opt,) = optimize(model, res, [(0.5, 0.5)])
         assert serial.gamma[i, 0, 0] == pytest.approx(opt.gamma, abs=1e-9)
     # dry friction damps the suspension: less viscous damping is optimal on the smooth road
@@ -61,22 +68,22 @@ def test_friction_sweep_honours_friction_and_is_executor_invariant(paper) -> Non
     axes = plot_friction_sweep(serial)
     assert len(axes) == 2 and all(len(ax.lines) >= 2 for ax in axes)
     with pytest.raises(ParameterError, match="frictions"):
-        friction_sweep(factory, paper, [-1.0])
+        friction_sweep(factory, params, [-1.0])
 
 
 def test_spread_statistics_are_student_t_intervals(paper) -> None:
-    study = replace(paper.study, gamma_step=0.05)
+    params = paper.updated({"study.gamma_step": 0.05})
     factory = functools.partial(make_model, "nonlinear")
     n = 4
     spread = optimum_spread(
-        factory, paper, Road.iso("C"), 60.0, [SHORT, 2 * SHORT], n_realisations=n, study=study
+        factory, params, Road.iso("C"), 60.0, [SHORT, 2 * SHORT], n_realisations=n
     )
     g = spread.gammas
     assert g.shape == (2, n)
     assert np.all(g.std(axis=1) > 0)  # independent roads: the optimum scatters
     # every realisation is the optimum of its own road (seed first_seed + k)
-    model = make_model("nonlinear", replace(paper, road=replace(paper.road, seed=3)), length=SHORT)
-    res = sweep(model, roads=[Road.iso("C", length=SHORT, seed=3)], speeds_kmh=[60.0], study=study)
+    model = make_model("nonlinear", params)
+    res = sweep(model, roads=[Road.iso("C", length=SHORT, seed=3)], speeds_kmh=[60.0])
     assert g[0, 2] == pytest.approx(optimize(model, res, [(0.5, 0.5)])[0].gamma, abs=1e-9)
     # the intervals, from scipy's Student t and the textbook formulas
     mean, sd = g.mean(axis=1), g.std(axis=1, ddof=1)

@@ -23,6 +23,7 @@ from quartercar.models.linear import critical_damping
 from quartercar.models.nonlinear import NonlinearQuarterCar, nonlinear_model
 from quartercar.optimize import optimize, sweep
 from quartercar.parameters.laden import laden, laden_equilibrium
+from quartercar.parameters.settings import Settings
 from quartercar.parameters.usage import UsageCase, UsageProfile
 from quartercar.response import make_model, simulate
 from quartercar.response.spectral import (
@@ -55,7 +56,7 @@ def reference(params, cases, weights=W):
     def sig(case, c1, k1):
         """Sigma's (n, 3) at the points (c1, k1), broadcast against each other."""
         c1, k1 = np.broadcast_arrays(np.atleast_1d(c1), np.atleast_1d(k1))
-        road = params.road.with_class(case[0])
+        road = params.study.roads[0].with_class(case[0])
         cols = []
         for ki in np.unique(k1):
             veh = replace(base, m1=base.m1 + case[2], k1=float(ki))
@@ -228,11 +229,7 @@ def test_multistart_for_three_variables(paper) -> None:
 
 
 def _short(paper, length=150.0, step=0.05):
-    return replace(
-        paper,
-        road=replace(paper.road, length=length),
-        study=replace(paper.study, gamma_step=step),
-    )
+    return paper.updated({"road.length": length, "study.gamma_step": step})
 
 
 def test_simulated_gradient_of_c1_matches_finite_differences(paper) -> None:
@@ -264,7 +261,7 @@ def test_single_case_reproduces_optimize(paper, model) -> None:
     usage = _profile([("C", 60.0, 0.0, 1.0)])
     res = design(factory, params, usage)
     m = factory(params)
-    road = params.road.with_class("C")
+    road = params.study.roads[0].with_class("C")
     (opt,) = optimize(m, sweep(m, roads=[road], speeds_kmh=[60.0]), weights=[W])
     assert res.gamma == pytest.approx(opt.gamma, abs=1e-6)
     assert res.objective == pytest.approx(opt.Qz, abs=1e-6)
@@ -285,7 +282,7 @@ def test_laden_equilibrium_has_zero_residual(paper) -> None:
     lp = laden(paper, dm)
     # the same physical tyre, and the laden model at rest in its equilibrium
     assert lp.nonlinear.tyre_coeffs(lp.vehicle) == pytest.approx((b1, b2, b3), rel=1e-9)
-    p = NonlinearQuarterCar.params(lp.vehicle, lp.nonlinear)
+    p = NonlinearQuarterCar.params(lp.vehicle)
     xdot = np.asarray(nonlinear_model().ode([0, 0, 0, 0], [0, 0], 3000.0, p)).ravel()
     assert np.max(np.abs(xdot)) < 1e-9
     # linear model: only m1 changes
@@ -327,7 +324,7 @@ def test_lift_off_constraint_decides(paper) -> None:
 
 def _asymmetric(paper):
     params = _short(paper, length=120.0)
-    factory = functools.partial(make_model, "nonlinear", settle=4.0)
+    factory = functools.partial(make_model, "nonlinear", settings=Settings(settle=4.0))
     usage = _profile(
         [("C", 60.0, 0.0, 0.5), ("D", 30.0, 150.0, 0.5)],
         variables=("c1", "rebound_factor"),
@@ -380,7 +377,7 @@ def test_measured_profile_case(paper, tmp_path) -> None:
 
 def test_laden_linear_limit_is_the_linear_load_case(paper) -> None:
     # with the non-linearities off, the moved equilibrium changes m1 only
-    base = replace(paper, nonlinear=type(paper.nonlinear).linear_limit(paper.vehicle))
+    base = _with_nonlinear(paper, type(paper.nonlinear).linear_limit(paper.vehicle))
     nl, lin = laden(base, 180.0), laden(base, 180.0, nonlinear=False)
     assert nl.vehicle.m1 == lin.vehicle.m1
     assert nl.vehicle.k1 == pytest.approx(lin.vehicle.k1, rel=1e-12)
@@ -427,7 +424,7 @@ def _with_table(params, force=lambda v: TABLE_C * v, knots=8):
 
     v = np.concatenate([np.linspace(-1.5, 0.0, knots // 2), np.linspace(0.0, 1.5, knots // 2)[1:]])
     table = MeasuredTable("damper", tuple(v), tuple(force(v)))
-    return replace(params, nonlinear=replace(params.nonlinear, damper_table=table))
+    return _with_nonlinear(params, replace(params.nonlinear, damper_table=table))
 
 
 def test_straight_line_table_scale_design_is_the_viscous_design(paper) -> None:
@@ -518,3 +515,8 @@ def _j_from_sigma(prob, sigma):
 
     q = [qz(sigma[i, :, 0], sigma[i, :, 1], prob.norms[i], W) for i in range(len(prob.cases))]
     return prob.probabilities @ np.array(q)
+
+
+def _with_nonlinear(params, nonlinear):
+    """``params`` whose vehicle has the non-linear characteristics ``nonlinear``."""
+    return replace(params, vehicle=params.vehicle.with_nonlinear(nonlinear))

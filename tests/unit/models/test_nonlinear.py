@@ -15,7 +15,7 @@ IDX = {n: i for i, n in enumerate(NONLINEAR_PARAMS)}
 
 
 def _p(**changes) -> np.ndarray:
-    return NonlinearQuarterCar.params(VEHICLE, replace(NonlinearParams(), **changes))
+    return NonlinearQuarterCar.params(VEHICLE.with_nonlinear(replace(NonlinearParams(), **changes)))
 
 
 def _eval(fn, x, u, c1, p) -> np.ndarray:
@@ -70,7 +70,7 @@ def test_tyre_static_load_and_stiffness():
 
 def test_linear_limit_reduces_to_linear_model():
     nl, lin = nonlinear_model(), linear_model()
-    p = NonlinearQuarterCar.params(VEHICLE, NonlinearParams.linear_limit(VEHICLE))
+    p = NonlinearQuarterCar.params(VEHICLE.with_nonlinear(NonlinearParams.linear_limit(VEHICLE)))
     lp = lin.params(VEHICLE)
     rng = np.random.default_rng(3)
     x, u = _random_points(rng, 200)
@@ -151,8 +151,8 @@ def test_friction_is_a_parameter():
         assert got == pytest.approx(ft * np.tanh(0.004 / 0.01), rel=1e-14, abs=1e-14)
 
 
-def test_params_friction_override():
-    p = NonlinearQuarterCar.params(VEHICLE, NonlinearParams(), friction=42.0)
+def test_params_carry_the_vehicles_friction():
+    p = _p(friction=42.0)
     assert p[IDX["friction"]] == 42.0
     assert len(p) == len(NONLINEAR_PARAMS)
 

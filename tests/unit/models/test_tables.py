@@ -29,7 +29,7 @@ def _c1(params) -> float:
 
 
 def _with(params, **changes):
-    return replace(params, nonlinear=replace(params.nonlinear, **changes))
+    return _with_nonlinear(params, replace(params.nonlinear, **changes))
 
 
 def _spring(params, s: np.ndarray) -> np.ndarray:
@@ -89,7 +89,7 @@ def test_ad_through_the_model_with_respect_to_the_damper_scale(paper) -> None:
     v = np.linspace(-1, 1, 11)
     params = _with(paper, damper_table=MeasuredTable("damper", tuple(v), tuple(900 * v)))
     model = nonlinear_model(structure_key(params.nonlinear))
-    p0 = NonlinearQuarterCar.params(params.vehicle, params.nonlinear)
+    p0 = NonlinearQuarterCar.params(params.vehicle)
     x = ca.SX.sym("x", 4)
     p = ca.SX.sym("p", p0.size)
     damper = model.forces(x, ca.DM([0.0, 0.0]), 0.0, p)[1]
@@ -212,8 +212,8 @@ def test_asymmetric_table_reproduces_the_broken_line_damper(paper) -> None:
     states[3] = vs  # z2' - z1' = v
     f_broken = nonlinear_model().forces
     f_table = nonlinear_model(structure_key(tabled.nonlinear)).forces
-    p_b = NonlinearQuarterCar.params(broken.vehicle, broken.nonlinear)
-    p_t = NonlinearQuarterCar.params(tabled.vehicle, tabled.nonlinear)
+    p_b = NonlinearQuarterCar.params(broken.vehicle)
+    p_t = NonlinearQuarterCar.params(tabled.vehicle)
     fb = np.asarray(f_broken(states, np.zeros((2, vs.size)), c1, p_b))[1]
     ft = np.asarray(f_table(states, np.zeros((2, vs.size)), 0.0, p_t))[1]
     assert np.max(np.abs(ft - fb)) < 1e-9 * np.max(np.abs(fb))
@@ -272,3 +272,8 @@ def test_equivalent_damping_closed_forms() -> None:
     assert errors[1] < errors[0] / 8 and errors[2] < errors[1] / 8  # PCHIP: third order at least
     with pytest.raises(ValueError, match="damper table"):
         equivalent_damping(MeasuredTable("spring", tuple(v), tuple(v)))
+
+
+def _with_nonlinear(params, nonlinear):
+    """``params`` whose vehicle has the non-linear characteristics ``nonlinear``."""
+    return replace(params, vehicle=params.vehicle.with_nonlinear(nonlinear))

@@ -14,7 +14,7 @@ from quartercar.response import make_model
 
 @pytest.mark.parametrize("friction", [150.0, 0.0])
 def test_nonlinear_nlp_agrees_with_grid(paper, friction: float) -> None:
-    model = make_model("nonlinear", paper, friction=friction)
+    model = make_model("nonlinear", paper.updated({"nonlinear.friction": friction}))
     roads = [Road.iso("B", length=400.0), Road.iso("D", length=400.0)]
     res = sweep(model, roads=roads, speeds_kmh=[30.0])
     for o in optimize(model, res):
@@ -29,7 +29,7 @@ def test_friction_lowers_the_optimum_on_a_good_road(paper) -> None:
     roads = [Road.iso("B", length=400.0)]
     gammas = {}
     for f in (0.0, 150.0):
-        model = make_model("nonlinear", paper, friction=f)
+        model = make_model("nonlinear", paper.updated({"nonlinear.friction": f}))
         res = sweep(model, roads=roads, speeds_kmh=[30.0])
         gammas[f] = optimize(model, res, weights=[(0.5, 0.5)])[0].gamma
     assert gammas[150.0] < gammas[0.0] - 0.1

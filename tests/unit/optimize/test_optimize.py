@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import casadi as ca
 import numpy as np
 import pytest
@@ -11,7 +9,7 @@ import pytest
 from quartercar.criteria import normalisation, qz
 from quartercar.errors import ParameterError, SolverError
 from quartercar.optimize import IpoptSettings, optimize, sweep
-from quartercar.parameters import Road, Study
+from quartercar.parameters import Road
 from quartercar.response import LinearSpectral
 from quartercar.response.spectral import spectral_params, spectral_sigmas
 from quartercar.response.spectral import spectral_sigma_function as sigma_function
@@ -169,13 +167,8 @@ def test_bad_ipopt_settings(kwargs, match) -> None:
 
 
 def test_optimize_rejects_bad_weights(paper) -> None:
-    model = LinearSpectral(paper)
-    res = sweep(
-        model,
-        roads=[Road.iso("B")],
-        speeds_kmh=[60.0],
-        study=replace(Study(), gamma_step=0.1),
-    )
+    model = LinearSpectral(paper.updated({"study.gamma_step": 0.1}))
+    res = sweep(model, roads=[Road.iso("B")], speeds_kmh=[60.0])
     with pytest.raises(ParameterError, match="weights"):
         optimize(model, res, weights=[(1.5, 0.5)])
 

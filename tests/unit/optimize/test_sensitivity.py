@@ -63,8 +63,10 @@ def test_roughness_does_not_move_the_linear_optimum(paper) -> None:
 
 def test_bound_optimum_has_zero_sensitivity(paper) -> None:
     # w_k = 1 (comfort only) on a domain ending below the comfort optimum
-    study = replace(paper.study, gamma_min=0.02, gamma_max=0.1, gamma_step=0.02)
-    sens = optimum_sensitivity(LinearSpectral(paper), Road.iso("C"), 60.0, (0.0, 1.0), study=study)
+    params = paper.updated(
+        {"study.gamma_min": 0.02, "study.gamma_max": 0.1, "study.gamma_step": 0.02}
+    )
+    sens = optimum_sensitivity(LinearSpectral(params), Road.iso("C"), 60.0, (0.0, 1.0))
     assert sens.condition == "bound"
     assert all(v == 0.0 for v in sens.d_gamma_d.values())
 

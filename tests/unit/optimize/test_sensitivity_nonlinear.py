@@ -9,8 +9,8 @@ import pytest
 
 from quartercar.optimize import optimize, optimum_sensitivity, sweep
 from quartercar.parameters import Params, Road
+from quartercar.parameters.settings import DEFAULT_DT, DEFAULT_SETTLE, Settings
 from quartercar.response import SENSITIVITY_PARAMS, SimulatedModel, simulate
-from quartercar.response.timedomain import DEFAULT_DT, DEFAULT_SETTLE
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
 from quartercar.response.timedomain.model import THETA_NAMES
 
@@ -21,17 +21,17 @@ SPEED = 60.0
 
 def _resolve(params: Params, name: str, value: float) -> float:
     """The whole procedure (sweep + NLP) re-run with one parameter changed."""
-    p, road, speed, kw = params, ROAD, SPEED, {}
+    p, road, speed, settings = params, ROAD, SPEED, Settings()
     if name in ("m1", "m2", "k1", "k2", "c2", "contact_length"):
-        p = replace(params, vehicle=replace(params.vehicle, **{name: value}))
+        p = params.updated({f"vehicle.{name}": value})
     elif name == "friction":
-        kw["friction"] = value
+        p = params.updated({"nonlinear.friction": value})
     elif name == "sd0":
         road = replace(ROAD, sd0=value)
     else:  # speed, at the fixed spatial step of the derivative: dt = dx / v
         speed = value
-        kw = {"dt": DEFAULT_DT * SPEED / value, "settle": DEFAULT_SETTLE * SPEED / value}
-    model = SimulatedModel(p, **kw)
+        settings = Settings(dt=DEFAULT_DT * SPEED / value, settle=DEFAULT_SETTLE * SPEED / value)
+    model = SimulatedModel(p, settings=settings)
     res = sweep(model, roads=[road], speeds_kmh=[speed])
     return optimize(model, res, [WEIGHTS], None)[0].gamma
 

@@ -7,6 +7,7 @@ from dataclasses import asdict, replace
 import matplotlib.pyplot as plt
 import pytest
 
+from quartercar.io import to_jsonable
 from quartercar.paper import findings, report, study
 from quartercar.parameters import case_name, is_paper_case, paper_case
 from quartercar.plotting.figures import fig2_travel
@@ -22,7 +23,7 @@ def custom_study():
 def test_paper_case_is_recognised() -> None:
     base = paper_case()
     assert is_paper_case(base) and case_name(base) == "paper case"
-    other = replace(base, road=base.road.with_class("D"))  # roads are what a study varies
+    other = base.updated({"study.roads": ["D"]})  # roads are what a study varies
     assert is_paper_case(other)
     assert case_name(replace(base, vehicle=replace(base.vehicle, m1=600.0))) == "custom case"
 
@@ -30,8 +31,9 @@ def test_paper_case_is_recognised() -> None:
 def test_results_json_holds_the_custom_parameters(custom_study) -> None:
     data = report.results_json(custom_study)
     assert data["case"] == "custom case"
-    assert data["parameters"]["vehicle"] == asdict(custom_study.params.vehicle)
-    assert set(data["parameters"]) == {"vehicle", "nonlinear", "road", "study"}
+    assert data["parameters"]["vehicle"] == to_jsonable(asdict(custom_study.params.vehicle))
+    assert set(data["parameters"]) == {"vehicle", "study"}
+    assert data["parameters"]["study"]["roads"][0]["name"] == "B"
 
 
 def test_report_and_findings_do_not_call_it_the_paper_case(custom_study) -> None:

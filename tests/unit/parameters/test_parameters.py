@@ -47,19 +47,19 @@ def test_gamma_grid_has_26_values() -> None:
         (lambda: Road(sd0=0), "road.sd0"),
         (lambda: Road(sd0=1e-6, wavelength_min=10, wavelength_max=1), "wavelength_max"),
         (lambda: Road(sd0=1e-6, seed=-3), "road.seed"),
-        (lambda: Road.iso("Q"), "road class must be one of A, B"),
+        (lambda: Road.iso("Q"), "road.class must be one of A, B"),
         (lambda: Study(gamma_min=0.6, gamma_max=0.1), "gamma_max must be greater"),
         (lambda: Study(gamma_step=0), "gamma_step"),
         (lambda: Study(gamma_step=1.0), "gamma_step must not exceed"),
         (lambda: Study(weights=((0, 0),)), r"w_k \+ w_b must equal 1"),
         (lambda: Study(weights=((0.5, 1.5),)), r"each weight must lie in \[0, 1\]"),
         (lambda: Study(weights=((0.5,),)), "pairs"),
-        (lambda: Study(speeds_kmh=()), "at least one speed"),
-        (lambda: Study(speeds_kmh=(30, -5)), "positive finite speeds"),
-        (lambda: Study(speeds_kmh=(math.inf,)), "positive finite speeds"),
+        (lambda: Study(speeds_kmh=()), r"study.speeds_kmh must hold at least one value \[km/h\]"),
+        (lambda: Study(speeds_kmh=(30, -5)), "study.speeds_kmh must be a positive number"),
+        (lambda: Study(speeds_kmh=(math.inf,)), "study.speeds_kmh must be finite"),
         (lambda: Study(roads=("X",)), "study.roads"),
         (lambda: Study(travel_limit=0), "travel_limit"),
-        (lambda: NonlinearParams(spring_coeffs=(1, 2)), "spring_coeffs must be a list of 4"),
+        (lambda: NonlinearParams(spring_coeffs=(1, 2)), "spring_coeffs must be 4 numbers"),
         (lambda: NonlinearParams(friction=-1), "nonlinear.friction"),
         (lambda: NonlinearParams(friction_smoothing=0), "friction_smoothing"),
     ],
@@ -104,8 +104,9 @@ friction = 80
     )
     params = load_params(p)
     assert params.vehicle.m1 == 500.0 and params.vehicle.contact_length == 0.2
-    assert params.road.name == "D" and params.road.sd0 == ISO_CLASSES["D"]
-    assert params.road.seed == 7 and params.road.length == 500
+    (road,) = params.study.roads
+    assert road.name == "D" and road.sd0 == ISO_CLASSES["D"]
+    assert road.seed == 7 and road.length == 500
     assert params.study.speeds_kmh == (40.0, 80.0)
     assert params.study.weights == ((0.3, 0.7),)
     assert params.nonlinear.friction == 80.0
@@ -122,13 +123,13 @@ friction = 80
             r"unknown key road.lenght \(line 3\).*did you mean 'length'",
         ),
         ("[road]\nclass = 'C'\nsd0 = 1e-6\n", ParameterError, "exactly one of road.class"),
-        ("[road]\nclass = 3\n", ParameterError, "road.class.*must be a string"),
+        ("[road]\nclass = 3\n", ParameterError, r"road.class \(line 2\) must be one of A, B"),
         ("[road]\nclass = 'C'\nseed = 1.5\n", ParameterError, "road.seed.*integer"),
         ("[road]\nsd0 = 'big'\n", ParameterError, r"road.sd0 \(line 2\) must be a number"),
         ("[study]\ngamma_min = 0.7\n", ParameterError, "gamma_max must be greater"),
         ("[nonlinear]\nfriction = -5\n", ParameterError, r"nonlinear.friction.*\(line 2\)"),
         ("[vehicle\nm1 = 2\n", InputFileError, "invalid TOML"),
-        ("[study]\nspeeds_kmh = 30\n", ParameterError, "study.speeds_kmh must be a list"),
+        ("[study]\nspeeds_kmh = 30\n", ParameterError, r"study.speeds_kmh.* must be a list"),
     ],
 )
 def test_bad_toml(tmp_path: Path, text: str, error: type, match: str) -> None:

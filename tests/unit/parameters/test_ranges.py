@@ -1,46 +1,58 @@
-"""Every parameter has a plausible range, checked on construction (issue 11, bug 7)."""
+"""Every parameter has a plausible range, checked on construction (issue 11, bug 7),
+by the one field schema (:mod:`quartercar.parameters.schema`)."""
 
 from __future__ import annotations
 
 import re
-from dataclasses import replace
 
 import pytest
 
 from quartercar.errors import ParameterError, SimulationDivergedError
-from quartercar.parameters import paper_case
-from quartercar.parameters.core import (
-    FRICTION_MAX_FRACTION,
-    RANGES,
-    SPEED_MAX_KMH,
-    SPRING_TERM_MAX,
-    Params,
-    Study,
+from quartercar.parameters import Settings, paper_case
+from quartercar.parameters.core import FRICTION_MAX_FRACTION, SPRING_TERM_MAX, Study
+from quartercar.parameters.schema import FIELDS, check
+
+#: The bounded number fields, by path.
+BOUNDED = sorted(
+    p for p, f in FIELDS.items() if f.kind == "number" and f.high is not None and f.low is not None
 )
 
 
-def _with(key: str, value: float) -> object:
-    """The paper case with ``key`` (``table.name``) set to ``value``."""
-    base = paper_case()
-    table, _, name = key.partition(".")
-    return replace(getattr(base, table), **{name: value})
+def _with(path: str, value: object) -> object:
+    """What takes the value at ``path``: a case's field through :meth:`Params.updated`
+    (so the dataclasses check it), the settings, or the schema itself."""
+    table, _, key = path.partition(".")
+    if table in ("vehicle", "nonlinear", "road", "study"):
+        return paper_case().updated({path: value})
+    if table == "settings":
+        return Settings(**{key: value})
+    return check(path, value)
 
 
-@pytest.mark.parametrize("key", sorted(RANGES))
-def test_values_beyond_the_range_are_refused_by_name(key: str) -> None:
-    low, high, _ = RANGES[key]
-    with pytest.raises(ParameterError, match=re.escape(key)):
-        _with(key, 2 * high if high > 0 else high + 1)
-    if low > 0:
-        with pytest.raises(ParameterError, match=re.escape(key)):
-            _with(key, low / 2)
+@pytest.mark.parametrize("path", BOUNDED)
+def test_values_beyond_the_range_are_refused_by_name(path: str) -> None:
+    f = FIELDS[path]
+    with pytest.raises(ParameterError, match=re.escape(path)) as info:
+        _with(path, 2 * f.high if f.high > 0 else f.high + 1)
+    assert info.value.path == path
+    if f.low > 0:
+        with pytest.raises(ParameterError, match=re.escape(path)):
+            _with(path, f.low / 2)
 
 
-def test_the_paper_case_lies_inside_every_range() -> None:
-    base = paper_case()
-    for key, (low, high, _) in RANGES.items():
-        table, _, name = key.partition(".")
-        assert low <= getattr(getattr(base, table), name) <= high, key
+@pytest.mark.parametrize("path", BOUNDED)
+def test_values_at_the_bounds_are_accepted(path: str) -> None:
+    """The range is inclusive: both ends are plausible values, not typos."""
+    f = FIELDS[path]
+    for value in (f.low, f.high):
+        if value == 0 and f.positive:
+            continue
+        if path == "vehicle.m1" and value < 1.0 / FRICTION_MAX_FRACTION:
+            continue
+        try:
+            _with(path, value)
+        except ParameterError as exc:  # only a check across fields may refuse it
+            assert exc.path != path or "plausible range" not in str(exc), (path, value)
 
 
 def test_issue_cases_are_refused() -> None:
@@ -64,9 +76,10 @@ def test_spring_terms_are_bounded(n: int) -> None:
 def test_friction_is_at_most_a_fraction_of_the_static_load() -> None:
     base = paper_case()
     limit = FRICTION_MAX_FRACTION * base.vehicle.m1 * base.vehicle.g
-    Params(base.vehicle, replace(base.nonlinear, friction=limit))
-    with pytest.raises(ParameterError, match=re.escape("nonlinear.friction")):
-        Params(base.vehicle, replace(base.nonlinear, friction=1.01 * limit))
+    assert base.updated({"nonlinear.friction": limit}).nonlinear.friction == limit
+    with pytest.raises(ParameterError, match=re.escape("nonlinear.friction")) as info:
+        base.updated({"nonlinear.friction": 1.01 * limit})
+    assert info.value.path == "nonlinear.friction"
 
 
 def test_friction_option_is_checked_and_the_dt_advice_stays_sane() -> None:
@@ -77,16 +90,18 @@ def test_friction_option_is_checked_and_the_dt_advice_stays_sane() -> None:
     limit = FRICTION_MAX_FRACTION * base.vehicle.m1 * base.vehicle.g
     road = Road.iso("B", length=200.0)
     with pytest.raises(ParameterError, match=re.escape("friction = 1e+12 N exceeds")):
-        simulate(base, road, 60.0, 0.3, friction=1e12)
+        base.updated({"nonlinear.friction": 1e12})
+    stiff = base.updated({"nonlinear.friction": limit})
     try:  # the stiffest friction allowed: the advised step must be a usable one
-        simulate(base, road, 60.0, 0.3, friction=limit)
+        simulate(stiff, road, 60.0, 0.3)
     except SimulationDivergedError as exc:
         advised = float(re.search(r"dt <= ([0-9.e+-]+) s", str(exc)).group(1))
         assert advised >= 1e-4
-        simulate(base, road, 60.0, 0.3, friction=limit, dt=advised)
+        simulate(stiff, road, 60.0, 0.3, settings=Settings(dt=advised))
 
 
 def test_speed_is_bounded() -> None:
-    Study(speeds_kmh=(SPEED_MAX_KMH,))
-    with pytest.raises(ParameterError, match="outside the plausible range"):
+    high = FIELDS["study.speeds_kmh"].high
+    Study(speeds_kmh=(high,))
+    with pytest.raises(ParameterError, match="outside its plausible range"):
         Study(speeds_kmh=(30000.0,))

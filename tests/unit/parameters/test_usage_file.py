@@ -81,7 +81,7 @@ def test_unknown_key_names_key_line_and_suggestion(tmp_path, old, new, key, sugg
 
 def test_bad_probabilities(tmp_path: Path) -> None:
     text = GOOD.replace("probability = 3", "probability = -1")
-    with pytest.raises(ParameterError, match=r"case 2: case.probability .*>= 0") as err:
+    with pytest.raises(ParameterError, match=r"case 2: case.probability .*non-negative") as err:
         load_usage(_write(tmp_path, text))
     assert f"(line {_line(text, 'probability = -1')})" in str(err.value)
     zero = GOOD.replace("probability = 2", "probability = 0")
@@ -94,7 +94,7 @@ def test_bad_probabilities(tmp_path: Path) -> None:
 
 def test_weights_must_sum_to_one(tmp_path: Path) -> None:
     text = GOOD.replace("weights = [0.4, 0.6]", "weights = [0.5, 0.6]")
-    with pytest.raises(ParameterError, match=r"design.weights .*summing to 1") as err:
+    with pytest.raises(ParameterError, match=r"design.weights .*must equal 1") as err:
         load_usage(_write(tmp_path, text))
     assert f"(line {_line(text, 'weights = [0.5, 0.6]')})" in str(err.value)
 

@@ -11,6 +11,7 @@ from quartercar.errors import ParameterError
 from quartercar.models import wk_gain, wk_state_space
 from quartercar.models.iso2631 import wk_gain2
 from quartercar.parameters import Road
+from quartercar.parameters.settings import Settings
 from quartercar.response import SimulatedModel, simulate
 from quartercar.response.spectral import spectral_sigmas
 from quartercar.response.timedomain import simulate_sweep
@@ -39,7 +40,9 @@ def test_state_space_frequency_response_is_wk() -> None:
 def test_weighted_linear_simulation_matches_spectral(paper, cls: str, speed: float) -> None:
     road = Road.iso(cls)  # 2 km
     gammas = [0.1, 0.3, 0.6]
-    td = simulate_sweep(paper, road, speed, gammas, model="linear", weighting="iso2631")
+    td = simulate_sweep(
+        paper, road, speed, gammas, model="linear", settings=Settings(weighting="iso2631")
+    )
     ref = spectral_sigmas(paper.vehicle, road, speed / 3.6, gammas, weighting="iso2631")
     assert np.all(np.abs(td / ref - 1) <= 0.02)
     # the weighting changes sigma_a only, and changes it
@@ -50,16 +53,16 @@ def test_weighted_linear_simulation_matches_spectral(paper, cls: str, speed: flo
 
 def test_weighted_gradient_and_model(paper) -> None:
     road = Road.iso("C", length=300.0)
-    res = simulate(paper, road, 60.0, 0.3, weighting="iso2631", gradient=True)
+    res = simulate(paper, road, 60.0, 0.3, settings=Settings(weighting="iso2631"), gradient=True)
     h = 1e-5
-    up = simulate(paper, road, 60.0, 0.3 + h, weighting="iso2631").sigmas
-    dn = simulate(paper, road, 60.0, 0.3 - h, weighting="iso2631").sigmas
+    up = simulate(paper, road, 60.0, 0.3 + h, settings=Settings(weighting="iso2631")).sigmas
+    dn = simulate(paper, road, 60.0, 0.3 - h, settings=Settings(weighting="iso2631")).sigmas
     assert np.allclose(res.gradient, (up - dn) / (2 * h), rtol=1e-5)
-    model = SimulatedModel(paper, weighting="iso2631")
+    model = SimulatedModel(paper, settings=Settings(weighting="iso2631"))
     grid = model.grid([road], [60.0], np.array([0.3]))
     assert np.allclose(grid[0, 0, 0], res.sigmas, rtol=1e-12)
 
 
 def test_unknown_weighting_is_an_error(paper) -> None:
     with pytest.raises(ParameterError, match="weighting must be one of"):
-        simulate(paper, Road.iso("C", length=300.0), 60.0, 0.3, weighting="iso")
+        simulate(paper, Road.iso("C", length=300.0), 60.0, 0.3, settings=Settings(weighting="iso"))

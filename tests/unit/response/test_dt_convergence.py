@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from quartercar.parameters import paper_case
+from quartercar.parameters.settings import DEFAULT_DT, Settings
 from quartercar.response import simulate
-from quartercar.response.timedomain.options import DEFAULT_DT
 
 pytestmark = pytest.mark.slow
 
@@ -24,9 +24,9 @@ CRITERION = 5e-3
 @pytest.mark.parametrize("speed", [30.0, 120.0])
 def test_halving_dt_on_full_length_roads(cls: str, speed: float) -> None:
     params = paper_case()
-    road = params.road.with_class(cls)  # the studies' default length
-    assert road.length == params.road.length
+    road = params.study.roads[0].with_class(cls)  # the studies' default length
+    assert road.length == params.study.roads[0].length
     for gamma in (0.1, 0.3, 0.6):
         a = simulate(params, road, speed, gamma).sigmas
-        b = simulate(params, road, speed, gamma, dt=DEFAULT_DT / 2).sigmas
+        b = simulate(params, road, speed, gamma, settings=Settings(dt=DEFAULT_DT / 2)).sigmas
         assert np.all(np.abs(a / b - 1) < CRITERION), (cls, speed, gamma, a / b - 1)

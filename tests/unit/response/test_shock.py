@@ -12,6 +12,7 @@ from scipy import signal
 from quartercar.errors import ParameterError
 from quartercar.models.iso2631 import wk_state_space
 from quartercar.parameters import Road
+from quartercar.parameters.settings import Settings
 from quartercar.response.shock import crest_factor_note, running_rms, shock_metrics
 from quartercar.response.timedomain.run import SimulationResult, simulate
 from quartercar.units import UNITS
@@ -67,8 +68,15 @@ def test_crest_factor_note_above_nine() -> None:
 def test_weighted_metrics_agree_with_weighting_the_trace_afterwards(paper) -> None:
     road = Road.iso("C", length=300.0, seed=7)
     # from rest (no settling), so the filter applied afterwards starts as the one inside
-    plain = simulate(paper, road, 60.0, 0.3, settle=0.0, trace=True)
-    weighted = simulate(paper, road, 60.0, 0.3, settle=0.0, trace=True, weighting="iso2631")
+    plain = simulate(paper, road, 60.0, 0.3, settings=Settings(settle=0.0), trace=True)
+    weighted = simulate(
+        paper,
+        road,
+        60.0,
+        0.3,
+        settings=Settings(settle=0.0, weighting="iso2631"),
+        trace=True,
+    )
     assert weighted.trace.weighted and not plain.trace.weighted
     _, after, _ = signal.lsim(wk_state_space(), plain.trace.body_acceleration, plain.trace.t)
     ref = shock_metrics(after, plain.dt)

@@ -13,10 +13,11 @@ import pytest
 
 from quartercar.errors import NoCompilerWarning, ParameterError, SimulationDivergedError
 from quartercar.parameters import NonlinearParams, Road, paper_case
+from quartercar.parameters.settings import DEFAULT_DT, Settings
 from quartercar.response import simulate
 from quartercar.response.spectral import spectral_sigmas
-from quartercar.response.timedomain import DEFAULT_DT, simulate_sweep
 from quartercar.response.timedomain import compile as qc
+from quartercar.response.timedomain import simulate_sweep
 from quartercar.response.timedomain.callback import simulated_sigma_function as sigma_function
 from quartercar.road import RoadProfile
 
@@ -33,7 +34,7 @@ def test_linear_time_domain_matches_spectral(cls, speed):
 
 
 def test_nonlinear_without_nonlinearities_reproduces_linear():
-    params = replace(PC, nonlinear=NonlinearParams.linear_limit(PC.vehicle))
+    params = _with_nonlinear(PC, NonlinearParams.linear_limit(PC.vehicle))
     road = Road.iso("B", length=1000.0)
     nl = simulate_sweep(params, road, 30.0, GAMMAS, model="nonlinear")
     lin = simulate_sweep(params, road, 30.0, GAMMAS, model="linear")
@@ -46,21 +47,25 @@ def test_viscous_structure_simulates_like_the_general_one():
     from quartercar.models.nonlinear import structure_key
 
     road = Road.iso("C", length=500.0)
-    off = replace(PC, nonlinear=replace(PC.nonlinear, compression_factor=1.0 + 1e-12))
+    off = _with_nonlinear(PC, replace(PC.nonlinear, compression_factor=1.0 + 1e-12))
     assert structure_key(PC.nonlinear) == "nonlinear_viscous"
     assert structure_key(off.nonlinear) == "nonlinear"
-    fast = simulate_sweep(PC, road, 60.0, GAMMAS, friction=150.0)
-    general = simulate_sweep(off, road, 60.0, GAMMAS, friction=150.0)
+    fast = simulate_sweep(PC.updated({"nonlinear.friction": 150.0}), road, 60.0, GAMMAS)
+    general = simulate_sweep(off.updated({"nonlinear.friction": 150.0}), road, 60.0, GAMMAS)
     np.testing.assert_allclose(fast, general, rtol=1e-9)
-    g_fast = simulate(PC, road, 60.0, 0.3, friction=150.0, gradient=True).gradient
-    g_general = simulate(off, road, 60.0, 0.3, friction=150.0, gradient=True).gradient
+    g_fast = simulate(
+        PC.updated({"nonlinear.friction": 150.0}), road, 60.0, 0.3, gradient=True
+    ).gradient
+    g_general = simulate(
+        off.updated({"nonlinear.friction": 150.0}), road, 60.0, 0.3, gradient=True
+    ).gradient
     np.testing.assert_allclose(g_fast, g_general, rtol=1e-8)
 
 
 def test_flat_road_stays_at_rest(tmp_path):
     f = tmp_path / "flat.csv"
     f.write_text("\n".join(f"{x},0.0" for x in np.linspace(0, 300, 31)))
-    res = simulate(PC, RoadProfile.from_csv(f), 30.0, 0.3, settle=1.0)
+    res = simulate(PC, RoadProfile.from_csv(f), 30.0, 0.3, settings=Settings(settle=1.0))
     assert res.sigma_a < 1e-9 and res.sigma_F < 1e-6 and res.sigma_uz < 1e-12
     assert res.lift_off_fraction == 0.0
     total = (PC.vehicle.m1 + PC.vehicle.m2) * PC.vehicle.g
@@ -71,7 +76,7 @@ def test_flat_road_stays_at_rest(tmp_path):
 def test_halving_dt_changes_sigmas_little(cls, speed, gamma):
     road = Road.iso(cls, length=600.0)
     a = simulate(PC, road, speed, gamma).sigmas
-    b = simulate(PC, road, speed, gamma, dt=DEFAULT_DT / 2).sigmas
+    b = simulate(PC, road, speed, gamma, settings=Settings(dt=DEFAULT_DT / 2)).sigmas
     assert np.all(np.abs(a / b - 1) < 5e-3)
 
 
@@ -87,11 +92,11 @@ def test_gradient_matches_finite_differences():
 
 def test_sigma_function_values_and_derivatives():
     road = Road.iso("B", length=300.0)
-    fn = sigma_function(PC, road, 30.0, friction=100.0)
+    fn = sigma_function(PC.updated({"nonlinear.friction": 100.0}), road, 30.0)
     g = ca.MX.sym("g")
     jac = ca.Function("jac_sigma", [g], [ca.jacobian(fn(g), g)])
     rev = ca.Function("rev_sigma", [g], [ca.gradient(ca.sum1(fn(g)), g)])
-    res = simulate(PC, road, 30.0, 0.25, friction=100.0, gradient=True)
+    res = simulate(PC.updated({"nonlinear.friction": 100.0}), road, 30.0, 0.25, gradient=True)
     assert np.allclose(np.asarray(fn(0.25)).ravel(), res.sigmas, rtol=1e-12)
     assert np.allclose(np.asarray(jac(0.25)).ravel(), res.gradient, rtol=1e-10)
     assert float(rev(0.25)) == pytest.approx(res.gradient.sum(), rel=1e-10)
@@ -108,8 +113,8 @@ def test_lift_off_on_rough_road_and_tyre_never_pulls():
 
 def test_friction_lowers_travel():
     road = Road.iso("B", length=500.0)
-    on = simulate(PC, road, 30.0, 0.3, friction=150.0)
-    off = simulate(PC, road, 30.0, 0.3, friction=0.0)
+    on = simulate(PC.updated({"nonlinear.friction": 150.0}), road, 30.0, 0.3)
+    off = simulate(PC.updated({"nonlinear.friction": 0.0}), road, 30.0, 0.3)
     assert on.sigma_uz < off.sigma_uz
 
 
@@ -127,18 +132,30 @@ def test_result_fields():
     ("kwargs", "match"),
     [
         ({"model": "quadratic"}, "model must be one of"),
-        ({"dt": -1e-3}, "dt must be a positive"),
         ({"gamma": 0.0}, "gamma must be a positive"),
         ({"speed_kmh": 0.0}, "speed_kmh must be a positive"),
-        ({"friction": -5.0}, "friction must be a non-negative"),
-        ({"length": float("nan")}, "length must be a positive"),
-        ({"settle": -1.0}, "settle must be a non-negative"),
     ],
 )
 def test_bad_arguments(kwargs, match):
     args = {"speed_kmh": 30.0, "gamma": 0.3, **kwargs}
     with pytest.raises(ParameterError, match=match):
         simulate(PC, Road.iso("B", length=100.0), **args)
+
+
+@pytest.mark.parametrize(
+    ("make", "path", "match"),
+    [
+        (lambda: Settings(dt=-1e-3), "settings.dt", "dt must be a positive"),
+        (lambda: Settings(settle=-1.0), "settings.settle", "settle must be a non-negative"),
+        (lambda: PC.updated({"nonlinear.friction": -5.0}), "nonlinear.friction", "non-negative"),
+        (lambda: Road.iso("B", length=float("nan")), "road.length", "length must be a number"),
+    ],
+)
+def test_bad_settings_are_refused_where_they_live(make, path, match):
+    """Each value has one home, which checks it and names it."""
+    with pytest.raises(ParameterError, match=match) as info:
+        make()
+    assert info.value.path == path
 
 
 def test_bad_road_and_params():
@@ -159,14 +176,14 @@ def test_too_short_profile(tmp_path):
 
 def test_dt_too_large_names_dt():
     with pytest.raises(SimulationDivergedError, match=r"dt = 0\.02 s is too large.*smaller dt"):
-        simulate(PC, Road.iso("B", length=100.0), 30.0, 0.3, dt=0.02)
+        simulate(PC, Road.iso("B", length=100.0), 30.0, 0.3, settings=Settings(dt=0.02))
 
 
 def test_divergence_names_dt():
     # an absurdly rough road drives the degree-5 spring far out: RK4 blows up
     road = Road(sd0=1.0, length=200.0)
     with pytest.raises(SimulationDivergedError, match=r"dt = 0\.005 s.*smaller dt"):
-        simulate(PC, road, 120.0, 0.3, dt=5e-3)
+        simulate(PC, road, 120.0, 0.3, settings=Settings(dt=5e-3))
 
 
 # ------------------------------------------------------------ compile cache
@@ -225,3 +242,8 @@ def test_no_compiler_falls_back_with_warning(tmp_path, monkeypatch):
         warnings.simplefilter("error")
         assert np.allclose(np.asarray(fn([1.0, 2.0])).ravel(), np.sin([1.0, 2.0]))
     assert not list(tmp_path.glob("*.so"))
+
+
+def _with_nonlinear(params, nonlinear):
+    """``params`` whose vehicle has the non-linear characteristics ``nonlinear``."""
+    return replace(params, vehicle=params.vehicle.with_nonlinear(nonlinear))

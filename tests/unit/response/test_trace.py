@@ -11,6 +11,7 @@ import pytest
 
 from quartercar.cli import main
 from quartercar.parameters import Road
+from quartercar.parameters.settings import Settings
 from quartercar.response.shock import shock_metrics
 from quartercar.response.timedomain.run import simulate
 from quartercar.response.timedomain.trace import TRACE_COLUMNS
@@ -136,7 +137,9 @@ def test_measured_profile_trace_starts_after_the_settling(paper, tmp_path) -> No
     x = np.linspace(0.0, 100.0, 2001)
     csv_path = tmp_path / "profile.csv"
     csv_path.write_text("".join(f"{a},{0.01 * np.sin(a)}\n" for a in x))
-    res = simulate(paper, RoadProfile.from_csv(csv_path), 36.0, 0.3, settle=1.0, trace=True)
+    res = simulate(
+        paper, RoadProfile.from_csv(csv_path), 36.0, 0.3, settings=Settings(settle=1.0), trace=True
+    )
     tr = res.trace
     assert tr.t[0] == pytest.approx(1.0) and res.window_s == pytest.approx(tr.t[-1] - 1.0 + res.dt)
     assert np.std(tr.travel) == pytest.approx(res.sigma_uz, rel=1e-9)

@@ -9,8 +9,8 @@ import pytest
 
 from quartercar.optimize import optimize, sweep
 from quartercar.parameters import Road
+from quartercar.parameters.settings import DEFAULT_SETTLE
 from quartercar.response import SimulatedModel, make_model
-from quartercar.response.timedomain import DEFAULT_SETTLE
 from quartercar.road import RoadProfile, random_profile
 
 SPEED = 60.0

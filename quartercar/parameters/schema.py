@@ -1,0 +1,491 @@
+"""The field schema: every parameter declared once, with its kind, unit, range and doc.
+
+Each input quantity quartercar takes (a vehicle's mass, a road's length, the
+RK4 step, a usage case's payload, ...) has one :class:`Field` in
+:data:`FIELDS`, keyed by its *path* ``table.key`` as it is written in a
+parameter or usage file (``vehicle.m1``, ``nonlinear.friction``,
+``road.length``, ``settings.dt``, ``case.extra_mass``). The one validator,
+:func:`check`, serves everything that takes such a value:
+
+* the dataclasses, whose ``__post_init__`` calls :func:`check_fields`;
+* the TOML loaders (parameter and usage files), which add the file and line;
+* the command-line flags (``quartercar.cli`` builds each flag's type from its
+  field, and maps a path back to its flag in one place);
+* the unit table (:data:`quartercar.units.UNITS` takes every field's unit)
+  and the generated documentation.
+
+An error raised by :func:`check` is a :class:`~quartercar.errors.ParameterError`
+whose ``path`` attribute names the field, so a caller can say which key or
+flag was wrong without rewriting the message.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, fields
+from typing import Any
+
+from quartercar.errors import ParameterError
+
+__all__ = ["FIELDS", "Field", "check", "check_fields", "field_of", "section_fields"]
+
+#: The kinds of field: a real number, an integer, a text, one of some choices,
+#: a list of real numbers, a list of ``[w_k, w_b]`` pairs, a list of texts, or
+#: a measured table (a CSV file's path in a file, a MeasuredTable in Python).
+KINDS = ("number", "integer", "text", "choice", "numbers", "pair", "pairs", "texts", "table")
+
+
+@dataclass(frozen=True)
+class Field:
+    """One input quantity.
+
+    Parameters
+    ----------
+    path : str
+        ``table.key`` as written in a file (``vehicle.m1``).
+    kind : str
+        One of :data:`KINDS`.
+    unit : str
+        SI unit (speeds in km/h), ``"-"`` when dimensionless.
+    doc : str
+        One line: what the quantity is.
+    low, high : float or None
+        The plausible range (inclusive) of a number, or of each number of a
+        list; None: unbounded on that side.
+    positive : bool
+        A number must be strictly above zero (and ``low`` is then only the
+        plausible range's lower end).
+    allow_inf : bool
+        ``inf`` is accepted (it removes a limit).
+    choices : tuple of str
+        The admissible values of a ``choice``.
+    length : int or None
+        The exact length of a ``numbers`` list (None: any, at least one).
+    """
+
+    path: str
+    kind: str
+    unit: str
+    doc: str
+    low: float | None = None
+    high: float | None = None
+    positive: bool = False
+    allow_inf: bool = False
+    choices: tuple[str, ...] = ()
+    length: int | None = None
+
+    @property
+    def table(self) -> str:
+        """The table part of the path (``vehicle``)."""
+        return self.path.partition(".")[0]
+
+    @property
+    def key(self) -> str:
+        """The key part of the path (``m1``)."""
+        return self.path.partition(".")[2]
+
+    def expected(self) -> str:
+        """The expected form, in words (for messages and docs)."""
+        if self.kind == "number":
+            return _range_words(self, "a number")
+        if self.kind == "integer":
+            return "a non-negative integer"
+        if self.kind == "choice":
+            return "one of " + ", ".join(self.choices)
+        if self.kind == "numbers":
+            n = f"{self.length} numbers" if self.length else "a list of numbers"
+            return _range_words(self, n, each=True)
+        if self.kind == "pairs":
+            return "a list of pairs [w_k, w_b], each weight in [0, 1], summing to 1"
+        if self.kind == "pair":
+            return "a pair [w_k, w_b], each weight in [0, 1], summing to 1"
+        if self.kind == "texts":
+            return "a list of " + (", ".join(self.choices) if self.choices else "texts")
+        if self.kind == "table":
+            return "a measured table (the path of a CSV file)"
+        return "a non-empty text"
+
+
+def entry_expected(f: Field) -> str:
+    """The expected form of one entry of a list field (one use of a repeatable flag)."""
+    if f.kind == "texts" and f.choices == tuple("ABCDEFGH"):
+        return "an ISO 8608 class " + ", ".join(f.choices)
+    if f.kind in ("numbers", "pairs", "pair"):
+        low = 0.0 if f.kind != "numbers" else f.low
+        high = 1.0 if f.kind != "numbers" else f.high
+        one = Field(f.path, "number", f.unit if f.kind == "numbers" else "-", f.doc, low, high,
+                    f.positive)  # fmt: skip
+        return one.expected()
+    return f.expected()
+
+
+def _range_words(f: Field, what: str, each: bool = False) -> str:
+    """``a positive number from 1 to 1e4 kg``, ``a non-negative number [N]``, ..."""
+    unit = "" if f.unit in ("-", "") else f.unit
+    sign = "positive " if f.positive else ("non-negative " if f.low == 0 else "")
+    head = f"{what}, each " if each else "a "
+    noun = "number" if each or what == "a number" else what
+    if f.low not in (None, 0) and f.high is not None:
+        tail = f" from {f.low:g} to {f.high:g}{' ' + unit if unit else ''}"
+    elif f.high is not None:
+        tail = f" up to {f.high:g}{' ' + unit if unit else ''}"
+    else:
+        tail = f" [{unit}]" if unit else ""
+    if each:
+        return f"{head}{sign}{tail.lstrip()}".rstrip() if tail else f"{head}{sign}number".rstrip()
+    return f"{head}{sign}{noun}{tail}"
+
+
+def _f(
+    path: str,
+    unit: str,
+    doc: str,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    kind: str = "number",
+    positive: bool = False,
+    allow_inf: bool = False,
+    choices: tuple[str, ...] = (),
+    length: int | None = None,
+) -> Field:
+    """A :class:`Field` (a number unless ``kind`` says otherwise)."""
+    return Field(path, kind, unit, doc, low, high, positive, allow_inf, choices, length)
+
+
+#: Every input field, by path.
+FIELDS: dict[str, Field] = {
+    f.path: f
+    for f in (
+        # the vehicle (a quarter car's corner)
+        _f("vehicle.m1", "kg", "sprung mass", 1.0, 1e4, positive=True),
+        _f("vehicle.m2", "kg", "unsprung mass", 1.0, 1e4, positive=True),
+        _f("vehicle.k1", "N/m", "suspension stiffness", 1e2, 1e8, positive=True),
+        _f("vehicle.k2", "N/m", "tyre radial stiffness", 1e2, 1e8, positive=True),
+        _f("vehicle.c2", "N s/m", "tyre damping (may be zero)", 0.0, 1e5),
+        _f(
+            "vehicle.contact_length",
+            "m",
+            "tyre contact-patch length 2 l_op of the enveloping filter (0: no filter)",
+            0.0,
+            1.0,
+        ),
+        _f("vehicle.g", "m/s^2", "gravitational acceleration", 1.0, 30.0, positive=True),
+        # the non-linear characteristics
+        _f(
+            "nonlinear.spring_coeffs",
+            "N/m^2, N/m^3, N/m^4, N/m^5",
+            "a2..a5 of the spring Fs1(s) = m1 g + k1 s + a2 s^2 + ... + a5 s^5",
+            kind="numbers",
+            length=4,
+        ),
+        _f("nonlinear.tyre_b3", "N/m^3", "cubic tyre coefficient b3", -1e10, 1e10),
+        _f(
+            "nonlinear.tyre_static_deflection",
+            "m",
+            "static tyre deflection delta0",
+            1e-4,
+            0.5,
+            positive=True,
+        ),
+        _f("nonlinear.friction", "N", "dry sliding friction F_T (0 switches it off)", 0.0),
+        _f(
+            "nonlinear.friction_smoothing",
+            "m/s",
+            "v_eps of the smoothed sign tanh(sdot / v_eps)",
+            1e-5,
+            1.0,
+            positive=True,
+        ),
+        _f(
+            "nonlinear.damper_knee",
+            "m/s",
+            "knee velocity v_k of the broken-line damper",
+            1e-3,
+            10.0,
+            positive=True,
+        ),
+        _f(
+            "nonlinear.damper_post_knee_ratio",
+            "-",
+            "slope ratio rho beyond the knee",
+            0.01,
+            10.0,
+            positive=True,
+        ),
+        _f(
+            "nonlinear.compression_factor",
+            "-",
+            "factor kappa_c on the damper force in compression",
+            0.01,
+            10.0,
+            positive=True,
+        ),
+        _f(
+            "nonlinear.rebound_factor",
+            "-",
+            "factor kappa_r on the damper force in rebound",
+            0.01,
+            10.0,
+            positive=True,
+        ),
+        _f(
+            "nonlinear.damper_smoothing",
+            "m/s",
+            "half-width of the blend that rounds the damper's corners (0: hard)",
+            0.0,
+            1.0,
+        ),
+        _f(
+            "nonlinear.contact_smoothing",
+            "m",
+            "half-width of the blend that rounds the tyre's contact switch (0: hard)",
+            0.0,
+            0.01,
+        ),
+        _f(
+            "nonlinear.damper_table",
+            "m/s, N",
+            "a measured damper curve (replaces the broken-line damper)",
+            kind="table",
+        ),
+        _f(
+            "nonlinear.damper_scale",
+            "-",
+            "factor on the damper table's force",
+            positive=True,
+        ),
+        _f(
+            "nonlinear.spring_table",
+            "m, N",
+            "a measured spring curve about the static equilibrium (replaces k1 and a2..a5)",
+            kind="table",
+        ),
+        # a random road (ISO 8608)
+        _f("road.class", "-", "ISO 8608 class", kind="choice", choices=tuple("ABCDEFGH")),
+        _f("road.name", "-", "the road's name: its ISO class, or custom", kind="text"),
+        _f(
+            "road.sd0",
+            "m^3/rad",
+            "roughness S_d(Omega0) at Omega0 = 1 rad/m",
+            1e-9,
+            1.0,
+            positive=True,
+        ),
+        _f("road.waviness", "-", "exponent w of the ISO 8608 spectrum", 0.5, 5.0, positive=True),
+        _f("road.wavelength_min", "m", "shortest wavelength of the band", 0.0, 1e3),
+        _f(
+            "road.wavelength_max",
+            "m",
+            "longest wavelength of the band (inf: no limit)",
+            positive=True,
+            allow_inf=True,
+        ),
+        _f(
+            "road.band_hz",
+            "Hz",
+            "upper frequency limit of the analysis (inf: no limit)",
+            positive=True,
+            allow_inf=True,
+        ),
+        _f("road.length", "m", "length of a time-domain road realisation", 1.0, 1e6, positive=True),
+        _f("road.seed", "-", "seed of the realisation's random phases", kind="integer"),
+        # the study: the experiment run on the vehicle
+        _f(
+            "study.speeds_kmh",
+            "km/h",
+            "vehicle speeds V",
+            0.0,
+            500.0,
+            positive=True,
+            kind="numbers",
+        ),
+        _f(
+            "study.roads",
+            "-",
+            "ISO classes of the roads studied",
+            kind="texts",
+            choices=tuple("ABCDEFGH"),
+        ),
+        _f("study.gamma_min", "-", "lowest relative damping of the grid", positive=True),
+        _f(
+            "study.gamma_max", "-", "highest relative damping of the grid", 0.0, 10.0, positive=True
+        ),
+        _f("study.gamma_step", "-", "step of the relative-damping grid", positive=True),
+        _f("study.weights", "-", "weight sets (w_k, w_b) of comfort and safety", kind="pairs"),
+        _f(
+            "study.travel_limit",
+            "m",
+            "suspension travel limit r_zg (constraint 6 sigma_uz <= r_zg)",
+            1e-3,
+            1.0,
+            positive=True,
+        ),
+        # numerical settings
+        _f("settings.dt", "s", "RK4 time step", positive=True),
+        _f("settings.settle", "s", "settling time simulated before the statistics", 0.0),
+        _f(
+            "settings.weighting",
+            "-",
+            "comfort weighting of sigma_a (iso2631: ISO 2631-1 W_k)",
+            kind="choice",
+            choices=("none", "iso2631"),  # quartercar.parameters.settings.WEIGHTINGS
+        ),
+        # one run (simulate)
+        _f("run.speed_kmh", "km/h", "vehicle speed of a run", 0.0, 500.0, positive=True),
+        _f("run.gamma", "-", "relative damping c1 / c1kr of a run", 0.0, 10.0, positive=True),
+        # a usage profile's design and cases
+        _f("design.weights", "-", "the weight set (w_k, w_b) of the design", kind="pair"),
+        _f("design.travel_limit", "m", "travel limit r_zg of the design", 1e-3, 1.0, positive=True),
+        _f(
+            "design.lift_off_probability",
+            "-",
+            "largest Gaussian lift-off probability per case",
+            0.0,
+            0.5,
+            positive=True,
+        ),
+        _f("case.speed_kmh", "km/h", "speed of the case", 0.0, 500.0, positive=True),
+        _f("case.sd0", "m^3/rad", "roughness S_d(Omega0) of the case's road", positive=True),
+        _f("case.extra_mass", "kg", "payload on the sprung mass", 0.0),
+        _f("case.probability", "-", "share of the vehicle's use (normalised)", 0.0),
+    )
+}
+
+
+def field_of(path: str) -> Field:
+    """The :class:`Field` at ``path``.
+
+    Raises
+    ------
+    KeyError
+        For a path without a field (a programming error, not bad input).
+    """
+    return FIELDS[path]
+
+
+def section_fields(table: str) -> Iterator[Field]:
+    """The fields of one table (``vehicle``, ``road``, ...), in declaration order."""
+    return (f for f in FIELDS.values() if f.table == table)
+
+
+def _fail(f: Field, value: Any, why: str | None = None) -> ParameterError:
+    what = why or f"must be {f.expected()}"
+    return ParameterError(f"{f.path} {what}, got {value!r}", path=f.path)
+
+
+def _number(f: Field, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
+        raise _fail(f, value, f"must be a number{'' if f.unit == '-' else ' [' + f.unit + ']'}")
+    value = float(value)
+    if math.isinf(value) and not (f.allow_inf and value > 0):
+        raise _fail(f, value, "must be finite")
+    if f.positive and not value > 0:
+        raise _fail(f, value, f"must be a positive number [{f.unit}]")
+    if f.low == 0 and value < 0:
+        raise _fail(f, value, f"must be a non-negative number [{f.unit}]")
+    if (f.low is not None and value < f.low) or (f.high is not None and value > f.high):
+        low = "-inf" if f.low is None else f"{f.low:g}"
+        high = "inf" if f.high is None else f"{f.high:g}"
+        unit = "" if f.unit == "-" else f" {f.unit}"
+        raise ParameterError(
+            f"{f.path} = {value:g}{unit} is outside its plausible range {low} to {high}{unit}",
+            path=f.path,
+        )
+    return value
+
+
+def check(path: str, value: Any) -> Any:
+    """``value`` checked against the field at ``path`` and put in its canonical form.
+
+    Numbers become ``float``, lists become tuples, texts of a choice keep
+    their case except ISO classes, which are upper-cased.
+
+    Raises
+    ------
+    ParameterError
+        Naming the path and the expected form; ``exc.path`` is the path.
+    """
+    f = FIELDS[path]
+    if f.kind == "number":
+        return _number(f, value)
+    if f.kind == "integer":
+        if isinstance(value, float) and math.isfinite(value) and value.is_integer():
+            value = int(value)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise _fail(f, value)
+        return value
+    if f.kind == "choice":
+        text = value.upper() if isinstance(value, str) and f.choices == tuple("ABCDEFGH") else value
+        if text not in f.choices:
+            raise _fail(f, value)
+        return text
+    if f.kind == "text":
+        if not isinstance(value, str) or not value:
+            raise _fail(f, value)
+        return value
+    if f.kind == "table":
+        return value  # the table's own class checks it (quartercar.parameters.tables)
+    if not isinstance(value, (list, tuple)):
+        raise _fail(f, value, "must be a list")
+    if f.kind == "numbers":
+        if not value:
+            raise _fail(f, value, f"must hold at least one value [{f.unit}]")
+        if f.length is not None and len(value) != f.length:
+            raise _fail(f, value)
+        return tuple(_number(f, v) for v in value)
+    if f.kind == "texts":
+        if not value:
+            raise _fail(f, value, "must hold at least one entry")
+        return tuple(check_choice(f, v) for v in value)
+    if f.kind == "pair":
+        if len(value) != 2:
+            raise _fail(f, value)
+        return _pairs(f, [value])[0]
+    return _pairs(f, value)
+
+
+def check_choice(f: Field, value: Any) -> str:
+    """One entry of a ``texts`` field (an ISO class is upper-cased)."""
+    if not isinstance(value, str) or (f.choices and value.upper() not in f.choices):
+        raise _fail(f, value, f"must hold {', '.join(f.choices) or 'texts'}")
+    return value.upper() if f.choices == tuple("ABCDEFGH") else value
+
+
+#: Largest allowed ``|w_k + w_b - 1|`` of a weight set.
+WEIGHT_SUM_TOLERANCE = 1e-9
+
+
+def _pairs(f: Field, value: Any) -> tuple[tuple[float, float], ...]:
+    if not value:
+        raise _fail(f, value, "must hold at least one pair [w_k, w_b]")
+    out = []
+    for pair in value:
+        if not isinstance(pair, (tuple, list)) or len(pair) != 2:
+            raise _fail(f, pair, "must hold pairs [w_k, w_b]")
+        for w in pair:
+            if isinstance(w, bool) or not isinstance(w, (int, float)) or not (0.0 <= w <= 1.0):
+                raise ParameterError(
+                    f"{f.path}: each weight must lie in [0, 1], got {pair!r}", path=f.path
+                )
+        if abs(pair[0] + pair[1] - 1.0) > WEIGHT_SUM_TOLERANCE:
+            raise ParameterError(
+                f"{f.path}: w_k + w_b must equal 1 (Qz is a percentage), "
+                f"got {pair[0]:g} + {pair[1]:g} = {pair[0] + pair[1]:g}",
+                path=f.path,
+            )
+        out.append((float(pair[0]), float(pair[1])))
+    return tuple(out)
+
+
+def check_fields(obj: Any, skip: tuple[str, ...] = ()) -> None:
+    """Check and normalise, in place, every field of the frozen dataclass ``obj``
+    that the schema declares (under ``obj._section``), but those in ``skip``
+    (which the dataclass checks itself: e.g. ``Study.roads``, given in a file as
+    ISO class letters, holds Road objects)."""
+    section = type(obj)._section
+    for fld in fields(obj):
+        path = f"{section}.{fld.name}"
+        if path in FIELDS and fld.name not in skip:
+            object.__setattr__(obj, fld.name, check(path, getattr(obj, fld.name)))
