@@ -290,7 +290,7 @@ class NonlinearQuarterCar:
             "b1": b1,
             "b2": b2,
             "b3": b3,
-            "delta0": nonlinear.tyre_static_deflection,
+            "delta0": nonlinear.static_deflection(vehicle),
             "friction": nonlinear.friction,
             "friction_smoothing": nonlinear.friction_smoothing,
             "damper_knee": nonlinear.damper_knee,

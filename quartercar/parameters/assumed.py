@@ -34,7 +34,12 @@ def paper_case() -> Params:
     """
     return Params(
         vehicle=Vehicle(
-            m1=578.0, m2=69.5, k1=40_000.0, k2=200_000.0, c2=150.0, nonlinear=NonlinearParams()
+            m1=578.0,
+            m2=69.5,
+            k1=40_000.0,
+            k2=200_000.0,
+            c2=150.0,
+            nonlinear=NonlinearParams(tyre_static_deflection=0.035),
         ),
         study=Study(roads=tuple(Road.iso(c) for c in "BCD")),
     )

@@ -141,8 +141,10 @@ class NonlinearParams:
         Cubic tyre coefficient ``b3`` [N/m^3], -1e10 to 1e10; ``b1`` and
         ``b2`` follow from the static load and the tyre stiffness ``k2`` at
         ``delta0``.
-    tyre_static_deflection : float
-        Static tyre deflection ``delta0`` [m], 1e-4 to 0.5.
+    tyre_static_deflection : float or None
+        Static tyre deflection ``delta0`` [m], 1e-4 to 0.5; None (the
+        default) derives it from the vehicle, ``(m1 + m2) g / k2``
+        (:meth:`static_deflection`). The paper case's is 0.035 m (assumed).
     friction : float
         Dry sliding friction force ``F_T`` [N] (zero switches it off), at
         most half the sprung mass's static load, ``0.5 m1 g``
@@ -182,7 +184,7 @@ class NonlinearParams:
 
     spring_coeffs: tuple[float, float, float, float] = (0.0, 1.0e6, 0.0, 4.0e8)
     tyre_b3: float = 1.0e6
-    tyre_static_deflection: float = 0.035
+    tyre_static_deflection: float | None = None
     friction: float = 150.0
     friction_smoothing: float = 0.01
     damper_knee: float = 0.3
@@ -227,7 +229,7 @@ class NonlinearParams:
             If the resulting tyre characteristic is not increasing on
             ``[0, delta0]`` (no physical tyre).
         """
-        d0 = self.tyre_static_deflection
+        d0 = self.static_deflection(vehicle)
         load = (vehicle.m1 + vehicle.m2) * vehicle.g
         b3 = self.tyre_b3
         b2 = (vehicle.k2 * d0 - load - 2.0 * b3 * d0**3) / d0**2
@@ -241,6 +243,14 @@ class NonlinearParams:
                 "expected delta0 close to (m1+m2) g / k2"
             )
         return b1, b2, b3
+
+    def static_deflection(self, vehicle: Vehicle) -> float:
+        """The static tyre deflection ``delta0`` [m] on ``vehicle``:
+        ``tyre_static_deflection``, or ``(m1 + m2) g / k2`` when it is None
+        (the static load on a tyre of the vehicle's stiffness ``k2``)."""
+        if self.tyre_static_deflection is not None:
+            return self.tyre_static_deflection
+        return (vehicle.m1 + vehicle.m2) * vehicle.g / vehicle.k2
 
     @classmethod
     def linear_limit(cls, vehicle: Vehicle) -> NonlinearParams:

@@ -106,7 +106,7 @@ def laden_equilibrium(params: Params, extra_mass: float) -> LadenEquilibrium:
     tyre = np.array([0.0, b1, b2, b3])
     load = (veh.m1 + dm + veh.m2) * g
     if dm == 0:
-        d0 = nl.tyre_static_deflection
+        d0 = nl.static_deflection(veh)
     else:
         d0 = _smallest_root(tyre - np.array([load, 0, 0, 0]), "tyre")
     k2 = float(b1 + 2 * b2 * d0 + 3 * b3 * d0 * d0)

@@ -62,6 +62,9 @@ class Field:
         The admissible values of a ``choice``.
     length : int or None
         The exact length of a ``numbers`` list (None: any, at least one).
+    optional : bool
+        None is a value (the quantity is then derived from others, as its
+        dataclass documents).
     """
 
     path: str
@@ -74,6 +77,7 @@ class Field:
     allow_inf: bool = False
     choices: tuple[str, ...] = ()
     length: int | None = None
+    optional: bool = False
 
     @property
     def table(self) -> str:
@@ -111,11 +115,10 @@ def entry_expected(f: Field) -> str:
     """The expected form of one entry of a list field (one use of a repeatable flag)."""
     if f.kind == "texts" and f.choices == tuple("ABCDEFGH"):
         return "an ISO 8608 class " + ", ".join(f.choices)
-    if f.kind in ("numbers", "pairs", "pair"):
-        low = 0.0 if f.kind != "numbers" else f.low
-        high = 1.0 if f.kind != "numbers" else f.high
-        one = Field(f.path, "number", f.unit if f.kind == "numbers" else "-", f.doc, low, high,
-                    f.positive)  # fmt: skip
+    if f.kind in ("pairs", "pair"):
+        return "numbers in [0, 1] (w_k and w_b, summing to 1)"
+    if f.kind == "numbers":
+        one = Field(f.path, "number", f.unit, f.doc, f.low, f.high, f.positive)
         return one.expected()
     return f.expected()
 
@@ -149,9 +152,10 @@ def _f(
     allow_inf: bool = False,
     choices: tuple[str, ...] = (),
     length: int | None = None,
+    optional: bool = False,
 ) -> Field:
     """A :class:`Field` (a number unless ``kind`` says otherwise)."""
-    return Field(path, kind, unit, doc, low, high, positive, allow_inf, choices, length)
+    return Field(path, kind, unit, doc, low, high, positive, allow_inf, choices, length, optional)
 
 
 #: Every input field, by path.
@@ -184,10 +188,11 @@ FIELDS: dict[str, Field] = {
         _f(
             "nonlinear.tyre_static_deflection",
             "m",
-            "static tyre deflection delta0",
+            "static tyre deflection delta0 (default: (m1 + m2) g / k2)",
             1e-4,
             0.5,
             positive=True,
+            optional=True,
         ),
         _f("nonlinear.friction", "N", "dry sliding friction F_T (0 switches it off)", 0.0),
         _f(
@@ -408,6 +413,8 @@ def check(path: str, value: Any) -> Any:
         Naming the path and the expected form; ``exc.path`` is the path.
     """
     f = FIELDS[path]
+    if value is None and f.optional:
+        return None
     if f.kind == "number":
         return _number(f, value)
     if f.kind == "integer":

@@ -9,7 +9,7 @@ import pytest
 
 from quartercar.cli import main
 from quartercar.cli.args import build_parser
-from quartercar.cli.inputs import _study, _weight_pair
+from quartercar.cli.inputs import _load, _weight_pair
 from quartercar.parameters import paper_case
 
 
@@ -34,7 +34,7 @@ def test_one_weight_pair_reaches_the_study(command: str) -> None:
     args = build_parser().parse_args(
         [command, "--road", "B", "--speed", "30", "--weights", "0.4", "0.6"]
     )
-    study = _study(args, paper_case())
+    study = _load(args).study
     assert study.weights == ((0.4, 0.6),)
     assert _weight_pair(args, study) == (0.4, 0.6)
 
@@ -62,7 +62,7 @@ def test_weights_not_summing_to_one_are_refused(capsys, argv: str) -> None:
 def test_study_api_refuses_weights_not_summing_to_one() -> None:
     from quartercar.errors import ParameterError
     from quartercar.parameters import Study
-    from quartercar.parameters.core import WEIGHT_SUM_TOLERANCE
+    from quartercar.parameters.schema import WEIGHT_SUM_TOLERANCE
 
     Study(weights=((0.3, 0.7 + WEIGHT_SUM_TOLERANCE / 2),))
     with pytest.raises(ParameterError, match=r"w_k \+ w_b must equal 1"):
@@ -107,7 +107,7 @@ def test_road_table_sets_the_roads_of_every_study(tmp_path, capsys) -> None:
     from quartercar.parameters.loader import load_params
 
     path = _toml(tmp_path, '[road]\nclass = "D"\n')
-    assert load_params(path).study.roads == ("D",)  # sweep, optimize, paper read these
+    assert load_params(path).study.road_names == ("D",)  # sweep, optimize, paper read these
     for command in ("sweep", "optimize"):
         code, out, err = _run(capsys, command, "--params", path, "--speed", "60", "--json")
         assert code == 0, err
@@ -283,8 +283,8 @@ def test_sigma_F_on_an_unlimited_band_with_c2_warns(tmp_path, capsys) -> None:
 @pytest.mark.parametrize(
     ("argv", "fragment"),
     [
-        ("sweep --speed 30000", "--speed expects a speed in km/h up to 500"),
-        ("simulate --speed 30000", "--speed expects a speed in km/h up to 500"),
+        ("sweep --speed 30000", "--speed expects a positive number up to 500 km/h"),
+        ("simulate --speed 30000", "--speed expects a positive number up to 500 km/h"),
         ("sweep --jobs 0", "--jobs expects a positive integer, got '0'"),
         ("sweep --jobs -1", "--jobs expects a positive integer, got '-1'"),
         ("pareto --n-weights 1", "--n-weights expects an integer of at least 2"),

@@ -312,7 +312,7 @@ class SimulatedSensitivity:
         dc1kr = np.asarray(dkr([veh.m1, veh.m2, veh.k1, veh.k2])).ravel()
         if model.name == "nonlinear":
             idx = {n: i for i, n in enumerate(NONLINEAR_PARAMS)}
-            d0 = model.params.vehicle.nonlinear.tyre_static_deflection
+            d0 = model.params.vehicle.nonlinear.static_deflection(model.params.vehicle)
         else:
             idx = {n: i for i, n in enumerate(("m1", "m2", "k1", "k2", "c2", "g"))}
             d0 = None
