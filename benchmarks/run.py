@@ -296,12 +296,13 @@ def solve_ivp_baseline() -> None:
     from quartercar.response import simulate
     from quartercar.response.timedomain import DEFAULT_DT
     from quartercar.road import random_profile
+    from quartercar.units import kmh_to_ms
 
     params = paper_case()
     veh, nl = params.vehicle, params.nonlinear
-    v = 30 / 3.6
+    v = kmh_to_ms(30.0)  # [m/s]
     road = Road.iso("B", length=50.0, seed=5)
-    prof = random_profile(road, v, veh.contact_length)
+    prof = random_profile(road, 30.0, veh.contact_length)
     b1, b2, b3 = nl.tyre_coeffs(veh)
     a2, a3, a4, a5 = nl.spring_coeffs
     c1 = 0.3 * critical_damping(veh.m1, veh.m2, veh.k1, veh.k2)

@@ -9,7 +9,11 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["UNITS", "Result", "unit", "units_of"]
+__all__ = ["KMH_PER_MS", "UNITS", "Result", "kmh_to_ms", "ms_to_kmh", "unit", "units_of"]
+
+#: km/h in one m/s: public functions take speeds in km/h (``speed_kmh``), the
+#: equations use m/s; these two functions are the only place the two meet.
+KMH_PER_MS = 3.6
 
 #: The unit of every reported quantity, by its key (SI; speeds in km/h).
 UNITS: dict[str, str] = {
@@ -109,6 +113,16 @@ UNITS: dict[str, str] = {
     "interval": "-",
     "samples": "-",
 }
+
+
+def kmh_to_ms(speed_kmh: Any) -> Any:
+    """A speed [km/h] in m/s (``speed_kmh / 3.6``; floats, arrays or CasADi symbols)."""
+    return speed_kmh / KMH_PER_MS
+
+
+def ms_to_kmh(speed_ms: Any) -> Any:
+    """A speed [m/s] in km/h (``speed_ms * 3.6``; floats, arrays or CasADi symbols)."""
+    return speed_ms * KMH_PER_MS
 
 
 def unit(key: str) -> str | None:

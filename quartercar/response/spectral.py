@@ -42,7 +42,8 @@ from quartercar.models.iso2631 import WEIGHTINGS, wk_gain2
 from quartercar.models.linear import LINEAR_PARAMS, critical_damping, linear_model
 from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Vehicle
-from quartercar.road.spectrum import temporal_band, temporal_psd
+from quartercar.road.spectrum import _temporal_band, _temporal_psd
+from quartercar.units import kmh_to_ms, ms_to_kmh
 
 #: Names, in order, of the parameter vector of the spectral Functions. Speed
 #: is in m/s, ``Omega_min``/``Omega_max`` in rad/m, ``band_omega`` in rad/s.
@@ -101,7 +102,7 @@ class SpectralSettings:
 
 
 def spectral_params(
-    vehicle: Vehicle, road: Road, speed: float, settings: SpectralSettings | None = None
+    vehicle: Vehicle, road: Road, speed_kmh: float, settings: SpectralSettings | None = None
 ) -> np.ndarray:
     """Parameter vector (:data:`SPECTRAL_PARAMS`) for a vehicle, road and speed.
 
@@ -109,8 +110,8 @@ def spectral_params(
     ----------
     vehicle : Vehicle
     road : Road
-    speed : float
-        Vehicle speed ``v`` [m/s].
+    speed_kmh : float
+        Vehicle speed [km/h] (the vector holds it in m/s, as ``speed``).
     settings : SpectralSettings, optional
         The quadrature's settings (for the cut-off named in the warning below).
 
@@ -131,17 +132,22 @@ def spectral_params(
             QuartercarWarning,
             stacklevel=3,
         )
-    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
-        raise ParameterError(f"speed must be a positive finite number [m/s], got {speed!r}")
+    if not (isinstance(speed_kmh, (int, float)) and math.isfinite(speed_kmh) and speed_kmh > 0):
+        raise ParameterError(
+            f"speed_kmh must be a positive finite number [km/h], got {speed_kmh!r}"
+        )
+    speed = kmh_to_ms(speed_kmh)
     omega_min = 2 * math.pi / road.wavelength_max if math.isfinite(road.wavelength_max) else 0.0
     omega_max = 2 * math.pi / road.wavelength_min if road.wavelength_min > 0 else math.inf
-    lo, hi = temporal_band(road, speed)
+    lo, hi = _temporal_band(road, speed)
     if not hi > 1.001 * lo:
         # v Omega_min < v Omega_max always: the band empties when the longest
         # wavelength's frequency passes band_hz, i.e. at too high a speed
-        fastest = 2 * math.pi * road.band_hz / omega_min * 3.6 / 1.001 if omega_min else math.inf
+        fastest = (
+            ms_to_kmh(2 * math.pi * road.band_hz / omega_min) / 1.001 if omega_min else math.inf
+        )
         raise ParameterError(
-            f"the analysis band is empty at {speed * 3.6:g} km/h: wavelengths "
+            f"the analysis band is empty at {speed_kmh:g} km/h: wavelengths "
             f"{road.wavelength_min:g}-{road.wavelength_max:g} m give {lo:.3g}-{hi:.3g} rad/s "
             f"within 0-{road.band_hz:g} Hz; expected a speed below {fastest:.4g} km/h, or a "
             "larger road.band_hz or road.wavelength_max"
@@ -221,7 +227,7 @@ def _spectral_functions(settings: SpectralSettings, weighting: str, jet: bool) -
     hi = ca.fmax(hi, lo)  # a band below the floor is empty, not negative
     log_w = lo + s * (hi - lo)
     w = ca.exp(log_w)
-    psd = temporal_psd(w, speed, sd0, waviness, contact_length)
+    psd = _temporal_psd(w, speed, sd0, waviness, contact_length)
     # d(omega) = omega d(log omega) = omega (hi - lo) ds
     h2 = model.frequency_response(w, c1, lp)
     if weighting == "iso2631":
@@ -260,7 +266,7 @@ def _spectral_functions(settings: SpectralSettings, weighting: str, jet: bool) -
 def spectral_sigmas(
     vehicle: Vehicle,
     road: Road,
-    speed: float,
+    speed_kmh: float,
     gammas: np.ndarray | list[float] | float,
     settings: SpectralSettings = SpectralSettings(),
     weighting: str = "none",
@@ -270,8 +276,8 @@ def spectral_sigmas(
     Parameters
     ----------
     vehicle, road : Vehicle, Road
-    speed : float
-        Vehicle speed [m/s].
+    speed_kmh : float
+        Vehicle speed [km/h].
     gammas : array_like
         Relative damping values [-].
     settings : SpectralSettings
@@ -286,7 +292,7 @@ def spectral_sigmas(
     g = np.atleast_1d(np.asarray(gammas, dtype=float))
     if g.ndim != 1 or not np.all(np.isfinite(g)) or np.any(g <= 0):
         raise ParameterError(f"gamma must be positive finite values, got {gammas!r}")
-    p = spectral_params(vehicle, road, speed, settings)
+    p = spectral_params(vehicle, road, speed_kmh, settings)
     fn = spectral_sigma_function(settings, weighting)
     out = np.asarray(fn.map(len(g))(g[None, :], p[:, None]))
     return out.T
@@ -340,7 +346,7 @@ class LinearSpectral:
         return LinearSpectral(params, self.settings, self.weighting)
 
     def _p(self, road: Road, speed_kmh: float) -> np.ndarray:
-        return spectral_params(self.params.vehicle, road, speed_kmh / 3.6, self.settings)
+        return spectral_params(self.params.vehicle, road, speed_kmh, self.settings)
 
     def grid(
         self, roads: Sequence[Road], speeds_kmh: Sequence[float], gammas: np.ndarray
@@ -373,13 +379,13 @@ class LinearSpectral:
     ) -> tuple[ca.Function, np.ndarray, dict[str, tuple[int | None, float]]]:
         """The sigma Function, its parameters, and where each named one sits.
 
-        ``speed_kmh`` maps to the speed in m/s (scale 1/3.6); friction does
+        ``speed_kmh`` maps to the speed in m/s (scale ``kmh_to_ms(1)``); friction does
         not enter the linear model.
         """
         idx = {name: i for i, name in enumerate(SPECTRAL_PARAMS)}
         names: dict[str, tuple[int | None, float]] = {
             n: (idx[n], 1.0) for n in ("m1", "m2", "k1", "k2", "c2", "contact_length", "sd0")
         }
-        names["speed_kmh"] = (idx["speed"], 1 / 3.6)
+        names["speed_kmh"] = (idx["speed"], kmh_to_ms(1.0))
         names["friction"] = (None, 1.0)
         return self._fn, self._p(road, speed_kmh), names

@@ -43,11 +43,12 @@ import numpy as np
 
 from quartercar.errors import ParameterError
 from quartercar.road.readers import uniform_samples
+from quartercar.units import kmh_to_ms
 
 __all__ = [
     "GOLDEN_CAR",
     "INIT_LENGTH",
-    "IRI_SPEED",
+    "IRI_SPEED_KMH",
     "MOVING_AVERAGE_BASE",
     "GoldenCar",
     "iri",
@@ -55,8 +56,8 @@ __all__ = [
     "rectified_slope",
 ]
 
-#: Simulated speed of the IRI [m/s] (80 km/h).
-IRI_SPEED = 80.0 / 3.6
+#: Simulated speed of the IRI [km/h].
+IRI_SPEED_KMH = 80.0
 
 #: Base length of the moving average applied to the profile [m].
 MOVING_AVERAGE_BASE = 0.25
@@ -134,7 +135,7 @@ def _nearest_count(ratio: float) -> int:
 def rectified_slope(
     height: np.ndarray,
     spacing: float,
-    speed: float = IRI_SPEED,
+    speed_kmh: float = IRI_SPEED_KMH,
     car: GoldenCar = GOLDEN_CAR,
 ) -> np.ndarray:
     """Suspension stroke per distance of each step, ``|dz_s/dx - dz_u/dx|`` [m/m].
@@ -145,8 +146,8 @@ def rectified_slope(
         Profile heights [m] on a uniform grid.
     spacing : float
         Grid step ``dx`` [m].
-    speed : float
-        Simulated speed [m/s] (the IRI uses 80 km/h).
+    speed_kmh : float
+        Simulated speed [km/h] (the IRI uses 80 km/h).
     car : GoldenCar
         The reference car.
 
@@ -164,9 +165,10 @@ def rectified_slope(
         11 m of the initialisation plus the moving-average base.
     """
     y = np.asarray(height, dtype=float)
-    if not (math.isfinite(spacing) and spacing > 0 and math.isfinite(speed) and speed > 0):
+    if not (math.isfinite(spacing) and spacing > 0 and math.isfinite(speed_kmh) and speed_kmh > 0):
         raise ParameterError(
-            f"the IRI needs a positive spacing [m] and speed [m/s], got {spacing!r}, {speed!r}"
+            f"the IRI needs a positive spacing [m] and speed_kmh [km/h], got "
+            f"{spacing!r}, {speed_kmh!r}"
         )
     k = _nearest_count(MOVING_AVERAGE_BASE / spacing)
     i11 = _nearest_count(INIT_LENGTH / spacing)
@@ -179,7 +181,7 @@ def rectified_slope(
 
     u = (y[k:] - y[:-k]) / (k * spacing)  # slope of the moving-averaged profile
     s0 = (y[i11] - y[0]) / (i11 * spacing)
-    lam, gain, out, inv = _modal_step(spacing / speed, car)
+    lam, gain, out, inv = _modal_step(spacing / kmh_to_ms(speed_kmh), car)
     q0 = inv @ np.array([s0, 0.0, s0, 0.0])  # steady state on the initial slope
     stroke = np.zeros(u.size)
     for m in range(4):  # q[j+1] = lam q[j] + gain u[j]; the filter returns q[1..]
@@ -189,17 +191,20 @@ def rectified_slope(
 
 
 def iri_of_samples(
-    height: np.ndarray, spacing: float, speed: float = IRI_SPEED, car: GoldenCar = GOLDEN_CAR
+    height: np.ndarray,
+    spacing: float,
+    speed_kmh: float = IRI_SPEED_KMH,
+    car: GoldenCar = GOLDEN_CAR,
 ) -> float:
     """IRI [m/km] of heights [m] on a uniform grid of step ``spacing`` [m].
 
-    The mean of :func:`rectified_slope` times 1000; ``speed`` [m/s] and
+    The mean of :func:`rectified_slope` times 1000; ``speed_kmh`` [km/h] and
     ``car`` as there.
     """
-    return 1000.0 * float(np.mean(rectified_slope(height, spacing, speed, car)))
+    return 1000.0 * float(np.mean(rectified_slope(height, spacing, speed_kmh, car)))
 
 
-def iri(profile: object, speed: float = IRI_SPEED) -> float:
+def iri(profile: object, speed_kmh: float = IRI_SPEED_KMH) -> float:
     """IRI [m/km] of a :class:`~quartercar.road.profiles.RoadProfile` or ``ProfileData``.
 
     Parameters
@@ -207,8 +212,8 @@ def iri(profile: object, speed: float = IRI_SPEED) -> float:
     profile : RoadProfile or ProfileData
         The profile; its uniform samples are used (see
         :func:`quartercar.road.readers.uniform_samples`).
-    speed : float
-        Simulated speed [m/s] (80 km/h by definition).
+    speed_kmh : float
+        Simulated speed [km/h] (80 km/h by definition).
     """
     _, h, dx = uniform_samples(profile)
-    return iri_of_samples(h, dx, speed)
+    return iri_of_samples(h, dx, speed_kmh)

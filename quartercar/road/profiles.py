@@ -67,7 +67,8 @@ from numpy.fft import irfft
 
 from quartercar.errors import ParameterError
 from quartercar.parameters.core import Road
-from quartercar.road.spectrum import spatial_band, spatial_psd, tyre_filter
+from quartercar.road.spectrum import _spatial_band, spatial_psd, tyre_filter
+from quartercar.units import kmh_to_ms
 
 #: Largest number of grid points of one random profile (memory guard).
 MAX_PROFILE_POINTS = 50_000_000
@@ -121,13 +122,13 @@ class RoadProfile:
             )
         return np.clip(x, lo, hi)
 
-    def samples(self, speed: float, dt: float, n_steps: int, t0: float = 0.0) -> np.ndarray:
+    def samples(self, speed_kmh: float, dt: float, n_steps: int, t0: float = 0.0) -> np.ndarray:
         """``[zeta, zeta']`` at ``t0 + j dt/2``, ``j = 0 .. 2 n_steps``.
 
         Parameters
         ----------
-        speed : float
-            Vehicle speed ``v`` [m/s]; the wheel is at ``x = start + v t``.
+        speed_kmh : float
+            Vehicle speed [km/h]; the wheel is at ``x = start + v t`` (``v`` in m/s).
         dt : float
             Integrator step [s].
         n_steps : int
@@ -141,6 +142,10 @@ class RoadProfile:
             Shape ``(2 n_steps + 1, 2)``, C order: ``zeta`` [m] and ``zeta'``
             [m/s].
         """
+        return self._samples(kmh_to_ms(speed_kmh), dt, n_steps, t0)
+
+    def _samples(self, speed: float, dt: float, n_steps: int, t0: float = 0.0) -> np.ndarray:
+        """:meth:`samples` at ``speed`` [m/s]."""
         if isinstance(self.spline, PeriodicCubic) and self.spline.harmonics is not None:
             x0 = self.start + speed * t0
             exact = self.spline.on_grid(x0, 0.5 * speed * dt, 2 * n_steps + 1, speed)
@@ -208,13 +213,18 @@ class RoadProfile:
         return cls(CubicSpline(x, h), float(x[0]), float(x[-1] - x[0]), False, str(data.source))
 
 
-def harmonics(road: Road, speed: float, contact_length: float) -> tuple[np.ndarray, np.ndarray]:
+def harmonics(road: Road, speed_kmh: float, contact_length: float) -> tuple[np.ndarray, np.ndarray]:
     """Bin frequencies ``Omega_k`` [rad/m] and amplitudes ``A_k`` [m], ``k = 0, 1, ...``.
 
     ``A_0 = 0``; the amplitudes are those of the module docstring, zero
-    outside the band at ``speed`` [m/s].
+    outside the band at ``speed_kmh`` [km/h].
     """
-    lo, hi = spatial_band(road, speed)
+    return _harmonics(road, kmh_to_ms(speed_kmh), contact_length)
+
+
+def _harmonics(road: Road, speed: float, contact_length: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`harmonics` at ``speed`` [m/s]."""
+    lo, hi = _spatial_band(road, speed)
     if not math.isfinite(hi):
         raise ParameterError(
             "a road realisation needs a finite upper limit: set road.wavelength_min > 0 "
@@ -237,8 +247,8 @@ def harmonics(road: Road, speed: float, contact_length: float) -> tuple[np.ndarr
     return om, np.sqrt(2 * psd * width)
 
 
-def random_profile(road: Road, speed: float, contact_length: float) -> RoadProfile:
-    """The seeded random profile of ``road`` at ``speed`` [m/s] (cached).
+def random_profile(road: Road, speed_kmh: float, contact_length: float) -> RoadProfile:
+    """The seeded random profile of ``road`` at ``speed_kmh`` [km/h] (cached).
 
     ``contact_length`` [m] is the tyre's ``2 l_op`` (0: no enveloping filter).
 
@@ -246,19 +256,22 @@ def random_profile(road: Road, speed: float, contact_length: float) -> RoadProfi
     ----------
     road : Road
         Class or S_d(Omega0), waviness, band, length and seed.
-    speed : float
-        Vehicle speed [m/s] (sets the temporal band limit).
+    speed_kmh : float
+        Vehicle speed [km/h] (sets the temporal band limit).
     contact_length : float
         Tyre contact length ``2 l_op`` [m] (0: no enveloping filter).
     """
-    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
-        raise ParameterError(f"speed must be a positive finite number [m/s], got {speed!r}")
-    return _random_profile(road, float(speed), float(contact_length))
+    if not (isinstance(speed_kmh, (int, float)) and math.isfinite(speed_kmh) and speed_kmh > 0):
+        raise ParameterError(
+            f"speed_kmh must be a positive finite number [km/h], got {speed_kmh!r}"
+        )
+    return _random_profile(road, kmh_to_ms(float(speed_kmh)), float(contact_length))
 
 
 @lru_cache(maxsize=16)
 def _random_profile(road: Road, speed: float, contact_length: float) -> RoadProfile:
-    amp = harmonics(road, speed, contact_length)[1]
+    """:func:`random_profile` at ``speed`` [m/s], unchecked."""
+    amp = _harmonics(road, speed, contact_length)[1]
     spline = _harmonic_spline(road, amp)
     return RoadProfile(spline, 0.0, road.length, True, f"road {road.name}, seed {road.seed}")
 
@@ -283,8 +296,12 @@ def _harmonic_spline(road: Road, amp: np.ndarray) -> PeriodicCubic:
 PROFILE_DERIVATIVES = ("contact_length", "speed")
 
 
-def amplitude_derivative(road: Road, speed: float, contact_length: float, wrt: str) -> np.ndarray:
+def amplitude_derivative(
+    road: Road, speed_kmh: float, contact_length: float, wrt: str
+) -> np.ndarray:
     """``dA_k / d(wrt)`` of :func:`harmonics` (analytic), per m or per m/s.
+
+    At ``speed_kmh`` [km/h]; the derivative by ``"speed"`` is per m/s of ``v``.
 
     * ``"contact_length"``: the tyre filter, ``A_k = sqrt(2 S_d width_k)
       |sinc(Omega_k l_op)|``, ``l_op = contact_length / 2``;
@@ -294,7 +311,12 @@ def amplitude_derivative(road: Road, speed: float, contact_length: float, wrt: s
       (A bin that enters or leaves the band at a bin boundary is a kink of
       ``A`` (``A ~ sqrt(width)``); there the derivative is one-sided.)
     """
-    om, amp = harmonics(road, speed, contact_length)
+    return _amplitude_derivative(road, kmh_to_ms(speed_kmh), contact_length, wrt)
+
+
+def _amplitude_derivative(road: Road, speed: float, contact_length: float, wrt: str) -> np.ndarray:
+    """:func:`amplitude_derivative` at ``speed`` [m/s]."""
+    om, amp = _harmonics(road, speed, contact_length)
     out = np.zeros_like(amp)
     if wrt == "contact_length":
         x = 0.5 * om[1:] * contact_length
@@ -309,7 +331,7 @@ def amplitude_derivative(road: Road, speed: float, contact_length: float, wrt: s
         out[1:] = base * np.sign(sinc) * dsinc * 0.5 * om[1:]
         return out
     if wrt == "speed":
-        lo, hi = spatial_band(road, speed)
+        lo, hi = _spatial_band(road, speed)
         hi_wave = 2.0 * math.pi / road.wavelength_min if road.wavelength_min > 0 else math.inf
         if not hi < hi_wave:  # the wavelength limit sets the edge: no speed dependence
             return out
@@ -323,16 +345,24 @@ def amplitude_derivative(road: Road, speed: float, contact_length: float, wrt: s
     raise ParameterError(f"wrt must be one of {', '.join(PROFILE_DERIVATIVES)}, got {wrt!r}")
 
 
-def profile_derivative(road: Road, speed: float, contact_length: float, wrt: str) -> RoadProfile:
+def profile_derivative(
+    road: Road, speed_kmh: float, contact_length: float, wrt: str
+) -> RoadProfile:
     """The derivative ``dh/d(wrt)`` of the random profile at fixed ``x``, as a profile.
 
     The profile is linear in the amplitudes ``A_k`` (same phases, same grid),
     so its derivative is the spline of the amplitudes' derivatives
     (:func:`amplitude_derivative`): exact for the realised (spline) road.
     ``wrt`` is ``"contact_length"`` (per m) or ``"speed"`` (per m/s, the band
-    edge's motion only; ``zeta' = v h'`` is differentiated by the caller).
+    edge's motion only; ``zeta' = v h'`` is differentiated by the caller), at
+    ``speed_kmh`` [km/h].
     """
-    damp = amplitude_derivative(road, speed, contact_length, wrt)
+    return _profile_derivative(road, kmh_to_ms(speed_kmh), contact_length, wrt)
+
+
+def _profile_derivative(road: Road, speed: float, contact_length: float, wrt: str) -> RoadProfile:
+    """:func:`profile_derivative` at ``speed`` [m/s]."""
+    damp = _amplitude_derivative(road, speed, contact_length, wrt)
     spline = _harmonic_spline(road, damp)
     return RoadProfile(spline, 0.0, road.length, True, f"d/d{wrt} of road {road.name}")
 

@@ -29,6 +29,7 @@ import numpy as np
 
 from quartercar.errors import ParameterError
 from quartercar.parameters.core import Road
+from quartercar.units import kmh_to_ms
 
 #: Reference spatial angular frequency Omega0 [rad/m] of ISO 8608.
 OMEGA0 = 1.0
@@ -79,29 +80,36 @@ def tyre_filter(big_omega: Any, contact_length: Any) -> Any:
 
 
 def temporal_psd(
-    omega: Any, speed: Any, sd0: Any, waviness: Any = 2.0, contact_length: Any = 0.0
+    omega: Any, speed_kmh: Any, sd0: Any, waviness: Any = 2.0, contact_length: Any = 0.0
 ) -> Any:
     """Temporal PSD of the tyre-filtered road height [m^2 s/rad], one-sided.
 
-    ``S_zeta(omega) = |H_f(omega/v)|^2 S_d(omega/v) / v``.
+    ``S_zeta(omega) = |H_f(omega/v)|^2 S_d(omega/v) / v`` with ``v`` in m/s.
 
     Parameters
     ----------
     omega : array_like or casadi symbol
         Angular frequency [rad/s], positive.
-    speed : float or casadi symbol
-        Vehicle speed ``v`` [m/s].
+    speed_kmh : float or casadi symbol
+        Vehicle speed [km/h].
     sd0, waviness : float or casadi symbol
         ISO 8608 roughness [m^3/rad] and waviness [-].
     contact_length : float or casadi symbol
         Contact-patch length ``2 l_op`` [m].
     """
+    return _temporal_psd(omega, kmh_to_ms(speed_kmh), sd0, waviness, contact_length)
+
+
+def _temporal_psd(
+    omega: Any, speed: Any, sd0: Any, waviness: Any = 2.0, contact_length: Any = 0.0
+) -> Any:
+    """:func:`temporal_psd` at ``speed`` [m/s]."""
     big_omega = omega / speed
     return spatial_psd(big_omega, sd0, waviness) * tyre_filter(big_omega, contact_length) / speed
 
 
-def spatial_band(road: Road, speed: float) -> tuple[float, float]:
-    """Band ``(Omega_lo, Omega_hi)`` [rad/m] kept at ``speed`` [m/s].
+def spatial_band(road: Road, speed_kmh: float) -> tuple[float, float]:
+    """Band ``(Omega_lo, Omega_hi)`` [rad/m] kept at ``speed_kmh`` [km/h].
 
     Both the wavelength limits and the frequency limit ``band_hz`` apply.
 
@@ -109,30 +117,40 @@ def spatial_band(road: Road, speed: float) -> tuple[float, float]:
     ----------
     road : Road
         The road (wavelength limits, band).
-    speed : float
-        Vehicle speed [m/s].
+    speed_kmh : float
+        Vehicle speed [km/h].
     """
+    return _spatial_band(road, kmh_to_ms(speed_kmh))
+
+
+def _spatial_band(road: Road, speed: float) -> tuple[float, float]:
+    """:func:`spatial_band` at ``speed`` [m/s]."""
     lo = 2.0 * math.pi / road.wavelength_max if math.isfinite(road.wavelength_max) else 0.0
     hi = 2.0 * math.pi / road.wavelength_min if road.wavelength_min > 0 else math.inf
     hi = min(hi, 2.0 * math.pi * road.band_hz / speed)
     return lo, hi
 
 
-def temporal_band(road: Road, speed: float) -> tuple[float, float]:
-    """Band ``(omega_lo, omega_hi)`` [rad/s] kept at ``speed`` [m/s].
+def temporal_band(road: Road, speed_kmh: float) -> tuple[float, float]:
+    """Band ``(omega_lo, omega_hi)`` [rad/s] kept at ``speed_kmh`` [km/h].
 
     Parameters
     ----------
     road : Road
         The road (wavelength limits, band).
-    speed : float
-        Vehicle speed [m/s].
+    speed_kmh : float
+        Vehicle speed [km/h].
     """
-    lo, hi = spatial_band(road, speed)
+    return _temporal_band(road, kmh_to_ms(speed_kmh))
+
+
+def _temporal_band(road: Road, speed: float) -> tuple[float, float]:
+    """:func:`temporal_band` at ``speed`` [m/s]."""
+    lo, hi = _spatial_band(road, speed)
     return speed * lo, speed * hi
 
 
-def height_variance(road: Road, speed: float, contact_length: float = 0.0) -> float:
+def height_variance(road: Road, speed_kmh: float, contact_length: float = 0.0) -> float:
     """Variance [m^2] of the band-limited, tyre-filtered road height.
 
     The integral of the spatial PSD over :func:`spatial_band`, by adaptive
@@ -142,14 +160,14 @@ def height_variance(road: Road, speed: float, contact_length: float = 0.0) -> fl
     ----------
     road : Road
         The road.
-    speed : float
-        Vehicle speed [m/s].
+    speed_kmh : float
+        Vehicle speed [km/h].
     contact_length : float
         Tyre contact length ``2 l_op`` [m] (0: no filter).
     """
     from scipy.integrate import quad
 
-    lo, hi = spatial_band(road, speed)
+    lo, hi = spatial_band(road, speed_kmh)
     if lo <= 0 or not math.isfinite(hi):
         raise ParameterError("height_variance needs finite wavelength and frequency limits")
 

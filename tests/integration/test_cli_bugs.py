@@ -327,8 +327,8 @@ def test_empty_band_asks_for_a_lower_speed() -> None:
     from quartercar.response.spectral import spectral_params
 
     road = Road(sd0=16e-6, wavelength_max=100.0, band_hz=0.1)  # 0.1 Hz at 100 m: 36 km/h
-    limit = 2 * 3.141592653589793 * road.band_hz * road.wavelength_max / (2 * 3.141592653589793)
-    spectral_params(paper_case().vehicle, road, 0.95 * limit)  # [m/s]: a band remains
+    limit = road.band_hz * road.wavelength_max * 3600 / 1000  # [km/h]
+    spectral_params(paper_case().vehicle, road, 0.95 * limit)  # a band remains
     with pytest.raises(ParameterError, match="expected a speed below"):
         spectral_params(paper_case().vehicle, road, 1.05 * limit)
 

@@ -32,21 +32,21 @@ vehicles = st.builds(
 @given(
     vehicle=vehicles,
     sd0=st.floats(1e-8, 1e-2),
-    speed=st.floats(1.0, 60.0),
+    speed_kmh=st.floats(3.6, 216.0),
     gamma=st.floats(0.05, 2.0),
 )
 def test_valid_parameters_never_give_nan(
-    vehicle: Vehicle, sd0: float, speed: float, gamma: float
+    vehicle: Vehicle, sd0: float, speed_kmh: float, gamma: float
 ) -> None:
-    s = spectral_sigmas(vehicle, Road(sd0=sd0), speed, [gamma])
+    s = spectral_sigmas(vehicle, Road(sd0=sd0), speed_kmh, [gamma])
     assert np.all(np.isfinite(s)) and np.all(s > 0)
 
 
 @FAST
-@given(vehicle=vehicles, factor=st.floats(1e-3, 1e3), speed=st.floats(1.0, 60.0))
-def test_sigma_scales_with_sqrt_sd0(vehicle: Vehicle, factor: float, speed: float) -> None:
-    base = spectral_sigmas(vehicle, Road(sd0=1e-5), speed, [0.3])
-    scaled = spectral_sigmas(vehicle, Road(sd0=1e-5 * factor), speed, [0.3])
+@given(vehicle=vehicles, factor=st.floats(1e-3, 1e3), speed_kmh=st.floats(3.6, 216.0))
+def test_sigma_scales_with_sqrt_sd0(vehicle: Vehicle, factor: float, speed_kmh: float) -> None:
+    base = spectral_sigmas(vehicle, Road(sd0=1e-5), speed_kmh, [0.3])
+    scaled = spectral_sigmas(vehicle, Road(sd0=1e-5 * factor), speed_kmh, [0.3])
     np.testing.assert_allclose(scaled, math.sqrt(factor) * base, rtol=1e-10)
 
 

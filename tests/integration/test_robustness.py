@@ -91,7 +91,7 @@ def _flipped(profile: RoadProfile) -> RoadProfile:
 
 def test_statistics_do_not_depend_on_the_sign_of_zeta(paper) -> None:
     """Linear model: zeta -> -zeta flips every response, so every sigma is unchanged."""
-    prof = random_profile(Road.iso("C", length=300.0, seed=8), 60 / 3.6, 0.2)
+    prof = random_profile(Road.iso("C", length=300.0, seed=8), 60.0, 0.2)
     up = simulate(paper, prof, 60.0, 0.3, model="linear")
     down = simulate(paper, _flipped(prof), 60.0, 0.3, model="linear")
     np.testing.assert_allclose(up.sigmas, down.sigmas, rtol=1e-12)

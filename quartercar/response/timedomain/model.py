@@ -66,6 +66,7 @@ from quartercar.response.timedomain.jet import JetDirection, SigmaJet
 from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import simulate_sweep
 from quartercar.road.profiles import profile_derivative
+from quartercar.units import kmh_to_ms
 
 #: Tasks per worker of a sweep with many cases: cases are batched into this
 #: many tasks per worker, so the per-task overhead of an executor (a few ms
@@ -329,11 +330,11 @@ class SimulatedSensitivity:
                 dp[idx["b1"]] = -1.0
                 dp[idx["b2"]] = 1.0 / d0
             out.append(JetDirection(dp, float(dc1kr[j]) if j < 4 else 0.0))
-        speed = speed_kmh / 3.6
+        speed = kmh_to_ms(speed_kmh)
         zero = np.zeros(n_p)
         # contact_length: the tyre filter's effect on the amplitudes
         du0, du = jet.road_samples(
-            profile_derivative(road, speed, veh.contact_length, "contact_length")
+            profile_derivative(road, speed_kmh, veh.contact_length, "contact_length")
         )
         out.append(JetDirection(zero, dU0=du0, dU=du))
         # friction
@@ -347,7 +348,7 @@ class SimulatedSensitivity:
         st = jet.setup
         out.append(JetDirection(zero, dU0=st.acc0[4:6] / (2 * road.sd0), dU=st.U / (2 * road.sd0)))
         # speed [km/h], at a fixed spatial step: dt = dx / v
-        du0, du = jet.road_samples(profile_derivative(road, speed, veh.contact_length, "speed"))
+        du0, du = jet.road_samples(profile_derivative(road, speed_kmh, veh.contact_length, "speed"))
         du0 = du0.copy()
         du = du.copy()
         du0[1] += st.acc0[5] / speed
@@ -355,7 +356,8 @@ class SimulatedSensitivity:
         du[:, 3] += st.U[:, 3] / speed
         dq = np.zeros(st.q.size)
         dq[0] = -st.dt / speed_kmh
-        out.append(JetDirection(zero, dq=dq, dU0=du0 / 3.6, dU=du / 3.6))
+        # per m/s -> per km/h: d/dV = (dv/dV) d/dv, dv/dV = 1/3.6
+        out.append(JetDirection(zero, dq=dq, dU0=kmh_to_ms(du0), dU=kmh_to_ms(du)))
         return out
 
     def derivatives(self, gamma: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

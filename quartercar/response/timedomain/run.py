@@ -38,7 +38,7 @@ from quartercar.response.timedomain.graph import (
 from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.trace import Trace, make_trace, run_trace
 from quartercar.road.profiles import RoadProfile, random_profile
-from quartercar.units import Result
+from quartercar.units import Result, kmh_to_ms, ms_to_kmh
 
 
 @dataclass(frozen=True, repr=False)
@@ -192,7 +192,7 @@ def _check_window(params: Params, window: float, speed: float, settle: float) ->
             f"the statistics window of {window:.3g} s is shorter than {MIN_STAT_PERIODS:g} "
             f"periods of the lowest natural frequency (f01 = {f01:.4g} Hz, {need:.3g} s); "
             f"expected a road length (--length) of at least {(need + settle) * speed:.4g} m "
-            f"at {speed * 3.6:g} km/h"
+            f"at {ms_to_kmh(speed):g} km/h"
         )
 
 
@@ -212,12 +212,12 @@ def _setup(
     speed_kmh = _check_number("speed_kmh", speed_kmh, unit=" [km/h]")
     dt, settle, length, weighting = options.dt, options.settle, options.length, options.weighting
     friction = options.friction
-    speed = speed_kmh / 3.6
+    speed = kmh_to_ms(speed_kmh)
     road = params.road if road is None else road
     if isinstance(road, Road):
         changes = {"length": length, "seed": options.seed}
         road = replace(road, **{k: v for k, v in changes.items() if v is not None})
-        profile = random_profile(road, speed, params.vehicle.contact_length)
+        profile = random_profile(road, speed_kmh, params.vehicle.contact_length)
     elif isinstance(road, RoadProfile):
         profile = road
     else:
@@ -282,7 +282,7 @@ def _samples(
     profile: RoadProfile, speed: float, dt: float, steps: int, t0: float
 ) -> tuple[np.ndarray, int]:
     n_chunks = -(-steps // CHUNK_STEPS)
-    s = profile.samples(speed, dt, steps, t0)
+    s = profile._samples(speed, dt, steps, t0)
     pad = n_chunks * CHUNK_STEPS - steps
     if pad:
         s = np.concatenate([s, np.repeat(s[-1:], 2 * pad, axis=0)])

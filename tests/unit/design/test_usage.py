@@ -60,7 +60,7 @@ def reference(params, cases, weights=W):
         for ki in np.unique(k1):
             veh = replace(base, m1=base.m1 + case[2], k1=float(ki))
             sel = k1 == ki
-            cols.append((sel, spectral_params(veh, road, case[1] / 3.6), c1[sel] / _crit(veh)))
+            cols.append((sel, spectral_params(veh, road, case[1]), c1[sel] / _crit(veh)))
         p = np.empty((len(SPECTRAL_PARAMS), c1.size))
         g = np.empty(c1.size)
         for sel, pv, gv in cols:

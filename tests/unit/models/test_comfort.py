@@ -35,8 +35,8 @@ def test_weighted_sigma_a_by_independent_quadrature(paper) -> None:
     """Weighted sigma_a equals a dense trapezoid integral with numpy's complex solve."""
     veh, road, v, gamma = paper.vehicle, Road.iso("C"), 60 / 3.6, 0.3
     c1 = gamma * 8763.891
-    got = spectral_sigmas(veh, road, v, [gamma], weighting="iso2631")[0]
-    plain = spectral_sigmas(veh, road, v, [gamma])[0]
+    got = spectral_sigmas(veh, road, 60.0, [gamma], weighting="iso2631")[0]
+    plain = spectral_sigmas(veh, road, 60.0, [gamma])[0]
     w = np.geomspace(v * 2 * math.pi / 100, 2 * math.pi * 80, 400_000)
     om = w / v
     sz = road.sd0 * om**-2 * np.sinc(om * 0.1 / math.pi) ** 2 / v

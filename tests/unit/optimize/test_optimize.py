@@ -29,7 +29,7 @@ def test_sweep_shape_and_values(paper, linear_study) -> None:
     assert result.sigma.shape == (3, 4, 26, 3)
     assert result.gammas[0] == pytest.approx(0.10) and result.gammas[-1] == pytest.approx(0.60)
     # the batched sweep equals the per-case evaluation
-    direct = spectral_sigmas(paper.vehicle, Road.iso("C"), 90 / 3.6, result.gammas)
+    direct = spectral_sigmas(paper.vehicle, Road.iso("C"), 90.0, result.gammas)
     np.testing.assert_allclose(result.sigma[1, 2], direct, rtol=1e-12)
 
 
@@ -63,7 +63,7 @@ def test_nlp_is_a_maximum_on_a_fine_grid(paper, linear_study) -> None:
     o = next(o for o in optima if o.road == "B" and o.speed_kmh == 60 and o.weights == (0.5, 0.5))
     norm = result.normalisations(0)[1]
     fine = np.linspace(0.1, 0.6, 5001)
-    s = spectral_sigmas(paper.vehicle, Road.iso("B"), 60 / 3.6, fine)
+    s = spectral_sigmas(paper.vehicle, Road.iso("B"), 60.0, fine)
     q = qz(s[:, 0], s[:, 1], norm, (0.5, 0.5))
     assert o.Qz >= q.max() - 1e-8
     assert abs(o.gamma - fine[np.argmax(q)]) <= 1e-4
@@ -87,7 +87,7 @@ def test_infeasible_case_is_reported(linear_study) -> None:
 def test_active_travel_constraint(paper) -> None:
     """With r_zg = 6 sigma_uz(0.4), the optimum sits on the constraint at 0.4."""
     road = Road.iso("D")
-    s04 = spectral_sigmas(paper.vehicle, road, 90 / 3.6, [0.4])[0]
+    s04 = spectral_sigmas(paper.vehicle, road, 90.0, [0.4])[0]
     model = LinearSpectral(paper)
     res = sweep(model, roads=[road], speeds_kmh=[90.0])
     (o,) = optimize(model, res, weights=[(0.5, 0.5)], travel_limit=6 * s04[2])
@@ -127,7 +127,7 @@ def test_qz_gradient_matches_finite_differences(paper, linear_study) -> None:
     _, result, _ = linear_study
     norm = result.normalisations(1)[0]
     fn = sigma_function()
-    p = spectral_params(paper.vehicle, Road.iso("C"), 30 / 3.6)
+    p = spectral_params(paper.vehicle, Road.iso("C"), 30.0)
     g = ca.MX.sym("g")
     s = fn(g, p)
     q = qz(s[0], s[1], norm.as_array(), (0.4, 0.6))

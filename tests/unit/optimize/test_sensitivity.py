@@ -42,7 +42,7 @@ def test_linear_sensitivity_matches_finite_differences(paper, condition: str) ->
     if condition == "interior":
         r_zg = 10.0  # constraint far away
     else:  # r_zg = 6 sigma_uz(0.4): the constraint holds the optimum at gamma = 0.4
-        r_zg = 6 * spectral_sigmas(paper.vehicle, road, speed / 3.6, [0.4])[0][2]
+        r_zg = 6 * spectral_sigmas(paper.vehicle, road, speed, [0.4])[0][2]
     sens = optimum_sensitivity(LinearSpectral(paper), road, speed, WEIGHTS, travel_limit=r_zg)
     assert sens.condition == condition
     assert set(sens.d_gamma_d) == set(SENSITIVITY_PARAMS)

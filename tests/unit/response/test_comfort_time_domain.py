@@ -40,7 +40,7 @@ def test_weighted_linear_simulation_matches_spectral(paper, cls: str, speed: flo
     road = Road.iso(cls)  # 2 km
     gammas = [0.1, 0.3, 0.6]
     td = simulate_sweep(paper, road, speed, gammas, model="linear", weighting="iso2631")
-    ref = spectral_sigmas(paper.vehicle, road, speed / 3.6, gammas, weighting="iso2631")
+    ref = spectral_sigmas(paper.vehicle, road, speed, gammas, weighting="iso2631")
     assert np.all(np.abs(td / ref - 1) <= 0.02)
     # the weighting changes sigma_a only, and changes it
     plain = simulate_sweep(paper, road, speed, gammas, model="linear")

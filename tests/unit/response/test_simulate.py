@@ -28,7 +28,7 @@ GAMMAS = [0.1, 0.3, 0.6]
 def test_linear_time_domain_matches_spectral(cls, speed):
     road = Road.iso(cls)  # 2 km, the paper case
     td = simulate_sweep(PC, road, speed, GAMMAS, model="linear")
-    ref = spectral_sigmas(PC.vehicle, road, speed / 3.6, GAMMAS)
+    ref = spectral_sigmas(PC.vehicle, road, speed, GAMMAS)
     assert np.all(np.abs(td / ref - 1) <= 0.02)
 
 

@@ -71,14 +71,14 @@ def _lyapunov_sigmas(vehicle, speed, sd0, gamma):
 def test_white_noise_matches_lyapunov(paper, gamma: float, c2: float) -> None:
     vehicle = replace(paper.vehicle, c2=c2, contact_length=0.0)
     road = _white_road()
-    speed = 60 / 3.6
+    speed_kmh = 60.0
     settings = SpectralSettings(n_panels=400, omega_floor=1e-4, omega_ceiling=1e7)
     if c2 == 0:
-        spec = spectral_sigmas(vehicle, road, speed, [gamma], settings)[0]
+        spec = spectral_sigmas(vehicle, road, speed_kmh, [gamma], settings)[0]
     else:  # sigma_F has a direct feed-through of white noise when c2 > 0 (infinite)
         with pytest.warns(QuartercarWarning, match="sigma_F is infinite.* 1e\\+07 rad/s"):
-            spec = spectral_sigmas(vehicle, road, speed, [gamma], settings)[0]
-    ref = _lyapunov_sigmas(vehicle, speed, road.sd0, gamma)
+            spec = spectral_sigmas(vehicle, road, speed_kmh, [gamma], settings)[0]
+    ref = _lyapunov_sigmas(vehicle, speed_kmh / 3.6, road.sd0, gamma)  # [m/s]
     check = [0, 1, 2] if c2 == 0 else [0, 2]
     np.testing.assert_allclose(spec[check], ref[check], rtol=1e-3)
 
@@ -88,14 +88,14 @@ def test_quadrature_converges(paper) -> None:
     fine = SpectralSettings(n_panels=4 * default.n_panels, n_gauss=12)
     for road in (Road.iso("B"), Road.iso("D")):
         for v in (30.0, 120.0):
-            a = spectral_sigmas(paper.vehicle, road, v / 3.6, GAMMAS, default)
-            b = spectral_sigmas(paper.vehicle, road, v / 3.6, GAMMAS, fine)
+            a = spectral_sigmas(paper.vehicle, road, v, GAMMAS, default)
+            b = spectral_sigmas(paper.vehicle, road, v, GAMMAS, fine)
             # the documented accuracy of the default rule: 1e-6 for gamma >= 0.1
             np.testing.assert_allclose(a, b, rtol=1e-6)
 
 
 def test_sigma_scales_with_sqrt_sd0(paper) -> None:
-    v = 90 / 3.6
+    v = 90.0
     base = spectral_sigmas(paper.vehicle, Road.iso("B"), v, GAMMAS)
     for cls, factor in (("C", 2.0), ("D", 4.0), ("H", 64.0)):
         np.testing.assert_allclose(
@@ -106,17 +106,17 @@ def test_sigma_scales_with_sqrt_sd0(paper) -> None:
 def test_sigma_scales_with_sqrt_speed_without_limits(paper) -> None:
     vehicle = replace(paper.vehicle, c2=0.0, contact_length=0.0)  # c2 > 0: sigma_F infinite
     road = _white_road()
-    s30 = spectral_sigmas(vehicle, road, 30 / 3.6, GAMMAS)
-    s120 = spectral_sigmas(vehicle, road, 120 / 3.6, GAMMAS)
+    s30 = spectral_sigmas(vehicle, road, 30.0, GAMMAS)
+    s120 = spectral_sigmas(vehicle, road, 120.0, GAMMAS)
     np.testing.assert_allclose(s120, 2.0 * s30, rtol=1e-9)
 
 
 def test_band_limits_reduce_variance(paper) -> None:
-    limited = spectral_sigmas(paper.vehicle, Road.iso("C"), 25.0, GAMMAS)
+    limited = spectral_sigmas(paper.vehicle, Road.iso("C"), 90.0, GAMMAS)
     wide = spectral_sigmas(
         paper.vehicle,
         replace(Road.iso("C"), band_hz=1e3, wavelength_min=0.01),
-        25.0,
+        90.0,
         GAMMAS,
         SpectralSettings(n_panels=512),
     )
@@ -158,7 +158,7 @@ def test_natural_frequency_and_critical_damping(paper) -> None:
 
 def test_gradients_match_finite_differences(paper) -> None:
     fn = sigma_function()
-    p = spectral_params(paper.vehicle, Road.iso("C"), 60 / 3.6)
+    p = spectral_params(paper.vehicle, Road.iso("C"), 60.0)
     g = ca.MX.sym("g")
     pp = ca.MX.sym("p", p.size)
     jac = ca.Function("dsigma", [g, pp], [ca.jacobian(fn(g, pp), ca.vertcat(g, pp))])
@@ -190,7 +190,7 @@ def test_bad_gamma(paper, gammas, match) -> None:
     from quartercar.errors import ParameterError
 
     with pytest.raises(ParameterError, match=match):
-        spectral_sigmas(paper.vehicle, Road.iso("C"), 10.0, gammas)
+        spectral_sigmas(paper.vehicle, Road.iso("C"), 36.0, gammas)
 
 
 @pytest.mark.parametrize(
@@ -214,7 +214,7 @@ def test_jet_matches_ad_of_the_sigma_function(paper) -> None:
 
     fn, jet = sigma_function(), sigma_jet_function()
     g = ca.SX.sym("g")
-    p = spectral_params(paper.vehicle, Road.iso("D"), 90 / 3.6)
+    p = spectral_params(paper.vehicle, Road.iso("D"), 90.0)
     s = fn(g, p)
     ad = ca.Function("ad2", [g], [s, ca.jacobian(s, g), ca.jacobian(ca.jacobian(s, g), g)])
     for x in (0.12, 0.31, 0.55):

@@ -75,7 +75,7 @@ def test_longer_profiles_estimate_closer():
 
 def test_package_realisation_with_w2():
     for seed in range(3):
-        prof = random_profile(Road.iso("D", length=1000.0, seed=seed), 20.0, 0.0)
+        prof = random_profile(Road.iso("D", length=1000.0, seed=seed), 72.0, 0.0)
         res = classify(prof)
         assert abs(math.log(res.sd0 / 64e-6)) <= SD0_LOG_TOL
         assert res.iso_class == "D"

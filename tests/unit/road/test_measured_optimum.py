@@ -19,7 +19,7 @@ SPEED = 60.0
 def test_optimum_on_a_written_realisation_equals_the_realisation(paper, tmp_path) -> None:
     v = SPEED / 3.6
     road = Road.iso("C", length=300.0, seed=5)
-    realisation = random_profile(road, v, paper.vehicle.contact_length)
+    realisation = random_profile(road, SPEED, paper.vehicle.contact_length)
     # the random road's run starts DEFAULT_SETTLE s before its origin and counts one
     # period; a measured profile settles on its first part: write out exactly that road
     dx = float(np.diff(realisation.spline.x[:2])[0])

@@ -19,29 +19,31 @@ from quartercar.road import (
     tyre_filter,
 )
 
-SPEED = 30 / 3.6
+SPEED_KMH = 30.0
+SPEED = SPEED_KMH * 1000 / 3600  # [m/s], for the references
 CONTACT = 0.20
 
 
-def _one_period(road, speed, dt=2e-3):
+def _one_period(road, dt=2e-3):
     """Heights and slopes at the integrator's half steps over exactly one road length."""
-    prof = random_profile(road, speed, CONTACT)
+    speed = SPEED
+    prof = random_profile(road, SPEED_KMH, CONTACT)
     n = round(road.length / (speed * dt))
-    s = prof.samples(speed, dt, n)
+    s = prof.samples(SPEED_KMH, dt, n)
     return s[:-1], 0.5 * dt * speed  # drop the duplicate end point; spacing [m]
 
 
 @pytest.mark.parametrize("cls", ["B", "D"])
 def test_variance_matches_psd_integral(cls):
     road = Road.iso(cls, length=1000.0)
-    s, _ = _one_period(road, SPEED)
-    target = height_variance(road, SPEED, CONTACT)
+    s, _ = _one_period(road)
+    target = height_variance(road, SPEED_KMH, CONTACT)
     assert s[:, 0].var() == pytest.approx(target, rel=3e-3)
 
 
 def test_periodogram_matches_target_psd():
     road = Road.iso("C", length=1000.0, seed=7)
-    s, _ = _one_period(road, SPEED)
+    s, _ = _one_period(road)
     h = s[:, 0]
     n = h.size
     amp = 2 * np.abs(np.fft.rfft(h)) / n
@@ -49,7 +51,7 @@ def test_periodogram_matches_target_psd():
     om = np.arange(amp.size) * d_om
     periodogram = amp**2 / (2 * d_om)  # one-sided PSD estimate [m^3/rad]
     target = spatial_psd(np.maximum(om, 1e-12), road.sd0, road.waviness) * tyre_filter(om, CONTACT)
-    lo, hi = spatial_band(road, SPEED)
+    lo, hi = spatial_band(road, SPEED_KMH)
     inside = (om > lo + d_om) & (om < hi - d_om)
     # octave averages inside the band, where the filtered PSD is not near a filter zero
     edges = lo * 2.0 ** np.arange(0, 10)
@@ -64,17 +66,17 @@ def test_periodogram_matches_target_psd():
 
 def test_slope_is_the_derivative():
     road = Road.iso("B", length=500.0)
-    prof = random_profile(road, SPEED, CONTACT)
+    prof = random_profile(road, SPEED_KMH, CONTACT)
     dt = 1e-4
-    s = prof.samples(SPEED, dt, 2000, t0=3.0)
+    s = prof.samples(SPEED_KMH, dt, 2000, t0=3.0)
     fd = np.gradient(s[:, 0], 0.5 * dt)
     assert np.allclose(s[1:-1, 1], fd[1:-1], atol=2e-3 * np.abs(s[:, 1]).max())
 
 
 def test_seed_reproducible_and_distinct():
-    a = random_profile(Road.iso("B", length=500.0, seed=3), SPEED, CONTACT)
-    b = random_profile(Road.iso("B", length=500.0, seed=3), 2 * SPEED, CONTACT)
-    c = random_profile(Road.iso("B", length=500.0, seed=4), SPEED, CONTACT)
+    a = random_profile(Road.iso("B", length=500.0, seed=3), SPEED_KMH, CONTACT)
+    b = random_profile(Road.iso("B", length=500.0, seed=3), 2 * SPEED_KMH, CONTACT)
+    c = random_profile(Road.iso("B", length=500.0, seed=4), SPEED_KMH, CONTACT)
     x = np.linspace(0, 500, 5001)
     # same seed at another speed: the same road, only the band edge moves
     assert np.corrcoef(a.height(x), b.height(x))[0, 1] > 0.99
@@ -85,7 +87,7 @@ def test_seed_reproducible_and_distinct():
 def test_random_profile_needs_an_upper_limit():
     road = Road.iso("B", wavelength_min=0.0, band_hz=math.inf)
     with pytest.raises(ParameterError, match="finite upper limit"):
-        random_profile(road, SPEED, CONTACT)
+        random_profile(road, SPEED_KMH, CONTACT)
     with pytest.raises(ParameterError, match="speed"):
         random_profile(Road.iso("B"), 0.0, CONTACT)
 
@@ -131,7 +133,7 @@ def test_fft_periodic_spline_equals_scipy_periodic_cubic_spline() -> None:
 
     from quartercar.road import random_profile
 
-    prof = random_profile(Road.iso("C", length=50.0, seed=3), 20.0, 0.2)
+    prof = random_profile(Road.iso("C", length=50.0, seed=3), 72.0, 0.2)
     knots = prof.spline.x
     y = prof.spline(knots)
     ref = CubicSpline(knots, np.append(y[:-1], y[0]), bc_type="periodic")

@@ -28,10 +28,13 @@ def test_class_values_follow_factor_four() -> None:
 
 def test_temporal_psd_preserves_variance() -> None:
     """int S_zeta d omega over v*[a, b] equals int S_d d Omega over [a, b]."""
-    sd0, v, length = 16e-6, 20.0, 0.2
+    sd0, speed_kmh, length = 16e-6, 72.0, 0.2
+    v = speed_kmh * 1000 / 3600  # [m/s]
     a, b = 2 * math.pi / 100, 2 * math.pi / 0.1
     spatial = quad(lambda om: spatial_psd(om, sd0) * tyre_filter(om, length), a, b, limit=400)[0]
-    temporal = quad(lambda w: temporal_psd(w, v, sd0, 2.0, length), v * a, v * b, limit=400)[0]
+    temporal = quad(
+        lambda w: temporal_psd(w, speed_kmh, sd0, 2.0, length), v * a, v * b, limit=400
+    )[0]
     assert temporal == pytest.approx(spatial, rel=1e-8)
 
 
@@ -47,23 +50,23 @@ def test_tyre_filter_is_contact_patch_average() -> None:
 
 def test_symbolic_and_numeric_agree() -> None:
     w = ca.SX.sym("w")
-    f = ca.Function("f", [w], [temporal_psd(w, 12.0, 4e-6, 2.0, 0.2)])
+    f = ca.Function("f", [w], [temporal_psd(w, 43.2, 4e-6, 2.0, 0.2)])
     for x in (1e-5, 0.7, 30.0, 300.0):
-        assert float(f(x)) == pytest.approx(temporal_psd(x, 12.0, 4e-6, 2.0, 0.2), rel=1e-12)
+        assert float(f(x)) == pytest.approx(temporal_psd(x, 43.2, 4e-6, 2.0, 0.2), rel=1e-12)
 
 
 def test_band_limits_both_apply() -> None:
     road = Road.iso("C")
-    lo, hi = spatial_band(road, 30 / 3.6)
+    lo, hi = spatial_band(road, 30.0)
     assert lo == pytest.approx(2 * math.pi / 100)
     assert hi == pytest.approx(2 * math.pi * 80 / (30 / 3.6))  # 80 Hz binds at 30 km/h
-    assert temporal_band(road, 30 / 3.6)[1] == pytest.approx(2 * math.pi * 80)
-    lo, hi = spatial_band(road, 1.0)
-    assert hi == pytest.approx(2 * math.pi / 0.1)  # 0.1 m binds at 1 m/s
+    assert temporal_band(road, 30.0)[1] == pytest.approx(2 * math.pi * 80)
+    lo, hi = spatial_band(road, 3.6)
+    assert hi == pytest.approx(2 * math.pi / 0.1)  # 0.1 m binds at 3.6 km/h
 
 
 def test_height_variance_closed_form() -> None:
     """w = 2, no filter: int sd0 Omega^-2 dOmega = sd0 (1/a - 1/b)."""
     road = Road.iso("B")
-    a, b = spatial_band(road, 1.0)
-    assert height_variance(road, 1.0) == pytest.approx(road.sd0 * (1 / a - 1 / b), rel=1e-9)
+    a, b = spatial_band(road, 3.6)
+    assert height_variance(road, 3.6) == pytest.approx(road.sd0 * (1 / a - 1 / b), rel=1e-9)
