@@ -1,7 +1,8 @@
-"""``python -m quartercar.cli``."""
+"""``python -m quartercar.cli``: the same as ``python -m quartercar``.
 
-import sys
+Runs :mod:`quartercar.__main__`, the one entry-point module.
+"""
 
-from quartercar.cli.app import main
+import runpy
 
-sys.exit(main())
+runpy.run_module("quartercar", run_name="__main__")

@@ -18,6 +18,8 @@ PKG = Path(__file__).resolve().parents[2] / "quartercar"
 STAGES = ("cli", "paper", "design", "optimize", "response", "models", "road", "parameters")
 #: Modules any stage may import; they import no stage (plotting: only lazily for types).
 LEAVES = ("errors", "units", "criteria", "io", "parallel", "plotting")
+#: The package's entry points: they sit above every stage (``python -m quartercar`` runs the CLI).
+ENTRY = ("__init__", "__main__")
 
 
 def _stage(module: str) -> str | None:
@@ -61,7 +63,7 @@ def test_imports_point_down_the_pipeline(path: Path) -> None:
         if own in LEAVES:
             assert stage in LEAVES and own != "errors", where
             continue
-        if own == "__init__" or stage in LEAVES:
+        if own in ENTRY or stage in LEAVES:
             continue
         assert own in STAGES, f"{rel} is neither a stage nor a leaf"
         assert STAGES.index(stage) > STAGES.index(own), where
@@ -69,4 +71,4 @@ def test_imports_point_down_the_pipeline(path: Path) -> None:
 
 def test_every_module_belongs_to_a_stage_or_is_a_leaf() -> None:
     tops = {p.relative_to(PKG).parts[0].removesuffix(".py") for p in _modules()}
-    assert tops - {"__init__"} <= set(STAGES) | set(LEAVES)
+    assert tops - set(ENTRY) <= set(STAGES) | set(LEAVES)
