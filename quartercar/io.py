@@ -113,27 +113,6 @@ def atomic_save(path: str | Path, save: Callable[[IO[Any]], None], binary: bool 
         save(fh)
 
 
-@contextlib.contextmanager
-def _interrupts_held() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM until the block ends, then raise KeyboardInterrupt."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    pending: list[int] = []
-
-    def handler(signum: int, frame: Any) -> None:
-        pending.append(signum)
-
-    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h if h is not None else signal.SIG_DFL)
-    if pending:
-        raise KeyboardInterrupt
-
-
 def write_files(out_dir: str | Path, files: Mapping[str, bytes]) -> list[Path]:
     """Write every ``name -> bytes`` of ``files`` into ``out_dir``, each atomically.
 
@@ -143,7 +122,7 @@ def write_files(out_dir: str | Path, files: Mapping[str, bytes]) -> list[Path]:
     """
     out = Path(out_dir)
     written = []
-    with _interrupts_held():
+    with _interrupts(hold=True):
         for name, data in files.items():
             with atomic_open(out / name, "wb") as fh:
                 fh.write(data)
@@ -165,12 +144,6 @@ EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
 _PENDING: list[KeyboardInterrupt] = []
 
 
-def _on_signal(signum: int, frame: Any) -> None:
-    exc = Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
-    _PENDING.append(exc)
-    raise exc
-
-
 def raise_pending_interrupt() -> None:
     """Re-raise an interrupt that arrived (and was swallowed) since the last call."""
     if _PENDING:
@@ -180,7 +153,44 @@ def raise_pending_interrupt() -> None:
 
 
 @contextlib.contextmanager
-def signal_policy() -> Iterator[None]:
+def _interrupts(hold: bool) -> Iterator[None]:
+    """SIGTERM as :class:`Terminated`, SIGINT as KeyboardInterrupt, within the block.
+
+    The one handler of both signals. ``hold=False``: the interrupt is raised at
+    once and remembered in ``_PENDING`` (:func:`raise_pending_interrupt`);
+    ``hold=True``: it is raised only when the block ends (the last one, if
+    several arrived), so the block runs to its end. The previous handlers are
+    restored on leaving (and, without ``hold``, ``_PENDING`` is cleared on
+    entering and leaving). Outside the main thread signals are left alone.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held: list[KeyboardInterrupt] = []
+    if not hold:
+        _PENDING.clear()
+
+    def handler(signum: int, frame: Any) -> None:
+        exc = Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+        if hold:
+            held.append(exc)
+            return
+        _PENDING.append(exc)
+        raise exc
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        yield
+    finally:
+        for s, previous in old.items():
+            signal.signal(s, previous if previous is not None else signal.SIG_DFL)
+        if not hold:
+            _PENDING.clear()
+    if held:
+        raise held[-1]
+
+
+def signal_policy() -> contextlib.AbstractContextManager[None]:
     """The one signal policy of every command and study.
 
     Within the block SIGTERM raises :class:`Terminated` (a KeyboardInterrupt,
@@ -191,17 +201,7 @@ def signal_policy() -> Iterator[None]:
     which holds both signals until the last file is in place, so nothing is
     half-written. Outside the main thread signals are left alone.
     """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    _PENDING.clear()
-    old = {s: signal.signal(s, _on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
-    try:
-        yield
-    finally:
-        for s, handler in old.items():
-            signal.signal(s, handler if handler is not None else signal.SIG_DFL)
-        _PENDING.clear()
+    return _interrupts(hold=False)
 
 
 def interrupt_status(exc: KeyboardInterrupt) -> tuple[int, str]:
