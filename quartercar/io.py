@@ -22,7 +22,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from quartercar.errors import OutputPathError
+from quartercar.errors import OutputPathError, QuartercarError
 
 
 @contextlib.contextmanager
@@ -209,6 +209,48 @@ def interrupt_status(exc: KeyboardInterrupt) -> tuple[int, str]:
     if isinstance(exc, Terminated):
         return EXIT_TERMINATED, "terminated"
     return EXIT_INTERRUPTED, "interrupted"
+
+
+def exit_status(prog: str, body: Callable[[], int], debug: bool = False) -> int:
+    """Run ``body()`` under :func:`signal_policy`; its exit status, or its error's.
+
+    The one error-to-exit-status rule of the ``quartercar`` command and the
+    ``studies/`` drivers, each error reported as one line on stderr:
+
+    * :class:`~quartercar.errors.QuartercarError` (bad input, a reported
+      failure): 2, ``PROG: error: ...``;
+    * Ctrl-C or SIGTERM: :func:`interrupt_status` (130 or 143), noting that
+      no partial output was written;
+    * any other exception (an internal error): 1, with the hint to run again
+      with ``--debug``; with ``debug`` it propagates (the traceback).
+
+    Parameters
+    ----------
+    prog : str
+        The program's name, the prefix of the message.
+    body : callable
+        The command; returns its exit status.
+    debug : bool
+        Let internal errors propagate.
+    """
+    try:
+        with signal_policy():
+            return body()
+    except QuartercarError as exc:
+        sys.stderr.write(f"{prog}: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt as exc:
+        status, word = interrupt_status(exc)
+        sys.stderr.write(f"{prog}: {word}; no partial output was written\n")
+        return status
+    except Exception as exc:  # an internal error: short message unless --debug
+        if debug:
+            raise
+        sys.stderr.write(
+            f"{prog}: internal error: {type(exc).__name__}: {exc} "
+            "(run again with --debug for the traceback)\n"
+        )
+        return 1
 
 
 class Progress:

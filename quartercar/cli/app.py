@@ -19,8 +19,8 @@ from quartercar.cli.study_commands import (
     cmd_sensitivity,
 )
 from quartercar.cli.usage_command import cmd_design
-from quartercar.errors import OutputPathError, QuartercarError, QuartercarWarning
-from quartercar.io import interrupt_status, signal_policy
+from quartercar.errors import OutputPathError, QuartercarWarning
+from quartercar.io import exit_status
 
 _COMMANDS = {
     "sweep": cmd_sweep,
@@ -77,8 +77,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``quartercar`` console script.
 
     Exit status: 0 on success, 2 for bad input or a reported failure, 1 for
-    an internal error, 130 on Ctrl-C and 143 on SIGTERM (the one signal
-    policy, :func:`quartercar.io.signal_policy`).
+    an internal error, 130 on Ctrl-C and 143 on SIGTERM (the one rule,
+    :func:`quartercar.io.exit_status`).
 
     Parameters
     ----------
@@ -87,24 +87,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        with signal_policy(), warnings.catch_warnings():
+
+    def body() -> int:
+        with warnings.catch_warnings():
             warnings.simplefilter("default", QuartercarWarning)
             warnings.showwarning = _show_warning
             _check_outputs(args)
             return _COMMANDS[args.command](args)
-    except QuartercarError as exc:
-        sys.stderr.write(f"quartercar: error: {exc}\n")
-        return 2
-    except KeyboardInterrupt as exc:
-        status, word = interrupt_status(exc)
-        sys.stderr.write(f"quartercar: {word}; no partial output was written\n")
-        return status
-    except Exception as exc:  # an internal error: short message unless --debug
-        if getattr(args, "debug", False):
-            raise
-        sys.stderr.write(
-            f"quartercar: internal error: {type(exc).__name__}: {exc} "
-            "(run again with --debug for the traceback)\n"
-        )
-        return 1
+
+    return exit_status("quartercar", body, getattr(args, "debug", False))

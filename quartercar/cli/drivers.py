@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
 
 from quartercar.design.asymmetric import asymmetric_grid, optimize_asymmetric
-from quartercar.errors import QuartercarError
-from quartercar.io import Progress, interrupt_status, reporting, signal_policy
+from quartercar.io import Progress, exit_status, reporting
 from quartercar.paper.report import run
 from quartercar.parameters.assumed import paper_case
 from quartercar.parameters.core import Params
@@ -27,37 +25,34 @@ def study_driver(
     ``job(out_dir, params, quick, progress)`` runs the study and returns
     ``(note, files)`` (the note, e.g. the quick-mode warning, is printed
     first); ``progress`` is the progress line on stderr (shown on a terminal,
-    unless ``--quiet``). Returns the exit status (0, 2 for bad input, 130 on
-    Ctrl-C, 143 on SIGTERM).
+    unless ``--quiet``). Returns the exit status of
+    :func:`quartercar.io.exit_status` (0, 2 for bad input, 1 for an internal
+    error (``--debug``: the traceback), 130 on Ctrl-C, 143 on SIGTERM).
     """
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--out", default="results", metavar="DIR", help="output folder")
     parser.add_argument("--quick", action="store_true", help="reduced study (tests, notebooks)")
     parser.add_argument("--params", metavar="FILE", help="TOML parameter file")
     parser.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    parser.add_argument("--debug", action="store_true", help="full traceback on internal errors")
     args = parser.parse_args(argv)
-    try:
-        with signal_policy():
-            if args.params:
-                from quartercar.parameters.loader import load_params
 
-                params = load_params(args.params)
-            else:
-                params = paper_case()
-            progress = Progress(enabled=False if args.quiet else None)
-            note, files = job(args.out, params, args.quick, progress)
-    except QuartercarError as exc:
-        sys.stderr.write(f"{parser.prog}: error: {exc}\n")
-        return 2
-    except KeyboardInterrupt as exc:
-        status, word = interrupt_status(exc)
-        sys.stderr.write(f"{parser.prog}: {word}; no partial output was written\n")
-        return status
-    if note:
-        print(note)
-    for f in files:
-        print(f)
-    return 0
+    def body() -> int:
+        if args.params:
+            from quartercar.parameters.loader import load_params
+
+            params = load_params(args.params)
+        else:
+            params = paper_case()
+        progress = Progress(enabled=False if args.quiet else None)
+        note, files = job(args.out, params, args.quick, progress)
+        if note:
+            print(note)
+        for f in files:
+            print(f)
+        return 0
+
+    return exit_status(parser.prog, body, args.debug)
 
 
 def paper_driver_main(
