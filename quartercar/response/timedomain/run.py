@@ -39,7 +39,7 @@ from quartercar.response.timedomain.graph import (
 )
 from quartercar.response.timedomain.trace import Trace, make_trace, run_trace
 from quartercar.road.profiles import RoadProfile, random_profile
-from quartercar.units import Result
+from quartercar.units import Result, kmh_to_ms, ms_to_kmh
 
 
 @dataclass(frozen=True, repr=False)
@@ -183,7 +183,7 @@ def _check_window(params: Params, window: float, speed: float, settle: float) ->
             f"the statistics window of {window:.3g} s is shorter than {MIN_STAT_PERIODS:g} "
             f"periods of the lowest natural frequency (f01 = {f01:.4g} Hz, {need:.3g} s); "
             f"expected a road length (--length) of at least {(need + settle) * speed:.4g} m "
-            f"at {speed * 3.6:g} km/h"
+            f"at {ms_to_kmh(speed):g} km/h"
         )
 
 
@@ -203,10 +203,10 @@ def _setup(
         raise ParameterError(f"settings must be a Settings, got {type(settings).__name__}")
     speed_kmh = check("run.speed_kmh", speed_kmh)
     dt, settle, weighting = settings.dt, settings.settle, settings.weighting
-    speed = speed_kmh / 3.6
+    speed = kmh_to_ms(speed_kmh)
     road = params.study.roads[0] if road is None else road
     if isinstance(road, Road):
-        profile = random_profile(road, speed, params.vehicle.contact_length)
+        profile = random_profile(road, speed_kmh, params.vehicle.contact_length)
     elif isinstance(road, RoadProfile):
         profile = road
     else:
@@ -268,7 +268,7 @@ def _samples(
     profile: RoadProfile, speed: float, dt: float, steps: int, t0: float
 ) -> tuple[np.ndarray, int]:
     n_chunks = -(-steps // CHUNK_STEPS)
-    s = profile.samples(speed, dt, steps, t0)
+    s = profile._samples(speed, dt, steps, t0)
     pad = n_chunks * CHUNK_STEPS - steps
     if pad:
         s = np.concatenate([s, np.repeat(s[-1:], 2 * pad, axis=0)])
