@@ -1,8 +1,8 @@
 """The paper's figures read as a reviewer would: properties of the figure objects.
 
-One quick study with the non-linear stand-in (:mod:`_standin`) serves every
-check; the linear model is the real one, so its road D at 120 km/h is
-infeasible, as in the real study.
+One real quick study (the linear spectral and the simulated non-linear
+model, on the quick study's short roads) serves every check; the linear
+model's road D at 120 km/h is infeasible, as in the full study.
 """
 
 from __future__ import annotations
@@ -11,7 +11,6 @@ import itertools
 
 import numpy as np
 import pytest
-from _standin import fake_make_model
 
 from quartercar import criteria
 from quartercar.paper import study
@@ -20,13 +19,8 @@ from quartercar.plotting import fig2_travel, fig3_sigmas, fig4_qz, fig5_qz_no_fr
 
 @pytest.fixture(scope="module")
 def ps():
-    """A quick study, the non-linear model replaced by the stand-in."""
-    mp = pytest.MonkeyPatch()
-    mp.setattr(study, "make_model", fake_make_model)
-    try:
-        return study.run_study(quick=True)
-    finally:
-        mp.undo()
+    """A real quick study."""
+    return study.run_study(quick=True)
 
 
 def _drawn(fig):

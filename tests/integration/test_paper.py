@@ -1,8 +1,10 @@
 """``quartercar paper``: files, JSON schema, figures, report, interrupts.
 
-The non-linear model is built on another branch; until it lands these tests
-substitute :class:`_standin.StandInNonlinear` through ``make_model`` (the
-one interface the study relies on), so every path of the study runs now.
+Every study here runs the real models: the linear spectral model and the
+compiled time-domain non-linear model, on the quick study's short roads
+(:data:`quartercar.paper.study.QUICK_ROAD_LENGTH`, gamma step
+:data:`~quartercar.paper.study.QUICK_GAMMA_STEP`). ``make_model`` is at most
+wrapped by a spy that records its calls and returns the real model.
 """
 
 from __future__ import annotations
@@ -11,11 +13,11 @@ import csv
 import json
 import os
 import signal
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
-from _standin import StandInNonlinear, fake_make_model
 
 import quartercar.io as qio
 from quartercar import criteria
@@ -52,31 +54,31 @@ FILES = {
 }
 
 
-@pytest.fixture
-def standin(monkeypatch):
-    """``make_model("nonlinear", ...)`` returns the stand-in; records its calls."""
+def _spy_on_make_model(mp: pytest.MonkeyPatch) -> list:
+    """Record every ``make_model`` call of the study; the real model is returned."""
     calls = []
+    real = study.make_model
 
     def make(name, params, friction=None, **options):
         calls.append((name, friction, options))
-        return fake_make_model(name, params, friction=friction, **options)
+        return real(name, params, friction=friction, **options)
 
-    monkeypatch.setattr(study, "make_model", make)
+    mp.setattr(study, "make_model", make)
     return calls
+
+
+@pytest.fixture
+def made_models(monkeypatch):
+    """The ``make_model`` calls of the test (real models, see :func:`_spy_on_make_model`)."""
+    return _spy_on_make_model(monkeypatch)
 
 
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
-    """One ``quartercar paper --quick --json`` run, shared by the checks below."""
+    """One real ``quartercar paper --quick --json`` run, shared by the checks below."""
     out = tmp_path_factory.mktemp("paper")
     mp = pytest.MonkeyPatch()
-    calls = []
-
-    def make(name, params, friction=None, **options):
-        calls.append((name, friction, options))
-        return fake_make_model(name, params, friction=friction, **options)
-
-    mp.setattr(study, "make_model", make)
+    calls = _spy_on_make_model(mp)
     try:
         import io
         from contextlib import redirect_stdout
@@ -213,11 +215,11 @@ def test_figures_are_real_pictures(quick_run) -> None:
         assert pdf.startswith(b"%PDF") and len(pdf) > 5000
 
 
-def test_study_api_without_files(standin) -> None:
+def test_study_api_without_files(made_models) -> None:
     ps = study.run_study(quick=True, variant_keys=("linear",), with_optima=False)
     assert set(ps.sweeps) == {"linear"} and ps.optima == {"linear": []}
     assert ps.sweeps["linear"].sigma.shape == (3, 4, 11, 3)
-    assert [c[0] for c in standin] == ["linear"]
+    assert [c[0] for c in made_models] == ["linear"]
     q = criteria.qz_grid(ps.sweeps["linear"], ps.study.weights)
     assert q.shape == (3, 4, 2, 11) and np.nanmax(q) <= 100.0 + 1e-9
 
@@ -236,51 +238,61 @@ def test_feasibility_pattern_words() -> None:
     assert criteria.feasible_range(np.array([True, False, True]), g) == "mixed"
 
 
-def test_comparison_is_computed_not_hard_coded(standin, monkeypatch) -> None:
-    """Make the stand-in's 'friction' push the optimum up: the verdict flips."""
+def test_comparison_is_computed_not_hard_coded() -> None:
+    """The verdict follows the optima: computed here from them, and flipped by swapping them."""
     ps = study.run_study(quick=True, variant_keys=("linear", "nonlinear"))
-    (f,) = [x for x in findings.comparison(ps) if x.topic == "Friction lowers the optimum"]
-    assert f.agrees is True
-    monkeypatch.setattr(StandInNonlinear, "__init__", _raising_shift(StandInNonlinear.__init__))
-    ps = study.run_study(quick=True, variant_keys=("linear", "nonlinear"))
-    (f,) = [x for x in findings.comparison(ps) if x.topic == "Friction lowers the optimum"]
-    assert f.agrees is False
 
+    def verdict(p) -> bool | None:
+        (f,) = [x for x in findings.comparison(p) if x.topic == "Friction lowers the optimum"]
+        return f.agrees
 
-def _raising_shift(init):
-    def wrapped(self, *a, **k):
-        init(self, *a, **k)
-        self._shift = -0.05  # "friction" now removes damping: optimum moves up
+    def case(o):
+        return (o.road, float(o.speed_kmh), tuple(o.weights))
 
-    return wrapped
-
-
-def test_real_quick_paper_with_the_nonlinear_model(tmp_path, capsys) -> None:
-    """The real `quartercar paper --quick` (simulated non-linear model) writes every file."""
-    code = main(["paper", "--quick", "--jobs", "1", "--json", "--out", str(tmp_path)])
-    out, err = capsys.readouterr()
-    assert code == 0, err
-    assert {p.name for p in tmp_path.iterdir()} == set(FILES)
-    data = json.loads(out)
-    nonlinear = [o for o in data["optima"] if o["model"] == "nonlinear"]
-    assert nonlinear and all(
-        abs(o["gamma"] - o["gamma_grid"]) <= 0.05 + 1e-9 for o in nonlinear if o["feasible"]
+    lin = {case(o): o.gamma for o in ps.optima["linear"]}
+    nl = {case(o): o.gamma for o in ps.optima["nonlinear"]}
+    assert set(lin) == set(nl) and len(lin) == 3 * 4 * 2
+    # the paper's finding, which the simulated model reproduces: lower in every case
+    assert all(nl[k] < lin[k] for k in lin)
+    assert verdict(ps) is True
+    # the two models' optima exchanged: the non-linear one is now higher everywhere
+    swapped = replace(
+        ps, optima={"linear": ps.optima["nonlinear"], "nonlinear": ps.optima["linear"]}
     )
+    assert verdict(swapped) is False
 
 
-def test_interrupt_inside_the_study_leaves_no_file(tmp_path, standin, monkeypatch, capsys) -> None:
+def test_real_quick_paper_nonlinear_optima(quick_run) -> None:
+    """The simulated non-linear optima: the NLP stays within one grid step of the grid optimum."""
+    _, out, *_ = quick_run
+    nonlinear = [o for o in json.loads(out)["optima"] if o["model"] == "nonlinear"]
+    assert len(nonlinear) == 2 * 3 * 4 * 2 and any(o["feasible"] for o in nonlinear)
+    step = study.QUICK_GAMMA_STEP
+    assert all(abs(o["gamma"] - o["gamma_grid"]) <= step + 1e-9 for o in nonlinear if o["feasible"])
+
+
+def _on_sweep(monkeypatch, action) -> None:
+    """Run ``action(n)`` before the study's ``n``-th sweep of a real model is submitted."""
+    submit = study.submit_sweep
+    calls = {"n": 0}
+
+    def wrapped(*a, **k):
+        calls["n"] += 1
+        action(calls["n"])
+        return submit(*a, **k)
+
+    monkeypatch.setattr(study, "submit_sweep", wrapped)
+
+
+def test_interrupt_inside_the_study_leaves_no_file(tmp_path, monkeypatch, capsys) -> None:
     old = tmp_path / "report.md"
     old.write_text("previous run\n")
-    calls = {"n": 0}
-    grid = StandInNonlinear.grid
 
-    def interrupted(self, *a, **k):
-        calls["n"] += 1
-        if calls["n"] == 2:
+    def interrupt_second(n: int) -> None:
+        if n == 2:
             raise KeyboardInterrupt
-        return grid(self, *a, **k)
 
-    monkeypatch.setattr(StandInNonlinear, "grid", interrupted)
+    _on_sweep(monkeypatch, interrupt_second)
     code = main(["paper", "--quick", "--out", str(tmp_path)])
     _, err = capsys.readouterr()
     assert code == 130 and "interrupted" in err and "Traceback" not in err
@@ -288,7 +300,7 @@ def test_interrupt_inside_the_study_leaves_no_file(tmp_path, standin, monkeypatc
     assert old.read_text() == "previous run\n"
 
 
-def test_interrupt_while_rendering_leaves_no_file(tmp_path, standin, monkeypatch, capsys) -> None:
+def test_interrupt_while_rendering_leaves_no_file(tmp_path, monkeypatch, capsys) -> None:
     from quartercar.plotting import figures as plotting
 
     def boom(ps):
@@ -300,14 +312,8 @@ def test_interrupt_while_rendering_leaves_no_file(tmp_path, standin, monkeypatch
     assert list(tmp_path.iterdir()) == []
 
 
-def test_sigterm_stops_cleanly(tmp_path, standin, monkeypatch, capsys) -> None:
-    grid = StandInNonlinear.grid
-
-    def terminated(self, *a, **k):
-        os.kill(os.getpid(), signal.SIGTERM)
-        return grid(self, *a, **k)
-
-    monkeypatch.setattr(StandInNonlinear, "grid", terminated)
+def test_sigterm_stops_cleanly(tmp_path, monkeypatch, capsys) -> None:
+    _on_sweep(monkeypatch, lambda n: os.kill(os.getpid(), signal.SIGTERM))
     before = signal.getsignal(signal.SIGTERM)
     code = main(["paper", "--quick", "--out", str(tmp_path)])
     _, err = capsys.readouterr()
@@ -316,7 +322,7 @@ def test_sigterm_stops_cleanly(tmp_path, standin, monkeypatch, capsys) -> None:
     assert signal.getsignal(signal.SIGTERM) is before  # handler restored
 
 
-def test_signal_during_writing_is_held_until_all_files_exist(tmp_path, standin, monkeypatch):
+def test_signal_during_writing_is_held_until_all_files_exist(tmp_path, monkeypatch):
     ps = study.run_study(quick=True, variant_keys=("linear",), with_optima=False)
 
     real = qio.atomic_open

@@ -1,4 +1,4 @@
-"""Every ``studies/`` driver runs and writes its files (non-linear model: stand-in)."""
+"""Every ``studies/`` driver runs and writes its files (real models; quick study, short roads)."""
 
 from __future__ import annotations
 
@@ -9,9 +9,6 @@ import sys
 from pathlib import Path
 
 import pytest
-from _standin import fake_make_model
-
-from quartercar.paper import study as paper
 
 STUDIES = Path(__file__).resolve().parents[2] / "studies"
 EXPECTED = {
@@ -85,7 +82,6 @@ def test_iso2631_driver_prints_both_tables(monkeypatch, capsys) -> None:
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_driver_writes_its_files(name, tmp_path, monkeypatch, capsys) -> None:
-    monkeypatch.setattr(paper, "make_model", fake_make_model)
     monkeypatch.setattr(sys, "argv", [name, "--out", str(tmp_path), "--quick"])
     with pytest.raises(SystemExit) as exc:
         runpy.run_path(str(STUDIES / name), run_name="__main__")
