@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from quartercar.errors import ParameterError, SimulationDivergedError
@@ -36,11 +37,32 @@ def test_values_beyond_the_range_are_refused_by_name(key: str) -> None:
             _with(key, low / 2)
 
 
-def test_the_paper_case_lies_inside_every_range() -> None:
+#: Values the paper publishes (Lozia & Zdanowicz 2016, docs/model.md), typed from the paper.
+PAPER_VALUES = {
+    "vehicle.m1": 578.0,
+    "vehicle.m2": 69.5,
+    "vehicle.c2": 150.0,
+    "vehicle.g": 9.81,
+    "study.travel_limit": 0.12,
+}
+
+
+def test_the_ranges_hold_the_papers_values_and_every_iso_class() -> None:
+    """The ranges admit the published vehicle and every ISO 8608 class, A to H."""
+    from quartercar.parameters import Road
+
+    for key, value in PAPER_VALUES.items():
+        low, high, _ = RANGES[key]
+        assert low <= value <= high, key
     base = paper_case()
-    for key, (low, high, _) in RANGES.items():
-        table, _, name = key.partition(".")
-        assert low <= getattr(getattr(base, table), name) <= high, key
+    assert {k: getattr(getattr(base, k.split(".")[0]), k.split(".")[1]) for k in PAPER_VALUES} == (
+        PAPER_VALUES
+    )
+    low, high, _ = RANGES["road.sd0"]
+    sd0 = [Road.iso(c).sd0 for c in "ABCDEFGH"]  # raises if a class is out of range
+    # ISO 8608: each class is 4 times the spectral level of the one before
+    assert sd0 == pytest.approx([sd0[0] * 4.0**i for i in range(8)], rel=1e-12)
+    assert low < sd0[0] and sd0[-1] < high
 
 
 def test_issue_cases_are_refused() -> None:
@@ -78,12 +100,25 @@ def test_friction_option_is_checked_and_the_dt_advice_stays_sane() -> None:
     road = Road.iso("B", length=200.0)
     with pytest.raises(ParameterError, match=re.escape("friction = 1e+12 N exceeds")):
         simulate(base, road, 60.0, 0.3, friction=1e12)
-    try:  # the stiffest friction allowed: the advised step must be a usable one
+    # the stiffest friction allowed: the default step is refused, and the advised one works
+    with pytest.raises(SimulationDivergedError, match="RK4 unstable") as exc:
         simulate(base, road, 60.0, 0.3, friction=limit)
-    except SimulationDivergedError as exc:
-        advised = float(re.search(r"dt <= ([0-9.e+-]+) s", str(exc)).group(1))
-        assert advised >= 1e-4
-        simulate(base, road, 60.0, 0.3, friction=limit, dt=advised)
+    message = str(exc.value)
+    fastest = float(re.search(r"\|lambda\| = ([0-9.e+-]+) 1/s", message).group(1))
+    advised = float(re.search(r"dt <= ([0-9.e+-]+) s", message).group(1))
+    # closed form: at rest the friction acts as a damper F_T / v_eps in parallel with c1,
+    # and so stiff a damper gives an over-damped relative mode lambda = -c (1/m1 + 1/m2);
+    # the springs and the tyre damping c2 left out move it by ~(k/c + c2/m2)/|lambda| < 0.1 %,
+    # and the message rounds |lambda| to 4 digits (< 0.02 %)
+    v = base.vehicle
+    mk = np.linalg.solve(np.diag([v.m1, v.m2]), [[v.k1, -v.k1], [-v.k1, v.k1 + v.k2]])
+    c1 = 0.3 * 2 * v.m1 * np.sqrt(np.linalg.eigvals(mk).real.min())
+    c = c1 + limit / base.nonlinear.friction_smoothing
+    assert fastest == pytest.approx(c * (1 / v.m1 + 1 / v.m2), rel=2e-3)
+    # RK4 is stable on the negative real axis up to |lambda dt| = 2.785
+    assert 1e-4 <= advised <= 2.785 / fastest
+    res = simulate(base, road, 60.0, 0.3, friction=limit, dt=advised)
+    assert np.isfinite([res.sigma_a, res.sigma_F, res.sigma_uz]).all() and res.sigma_a > 0
 
 
 def test_speed_is_bounded() -> None:
