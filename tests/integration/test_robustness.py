@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import signal
 import subprocess
 import sys
@@ -16,9 +17,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import quartercar.cli.app as cli
-from quartercar.errors import QuartercarError
+from quartercar.errors import ParameterError
 from quartercar.parameters import Road, Vehicle
 from quartercar.response import simulate
+from quartercar.response.timedomain import DEFAULT_DT, DEFAULT_SETTLE
 from quartercar.road import RoadProfile, random_profile
 
 SHORT = settings(
@@ -97,10 +99,27 @@ def test_statistics_do_not_depend_on_the_sign_of_zeta(paper) -> None:
     np.testing.assert_allclose(up.sigmas, down.sigmas, rtol=1e-12)
 
 
+_SIGMAS_OF_SEED_11 = """
+from quartercar.parameters import Road, paper_case
+from quartercar.response import simulate
+from quartercar.response.timedomain import DEFAULT_DT, DEFAULT_SETTLE
+road = Road.iso("D", length=200.0, seed=11)
+print(" ".join(float(s).hex() for s in simulate(paper_case(), road, 90.0, 0.2).sigmas))
+"""
+
+
 def test_same_seed_gives_bit_identical_results(paper) -> None:
+    """A new process (no cached road, profile or model in memory) gives the same bits."""
     road = Road.iso("D", length=200.0, seed=11)
     a = simulate(paper, road, 90.0, 0.2).sigmas
-    b = simulate(paper, replace(road), 90.0, 0.2).sigmas
+    proc = subprocess.run(
+        [sys.executable, "-c", _SIGMAS_OF_SEED_11],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])},
+    )
+    b = np.array([float.fromhex(x) for x in proc.stdout.split()])
     assert np.array_equal(a, b)
     c = simulate(paper, replace(road, seed=12), 90.0, 0.2).sigmas
     assert not np.array_equal(a, c)
@@ -116,39 +135,67 @@ def test_simulated_linear_sigma_scales_with_sqrt_sd0(paper, factor: float) -> No
     np.testing.assert_allclose(b, math.sqrt(factor) * a, rtol=1e-9)
 
 
-@pytest.mark.filterwarnings("ignore::quartercar.errors.QuartercarWarning")  # lift-off
-@SHORT
-@given(
-    m1=st.floats(200, 2000),
-    m2=st.floats(20, 200),
-    k1=st.floats(1e4, 2e5),
-    c2=st.floats(0, 1000),
-    gamma=st.floats(0.05, 1.5),
-    friction=st.floats(0, 500),
-    road=st.sampled_from("ABCDE"),
-    speed=st.floats(10, 150),
-)
-def test_nonlinear_never_returns_nan(
-    paper,
-    m1,
-    m2,
-    k1,
-    c2,
-    gamma,
-    friction,
-    road,
-    speed,
-) -> None:
-    """Random valid parameters: finite statistics, or a QuartercarError (never NaN)."""
+def _f01(m1: float, m2: float, k1: float, k2: float) -> float:
+    """Lowest natural frequency [Hz] of the undamped linear two-mass system."""
+    mk = np.linalg.solve(np.diag([m1, m2]), [[k1, -k1], [-k1, k1 + k2]])
+    return float(np.sqrt(np.linalg.eigvals(mk).real.min())) / (2 * math.pi)
+
+
+NONLINEAR_INPUTS = {
+    "m1": st.floats(200, 2000),
+    "m2": st.floats(20, 200),
+    "k1": st.floats(1e4, 2e5),
+    "c2": st.floats(0, 1000),
+    "gamma": st.floats(0.05, 1.5),
+    "friction": st.floats(0, 500),
+    "road": st.sampled_from("ABCDE"),
+    "speed": st.floats(10, 150),
+}
+
+
+def _case(paper, m1, m2, k1, c2):
     vehicle = Vehicle(m1=m1, m2=m2, k1=k1, k2=2e5, c2=c2)
     nl = replace(paper.nonlinear, tyre_static_deflection=(m1 + m2) * 9.81 / 2e5)
-    try:
-        params = replace(paper, vehicle=vehicle, nonlinear=nl)
-        res = simulate(params, Road.iso(road, length=100.0), speed, gamma, friction=friction)
-    except QuartercarError:
-        return
-    assert np.all(np.isfinite(res.sigmas)) and np.all(res.sigmas >= 0)
+    return replace(paper, vehicle=vehicle, nonlinear=nl)
+
+
+@pytest.mark.filterwarnings("ignore::quartercar.errors.QuartercarWarning")  # lift-off
+@SHORT
+@given(**NONLINEAR_INPUTS)
+def test_nonlinear_accepts_valid_inputs_and_never_returns_nan(
+    paper, m1, m2, k1, c2, gamma, friction, road, speed
+) -> None:
+    """Random valid parameters, a long enough road and a stable step: finite statistics."""
+    params = _case(paper, m1, m2, k1, c2)
+    f01 = _f01(m1, m2, k1, 2e5)
+    # the settling time, then twice the MIN_STAT_PERIODS = 5 periods of f01 the window needs
+    length = speed / 3.6 * (DEFAULT_SETTLE + 2 * 5 / f01)
+    # |lambda| at rest is below the damping rate (dry friction at rest is a damper
+    # F_T / v_eps) plus the fastest undamped rate, doubled for the stiffness left out;
+    # RK4 is stable for |lambda dt| <= 2.6 in the left half-plane, so 2 leaves a margin
+    c1 = gamma * 4 * math.pi * m1 * f01
+    c = c1 + friction / params.nonlinear.friction_smoothing
+    rate = (c + c2) * (1 / m1 + 1 / m2) + 2 * math.sqrt((k1 + 2e5) / m2)
+    dt = min(DEFAULT_DT, 2.0 / rate)
+    res = simulate(params, Road.iso(road, length=length), speed, gamma, friction=friction, dt=dt)
+    assert np.all(np.isfinite(res.sigmas)) and np.all(res.sigmas > 0)
     assert 0.0 <= res.lift_off_fraction <= 1.0
+
+
+@SHORT
+@given(**NONLINEAR_INPUTS)
+def test_nonlinear_refuses_a_road_too_short_for_the_statistics(
+    paper, m1, m2, k1, c2, gamma, friction, road, speed
+) -> None:
+    """A road too short for the statistics window: a ParameterError naming the road.
+
+    Half the settling time (a road that is not periodic leaves no steps to count)
+    and half of the 5 periods of f01 the window needs (a periodic road is counted whole).
+    """
+    params = _case(paper, m1, m2, k1, c2)
+    length = 0.5 * speed / 3.6 * min(DEFAULT_SETTLE, 5 / _f01(m1, m2, k1, 2e5))
+    with pytest.raises(ParameterError, match="road"):
+        simulate(params, Road.iso(road, length=length), speed, gamma, friction=friction)
 
 
 flag_values = st.one_of(
