@@ -4,15 +4,18 @@ and under ``--quiet``."""
 from __future__ import annotations
 
 import io
+import re
 import sys
 
 import pytest
 
 import quartercar.io as qio
 from quartercar.cli import main
-from quartercar.cli.drivers import study_driver
-from quartercar.paper import report
+from quartercar.cli.drivers import paper_driver_main
+from quartercar.paper.study import VARIANT_KEYS, variants
 from quartercar.parallel import run_all
+from quartercar.parameters import paper_case
+from quartercar.parameters.core import Study
 
 
 class Tty(io.StringIO):
@@ -74,30 +77,52 @@ def test_confidence_progress(stream, flags, shown, monkeypatch, tmp_path, capsys
     assert ("2/2" in text and "realisations" in text) is shown
 
 
+def _steps(text: str) -> list[tuple[int, int, str]]:
+    """``(done, total, label)`` of every update of a progress line."""
+    found = re.findall(r"\[[#.]+\] (\d+)/(\d+) +[0-9.]+ s  (.*?) *(?=\r|\n|$)", text)
+    return [(int(d), int(t), label) for d, t, label in found]
+
+
+def _check_counts(steps: list[tuple[int, int, str]], total: int) -> None:
+    """One total; the count rises by one per sweep or optimum step and ends at ``done``."""
+    assert {t for _, t, _ in steps} == {total}
+    counted = [label for _, _, label in steps if label.endswith((": sweep", ": optimum"))]
+    assert len(counted) == total and len(set(counted)) == total
+    assert [d for d, _, label in steps if label in counted] == list(range(total))
+    assert steps[-1] == (total, total, "done")
+
+
 @pytest.mark.parametrize(("flags", "shown"), [([], True), (["--quiet"], False)])
 def test_paper_progress(flags, shown, monkeypatch, tmp_path, capsys) -> None:
-    """The progress line ``paper`` hands to the study (the study itself is not run)."""
-
-    def run(out, params, *, quick, progress, executor):
-        progress(1, 2, "linear, road B: sweep")
-        progress.close()
-        return None, []
-
-    monkeypatch.setattr(report, "run", run)
-    monkeypatch.setattr(report, "summary_json", lambda ps, files: {})
-    monkeypatch.setattr(report, "summary_text", lambda ps, files: "")
+    """A real ``paper --quick``: a step per variant, road and sweep or optimum."""
     text = _stderr_of(["paper", "--quick", *flags], Tty(), monkeypatch, tmp_path, capsys)
-    assert ("1/2" in text and "road B" in text) is shown
+    if not shown:
+        assert text == ""
+        return
+    assert text.endswith("\n")  # the line is closed
+    steps = _steps(text)
+    roads = Study().roads
+    _check_counts(steps, len(VARIANT_KEYS) * len(roads) * 2)
+    labels = {label for *_, label in steps}
+    for var in variants(paper_case()):
+        assert {
+            f"{var.label}, road {r}: {s}" for r in roads for s in ("sweep", "optimum")
+        } <= labels
 
 
 @pytest.mark.parametrize(("flags", "shown"), [([], True), (["--quiet"], False)])
 def test_study_driver_progress(flags, shown, monkeypatch, tmp_path, capsys) -> None:
-    def job(out, params, quick, progress):
-        with qio.reporting(progress, "the study"):
-            qio.report(1, 2, "half")
-        return None, []
-
+    """A real quick study driver (figure 2: sweeps, no optima) shows the study's steps."""
     stream = Tty()
     monkeypatch.setattr(sys, "stderr", stream)
-    assert study_driver(["--out", str(tmp_path), *flags], None, job) == 0
-    assert ("1/2" in stream.getvalue() and "the study: half" in stream.getvalue()) is shown
+    assert paper_driver_main(["--out", str(tmp_path), "--quick", *flags], ["fig2"]) == 0
+    text = stream.getvalue()
+    if not shown:
+        assert text == ""
+        return
+    steps = _steps(text)
+    sweeps = [label for *_, label in steps if label.endswith(": sweep")]
+    _check_counts(steps, len(sweeps))
+    assert {label.rsplit("road ", 1)[1] for label in sweeps} == {
+        f"{r}: sweep" for r in Study().roads
+    }
