@@ -115,9 +115,13 @@ def test_friction_lowers_travel():
 
 def test_result_fields():
     res = simulate(PC, Road.iso("B", length=200.0), 30.0, 0.3)
-    assert res.dt == DEFAULT_DT and res.steps == round(10 / DEFAULT_DT) + round(
-        200 / (30 / 3.6) / DEFAULT_DT
-    )
+    assert res.dt == DEFAULT_DT
+    # an ISO road is periodic: the run settles for DEFAULT_SETTLE = 10 s on it, then
+    # counts the time to drive its 200 m at 30 km/h; each is a whole number of steps,
+    # so within one step of the physical durations
+    drive = 200.0 / (30.0 / 3.6)
+    assert abs(res.steps * res.dt - (10.0 + drive)) <= res.dt
+    assert abs(res.window_s - drive) <= res.dt
     d = res.to_dict()
     assert set(d) >= {"sigma_a", "sigma_F", "sigma_uz", "steps", "wall_s", "lift_off_fraction"}
     assert res.gradient is None

@@ -11,7 +11,6 @@ import pytest
 
 from quartercar.cli import main
 from quartercar.parameters import Road
-from quartercar.response.shock import shock_metrics
 from quartercar.response.timedomain.run import simulate
 from quartercar.response.timedomain.trace import TRACE_COLUMNS
 
@@ -36,13 +35,22 @@ def test_trace_reproduces_the_statistics_of_the_run(paper, traced) -> None:
     # the suspension velocity is the rate of the travel (central differences)
     rate = np.gradient(tr.travel, traced.dt)[1:-1]
     assert np.max(np.abs(rate - tr.suspension_velocity[1:-1])) < 0.02 * np.std(rate)
-    # the same statistics as a run without trace, and its shock metrics are the trace's
+    # the same statistics as a run without trace, and its shock metrics are ISO 2631-1's
+    # definitions evaluated on the trace: VDV = (int a^4 dt)^(1/4), MTVV the largest
+    # 1 s running RMS (here by explicit windows, not cumulative sums), crest factor
+    # peak / RMS; rel 1e-9 allows for the summation order (cumulative sums lose
+    # ~eps * n digits over the n ~ 6000 samples)
     plain = simulate(paper, ROAD, 60.0, 0.3)
     assert plain.trace is None
     assert np.array_equal(plain.sigmas, traced.sigmas)
-    m = shock_metrics(tr.body_acceleration, traced.dt)
+    a = tr.body_acceleration
+    m = round(1.0 / traced.dt)
+    windows = np.lib.stride_tricks.sliding_window_view(a, m)
+    vdv = (traced.dt * np.sum(a**4)) ** 0.25
+    mtvv = np.sqrt(np.mean(windows**2, axis=1)).max()
+    crest = np.abs(a).max() / np.sqrt(np.mean(a**2))
     assert (plain.vdv, plain.mtvv, plain.crest_factor) == pytest.approx(
-        (m.vdv, m.mtvv, m.crest_factor), rel=1e-12
+        (vdv, mtvv, crest), rel=1e-9
     )
     assert plain.window_s == pytest.approx(ROAD.length / (60.0 / 3.6), rel=1e-9)
 

@@ -45,11 +45,20 @@ def test_tyre_filter_is_contact_patch_average() -> None:
     assert tyre_filter(3.0, 0.0) == 1.0
 
 
-def test_symbolic_and_numeric_agree() -> None:
+def test_symbolic_and_numeric_match_the_closed_form() -> None:
+    """S_zeta(omega) = S_d0 (omega / v)^-w / v * sinc^2(omega l / 2v), Omega0 = 1 rad/m.
+
+    rel 1e-12: rounding only (at omega = 1e-5 rad/s the sinc argument is 8e-8, where
+    the symbolic branch's series 1 - x^2/6 is exact to x^4/120 ~ 1e-31).
+    """
+    v, sd0, waviness, length = 12.0, 4e-6, 2.0, 0.2
     w = ca.SX.sym("w")
-    f = ca.Function("f", [w], [temporal_psd(w, 12.0, 4e-6, 2.0, 0.2)])
+    f = ca.Function("f", [w], [temporal_psd(w, v, sd0, waviness, length)])
     for x in (1e-5, 0.7, 30.0, 300.0):
-        assert float(f(x)) == pytest.approx(temporal_psd(x, 12.0, 4e-6, 2.0, 0.2), rel=1e-12)
+        arg = x * length / (2 * v)
+        ref = sd0 * (x / v) ** (-waviness) / v * (math.sin(arg) / arg) ** 2
+        assert float(f(x)) == pytest.approx(ref, rel=1e-12)
+        assert temporal_psd(x, v, sd0, waviness, length) == pytest.approx(ref, rel=1e-12)
 
 
 def test_band_limits_both_apply() -> None:
