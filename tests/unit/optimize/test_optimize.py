@@ -96,19 +96,42 @@ def test_active_travel_constraint(paper) -> None:
     assert o.Qz >= o.Qz_grid - 1e-6
 
 
-def test_ipopt_settings_reach_nlpsol(paper) -> None:
-    opts = IpoptSettings(tol=1e-7, max_iter=7, print_level=0).options("exact")
-    assert opts["ipopt.tol"] == 1e-7
-    assert opts["ipopt.max_iter"] == 7
-    assert opts["ipopt.hessian_approximation"] == "exact"
-    assert (
-        IpoptSettings(hessian_approximation="limited-memory").options("exact")[
-            "ipopt.hessian_approximation"
-        ]
-        == "limited-memory"
-    )
+def _ipopt_log(capfd, model, res, **settings) -> str:
+    """Ipopt's own report (print level 5) of the optimum of ``res``, set 1."""
+    capfd.readouterr()
+    optimize(model, res, weights=[(0.5, 0.5)], settings=IpoptSettings(print_level=5, **settings))
+    return capfd.readouterr().out
+
+
+def _ipopt_number(log: str, key: str) -> float:
+    """The last number Ipopt printed on the line starting with ``key`` (the unscaled one)."""
+    (line,) = [x for x in log.splitlines() if x.startswith(key)]
+    return float(line.split()[-1])
+
+
+def test_ipopt_settings_reach_nlpsol(paper, capfd) -> None:
+    """Each setting is seen in what Ipopt itself reports, not in the options dictionary."""
     model = LinearSpectral(paper)
     res = sweep(model, roads=[Road.iso("B")], speeds_kmh=[60.0])
+    # print_level: silent at 0, Ipopt's report at 5
+    capfd.readouterr()
+    optimize(model, res, weights=[(0.5, 0.5)], settings=IpoptSettings(print_level=0))
+    assert "EXIT:" not in capfd.readouterr().out
+    # tol: Ipopt stops once its overall NLP error is below tol, so a tighter tol
+    # gives a smaller error (and no fewer iterations)
+    loose = _ipopt_log(capfd, model, res, tol=1e-4)
+    tight = _ipopt_log(capfd, model, res, tol=1e-11)
+    assert "EXIT: Optimal Solution Found." in loose and "EXIT: Optimal Solution Found." in tight
+    assert _ipopt_number(loose, "Overall NLP error") <= 1e-4
+    assert _ipopt_number(tight, "Overall NLP error") <= 1e-11
+    assert _ipopt_number(tight, "Number of Iterations") >= _ipopt_number(
+        loose, "Number of Iterations"
+    )
+    # hessian_approximation: the exact Hessian is evaluated, the limited-memory one never
+    exact_log = _ipopt_log(capfd, model, res)
+    lbfgs_log = _ipopt_log(capfd, model, res, hessian_approximation="limited-memory")
+    assert _ipopt_number(exact_log, "Number of Lagrangian Hessian evaluations") > 0
+    assert _ipopt_number(lbfgs_log, "Number of Lagrangian Hessian evaluations") == 0
     # one iteration cannot converge: the option must have reached Ipopt
     with pytest.raises(SolverError, match=r"Maximum_Iterations_Exceeded.*grid optimum"):
         optimize(model, res, weights=[(0.5, 0.5)], settings=IpoptSettings(max_iter=1))
