@@ -95,6 +95,11 @@ def test_sigma_function_values_and_derivatives():
     assert np.allclose(np.asarray(fn(0.25)).ravel(), res.sigmas, rtol=1e-12)
     assert np.allclose(np.asarray(jac(0.25)).ravel(), res.gradient, rtol=1e-10)
     assert float(rev(0.25)) == pytest.approx(res.gradient.sum(), rel=1e-10)
+    # and the Jacobian is the slope of the values: central differences, as in
+    # test_gradient_matches_finite_differences (error O(h^2) plus rounding / h)
+    h = 1e-4
+    fd = (np.asarray(fn(0.25 + h)) - np.asarray(fn(0.25 - h))).ravel() / (2 * h)
+    assert np.allclose(np.asarray(jac(0.25)).ravel(), fd, rtol=1e-4)
 
 
 def test_lift_off_on_rough_road_and_tyre_never_pulls():
