@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pytest
 
 from quartercar.errors import ParameterError, SimulationDivergedError
@@ -55,6 +56,34 @@ def test_values_at_the_bounds_are_accepted(path: str) -> None:
             assert exc.path != path or "plausible range" not in str(exc), (path, value)
 
 
+#: Values the paper publishes (Lozia & Zdanowicz 2016, docs/model.md), typed from the paper.
+PAPER_VALUES = {
+    "vehicle.m1": 578.0,
+    "vehicle.m2": 69.5,
+    "vehicle.c2": 150.0,
+    "vehicle.g": 9.81,
+    "study.travel_limit": 0.12,
+}
+
+
+def test_the_ranges_hold_the_papers_values_and_every_iso_class() -> None:
+    """The ranges admit the published vehicle and every ISO 8608 class, A to H."""
+    from quartercar.parameters import Road
+
+    for key, value in PAPER_VALUES.items():
+        f = FIELDS[key]
+        assert f.low <= value <= f.high, key
+    base = paper_case()
+    assert {k: getattr(getattr(base, k.split(".")[0]), k.split(".")[1]) for k in PAPER_VALUES} == (
+        PAPER_VALUES
+    )
+    low, high = FIELDS["road.sd0"].low, FIELDS["road.sd0"].high
+    sd0 = [Road.iso(c).sd0 for c in "ABCDEFGH"]  # raises if a class is out of range
+    # ISO 8608: each class is 4 times the spectral level of the one before
+    assert sd0 == pytest.approx([sd0[0] * 4.0**i for i in range(8)], rel=1e-12)
+    assert low < sd0[0] and sd0[-1] < high
+
+
 def test_issue_cases_are_refused() -> None:
     with pytest.raises(ParameterError, match=re.escape("vehicle.m1 = 1e+30 kg is outside")):
         _with("vehicle.m1", 1e30)
@@ -92,12 +121,25 @@ def test_friction_option_is_checked_and_the_dt_advice_stays_sane() -> None:
     with pytest.raises(ParameterError, match=re.escape("friction = 1e+12 N exceeds")):
         base.updated({"nonlinear.friction": 1e12})
     stiff = base.updated({"nonlinear.friction": limit})
-    try:  # the stiffest friction allowed: the advised step must be a usable one
+    # the stiffest friction allowed: the default step is refused, and the advised one works
+    with pytest.raises(SimulationDivergedError, match="RK4 unstable") as exc:
         simulate(stiff, road, 60.0, 0.3)
-    except SimulationDivergedError as exc:
-        advised = float(re.search(r"dt <= ([0-9.e+-]+) s", str(exc)).group(1))
-        assert advised >= 1e-4
-        simulate(stiff, road, 60.0, 0.3, settings=Settings(dt=advised))
+    message = str(exc.value)
+    fastest = float(re.search(r"\|lambda\| = ([0-9.e+-]+) 1/s", message).group(1))
+    advised = float(re.search(r"dt <= ([0-9.e+-]+) s", message).group(1))
+    # closed form: at rest the friction acts as a damper F_T / v_eps in parallel with c1,
+    # and so stiff a damper gives an over-damped relative mode lambda = -c (1/m1 + 1/m2);
+    # the springs and the tyre damping c2 left out move it by ~(k/c + c2/m2)/|lambda| < 0.1 %,
+    # and the message rounds |lambda| to 4 digits (< 0.02 %)
+    v = base.vehicle
+    mk = np.linalg.solve(np.diag([v.m1, v.m2]), [[v.k1, -v.k1], [-v.k1, v.k1 + v.k2]])
+    c1 = 0.3 * 2 * v.m1 * np.sqrt(np.linalg.eigvals(mk).real.min())
+    c = c1 + limit / base.nonlinear.friction_smoothing
+    assert fastest == pytest.approx(c * (1 / v.m1 + 1 / v.m2), rel=2e-3)
+    # RK4 is stable on the negative real axis up to |lambda dt| = 2.785
+    assert 1e-4 <= advised <= 2.785 / fastest
+    res = simulate(stiff, road, 60.0, 0.3, settings=Settings(dt=advised))
+    assert np.isfinite([res.sigma_a, res.sigma_F, res.sigma_uz]).all() and res.sigma_a > 0
 
 
 def test_speed_is_bounded() -> None:

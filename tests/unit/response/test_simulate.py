@@ -100,6 +100,11 @@ def test_sigma_function_values_and_derivatives():
     assert np.allclose(np.asarray(fn(0.25)).ravel(), res.sigmas, rtol=1e-12)
     assert np.allclose(np.asarray(jac(0.25)).ravel(), res.gradient, rtol=1e-10)
     assert float(rev(0.25)) == pytest.approx(res.gradient.sum(), rel=1e-10)
+    # and the Jacobian is the slope of the values: central differences, as in
+    # test_gradient_matches_finite_differences (error O(h^2) plus rounding / h)
+    h = 1e-4
+    fd = (np.asarray(fn(0.25 + h)) - np.asarray(fn(0.25 - h))).ravel() / (2 * h)
+    assert np.allclose(np.asarray(jac(0.25)).ravel(), fd, rtol=1e-4)
 
 
 def test_lift_off_on_rough_road_and_tyre_never_pulls():
@@ -120,9 +125,13 @@ def test_friction_lowers_travel():
 
 def test_result_fields():
     res = simulate(PC, Road.iso("B", length=200.0), 30.0, 0.3)
-    assert res.dt == DEFAULT_DT and res.steps == round(10 / DEFAULT_DT) + round(
-        200 / (30 / 3.6) / DEFAULT_DT
-    )
+    assert res.dt == DEFAULT_DT
+    # an ISO road is periodic: the run settles for DEFAULT_SETTLE = 10 s on it, then
+    # counts the time to drive its 200 m at 30 km/h; each is a whole number of steps,
+    # so within one step of the physical durations
+    drive = 200.0 / (30.0 / 3.6)
+    assert abs(res.steps * res.dt - (10.0 + drive)) <= res.dt
+    assert abs(res.window_s - drive) <= res.dt
     d = res.to_dict()
     assert set(d) >= {"sigma_a", "sigma_F", "sigma_uz", "steps", "wall_s", "lift_off_fraction"}
     assert res.gradient is None
