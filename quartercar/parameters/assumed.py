@@ -5,6 +5,8 @@ wherever they are shown.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from quartercar.parameters.core import ISO_CLASSES, NonlinearParams, Params, Road, Study, Vehicle
 
 #: The paper-case values that are assumed (docs/model.md), with a reason.
@@ -48,7 +50,9 @@ def paper_case() -> Params:
 def is_paper_case(params: Params) -> bool:
     """True if ``params`` has the paper case's vehicle and non-linear characteristics.
 
-    The road and the study settings may differ (they are what a study varies).
+    The roads, the study settings and the dry friction ``F_T`` may differ:
+    they are what a study varies (the paper runs its non-linear model with
+    friction and without).
 
     Parameters
     ----------
@@ -56,7 +60,9 @@ def is_paper_case(params: Params) -> bool:
         The parameters of a run.
     """
     base = paper_case()
-    return params.vehicle == base.vehicle
+    friction = base.vehicle.nonlinear.friction
+    vehicle = params.vehicle
+    return vehicle.with_nonlinear(replace(vehicle.nonlinear, friction=friction)) == base.vehicle
 
 
 def case_name(params: Params) -> str:

@@ -51,9 +51,10 @@ class Vehicle:
     Masses, spring, tyre, and (in ``nonlinear``) the non-linear spring,
     damper, friction and tyre. Every value must lie in its plausible range
     (:data:`~quartercar.parameters.schema.FIELDS`); the derived ``omega01``
-    and ``c1kr`` must be finite and positive, the tyre characteristic must
-    exist and the dry friction must not exceed :data:`FRICTION_MAX_FRACTION`
-    of ``m1 g``.
+    and ``c1kr`` must be finite and positive and the dry friction must not
+    exceed :data:`FRICTION_MAX_FRACTION` of ``m1 g``. The non-linear tyre is
+    checked when a non-linear model takes its coefficients
+    (:meth:`NonlinearParams.tyre_coeffs`).
 
     Parameters
     ----------
@@ -104,8 +105,8 @@ class Vehicle:
                 f"vehicle: the derived omega01 = {omega01:g} rad/s and c1kr = {c1kr:g} N s/m "
                 "must be finite and positive (check m1, m2, k1, k2)"
             )
-        # the tyre characteristic must exist for this vehicle, and friction must not lock it
-        self.nonlinear.tyre_coeffs(self)
+        # dry friction must not lock the damper (the non-linear tyre is checked where
+        # the non-linear model takes its coefficients: NonlinearParams.tyre_coeffs)
         limit = FRICTION_MAX_FRACTION * self.m1 * self.g
         if self.nonlinear.friction > limit:
             raise ParameterError(

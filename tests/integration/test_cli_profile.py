@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -27,11 +28,11 @@ def _json(capsys, argv) -> dict:
 def test_optimize_on_a_profile_is_the_api_optimum_on_that_profile(capsys, model) -> None:
     data = _json(capsys, ["optimize", "--model", model, *FLAGS, "--weights", "0.5", "0.5"])
     (row,) = data["results"]
-    params = paper_case()
+    study = Study(speeds_kmh=(60.0,), gamma_step=0.1, weights=((0.5, 0.5),))
+    params = replace(paper_case(), study=study)
     road = RoadProfile.from_file(TRACK, "mm")
     m = SimulatedModel(params, "linear") if model == "linear" else make_model(model, params)
-    study = Study(speeds_kmh=(60.0,), gamma_step=0.1, weights=((0.5, 0.5),))
-    (ref,) = optimize(m, sweep(m, roads=[road], study=study), [(0.5, 0.5)])
+    (ref,) = optimize(m, sweep(m, roads=[road]), [(0.5, 0.5)])
     assert row["gamma"] == pytest.approx(ref.gamma, abs=1e-9)
     assert row["road"] == road.name == str(TRACK)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -17,8 +18,8 @@ ROADS = [Road.iso("B", length=200.0, seed=4), Road.iso("D", length=200.0, seed=4
 
 
 def _sweep(params, executor=None) -> np.ndarray:
-    model = make_model("nonlinear", params, executor=executor)
-    return sweep(model, roads=ROADS, speeds_kmh=[30.0, 90.0], study=STUDY).sigma
+    model = make_model("nonlinear", replace(params, study=STUDY), executor=executor)
+    return sweep(model, roads=ROADS, speeds_kmh=[30.0, 90.0]).sigma
 
 
 def test_process_pool_gives_bit_identical_results(paper) -> None:
@@ -29,11 +30,12 @@ def test_process_pool_gives_bit_identical_results(paper) -> None:
 
 
 def test_one_case_is_split_across_workers(paper) -> None:
-    model = make_model("nonlinear", paper)
-    serial = sweep(model, roads=ROADS[:1], speeds_kmh=[30.0], study=STUDY).sigma
+    params = replace(paper, study=STUDY)
+    model = make_model("nonlinear", params)
+    serial = sweep(model, roads=ROADS[:1], speeds_kmh=[30.0]).sigma
     with ProcessPoolExecutor(2) as ex:
-        model = make_model("nonlinear", paper, executor=ex)
-        parallel = sweep(model, roads=ROADS[:1], speeds_kmh=[30.0], study=STUDY).sigma
+        model = make_model("nonlinear", params, executor=ex)
+        parallel = sweep(model, roads=ROADS[:1], speeds_kmh=[30.0]).sigma
     np.testing.assert_array_equal(serial, parallel)
 
 

@@ -101,7 +101,7 @@ def test_paper_progress(flags, shown, monkeypatch, tmp_path, capsys) -> None:
         return
     assert text.endswith("\n")  # the line is closed
     steps = _steps(text)
-    roads = Study().roads
+    roads = Study().road_names
     _check_counts(steps, len(VARIANT_KEYS) * len(roads) * 2)
     labels = {label for *_, label in steps}
     for var in variants(paper_case()):
@@ -124,5 +124,5 @@ def test_study_driver_progress(flags, shown, monkeypatch, tmp_path, capsys) -> N
     sweeps = [label for *_, label in steps if label.endswith(": sweep")]
     _check_counts(steps, len(sweeps))
     assert {label.rsplit("road ", 1)[1] for label in sweeps} == {
-        f"{r}: sweep" for r in Study().roads
+        f"{r}: sweep" for r in Study().road_names
     }

@@ -29,7 +29,7 @@ def test_a_parameter_file_is_named_hashed_and_copied_into_the_output(capsys) -> 
         "sha256": hashlib.sha256(CAR.read_bytes()).hexdigest(),
     }
     assert prov["parameters"]["vehicle"]["m1"] == 420.0  # the file's value
-    assert prov["parameters"]["study"]["roads"] == ["B", "C"]
+    assert [r["name"] for r in prov["parameters"]["study"]["roads"]] == ["B", "C"]
     assert prov["casadi_version"] == casadi.__version__
     assert datetime.fromisoformat(prov["time_utc"]).tzinfo is not None
 
@@ -41,8 +41,10 @@ def test_the_model_options_are_recorded(capsys) -> None:
     flags = ["--road", "B", "--speed", "30", "--length", "300", "--friction", "0"]
     data = _json(capsys, ["sweep", "--model", "nonlinear", *flags, "--gamma-step", "0.25"])
     opts = data["provenance"]["model_options"]
-    assert opts["friction"] == 0.0 and opts["dt"] == pytest.approx(2e-3)
-    assert data["provenance"]["parameters"]["road"]["length"] == 300.0  # --length sets the road
+    assert opts["model"] == "nonlinear" and opts["dt"] == pytest.approx(2e-3)
+    parameters = data["provenance"]["parameters"]
+    assert parameters["vehicle"]["nonlinear"]["friction"] == 0.0  # --friction sets the vehicle's
+    assert [r["length"] for r in parameters["study"]["roads"]] == [300.0]  # --length, the road's
     lin = _json(capsys, ["sweep", "--road", "C", "--speed", "60", "--comfort", "iso2631"])
     assert lin["provenance"]["model_options"]["weighting"] == "iso2631"
 

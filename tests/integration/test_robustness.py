@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from quartercar.parameters.settings import Settings
-
 import math
 import os
 import signal
@@ -21,8 +19,8 @@ from hypothesis import strategies as st
 import quartercar.cli.app as cli
 from quartercar.errors import ParameterError
 from quartercar.parameters import Road, Vehicle
+from quartercar.parameters.settings import DEFAULT_DT, DEFAULT_SETTLE, Settings
 from quartercar.response import simulate
-from quartercar.parameters.settings import DEFAULT_DT, DEFAULT_SETTLE
 from quartercar.road import RoadProfile, random_profile
 
 SHORT = settings(
@@ -156,9 +154,8 @@ NONLINEAR_INPUTS = {
 
 
 def _case(paper, m1, m2, k1, c2):
-    vehicle = Vehicle(m1=m1, m2=m2, k1=k1, k2=2e5, c2=c2)
     nl = replace(paper.nonlinear, tyre_static_deflection=(m1 + m2) * 9.81 / 2e5)
-    return replace(paper, vehicle=vehicle, nonlinear=nl)
+    return replace(paper, vehicle=Vehicle(m1=m1, m2=m2, k1=k1, k2=2e5, c2=c2, nonlinear=nl))
 
 
 @pytest.mark.filterwarnings("ignore::quartercar.errors.QuartercarWarning")  # lift-off
@@ -198,7 +195,8 @@ def test_nonlinear_refuses_a_road_too_short_for_the_statistics(
     params = _case(paper, m1, m2, k1, c2)
     length = 0.5 * speed / 3.6 * min(DEFAULT_SETTLE, 5 / _f01(m1, m2, k1, 2e5))
     with pytest.raises(ParameterError, match="road"):
-        simulate(params, Road.iso(road, length=length), speed, gamma, friction=friction)
+        params = params.updated({"nonlinear.friction": friction})
+        simulate(params, Road.iso(road, length=length), speed, gamma)
 
 
 flag_values = st.one_of(
@@ -230,10 +228,15 @@ def test_random_cli_values_never_crash(flag: str, value: str) -> None:
     [
         (["sweep", "--gamma-step", "1e-300"], "grid points; at most"),
         (["simulate", "--speed", "1e-9"], "RK4 steps (at most"),
-        (["simulate", "--length", "1e12"], "--length = 1e+12 m is outside its plausible range"),
+        (["simulate", "--length", "1e12"], "--length expects a positive number from 1 to 1e+06 m"),
     ],
 )
 def test_runaway_sizes_are_refused(capsys, argv, fragment) -> None:
-    """Typos that would take forever or exhaust memory get a clear error at once."""
-    assert cli.main(argv) == 2
+    """Typos that would take forever or exhaust memory get a clear error at once
+    (a flag outside its field's range is refused by the parser itself)."""
+    try:
+        code = cli.main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    assert code == 2
     assert fragment in capsys.readouterr().err
