@@ -1,15 +1,11 @@
-"""One name, one unit: the unit table of every quantity quartercar reports, and
-:class:`Result`, the base class of every result object (``to_dict()``,
-``units()``, a readable ``repr``, ``plot()`` where a figure exists)."""
+"""One name, one unit: the unit table of every quantity quartercar reports
+(the result objects' base is :class:`quartercar.results.Result`)."""
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
-import numpy as np
-
-__all__ = ["UNITS", "Result", "unit", "units_of"]
+__all__ = ["UNITS", "unit", "units_of"]
 
 #: The unit of every reported quantity, by its key (SI; speeds in km/h).
 UNITS: dict[str, str] = {
@@ -31,14 +27,14 @@ UNITS: dict[str, str] = {
     "window_s": "s",
     "notes": "-",
     "decimate": "-",
-    "t_s": "s",
-    "zeta_m": "m",
-    "z1_m": "m",
-    "z2_m": "m",
-    "travel_m": "m",
-    "suspension_velocity_m_s": "m/s",
-    "body_acceleration_m_s2": "m/s^2",
-    "tyre_force_N": "N",
+    "t": "s",
+    "zeta": "m",
+    "z1": "m",
+    "z2": "m",
+    "travel": "m",
+    "suspension_velocity": "m/s",
+    "body_acceleration": "m/s^2",
+    "tyre_force": "N",
     # measured components
     "damper_scale": "-",
     "c_equivalent": "N s/m",
@@ -98,6 +94,17 @@ UNITS: dict[str, str] = {
     "settle": "s",
     "steps": "-",
     "wall_s": "s",
+    # usage-profile design results
+    "design": "SI unit of each variable",
+    "own_design": "SI unit of each variable",
+    "lift_off_limit": "-",
+    # road classification
+    "iri": "m/km",
+    "iso_class": "-",
+    "spacing": "m",
+    "band": "cycles/m",
+    "start": "m",
+    "end": "m",
     # sensitivity
     "d_gamma_d": "1/unit of the parameter",
     "elasticity": "-",
@@ -123,66 +130,3 @@ def unit(key: str) -> str | None:
 def units_of(keys: Any) -> dict[str, str]:
     """The units of those ``keys`` that have one (:func:`unit`)."""
     return {k: u for k in keys if (u := unit(k)) is not None}
-
-
-def _plain(value: Any) -> Any:
-    """numpy scalars and arrays as Python numbers and lists, recursively."""
-    if isinstance(value, Result):
-        return value.to_dict()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        name = getattr(value, "name", None)
-        return name if isinstance(name, str) else _plain(dataclasses.asdict(value))
-    return value
-
-
-def _short(value: Any) -> str:
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    if isinstance(value, np.ndarray):
-        return f"array{value.shape}"
-    if isinstance(value, (list, tuple)) and len(value) > 4:
-        return f"[{len(value)} items]"
-    return repr(value)
-
-
-class Result:
-    """Base class of every result object (a frozen dataclass).
-
-    ``to_dict()`` gives the JSON-ready fields (SI units, speeds in km/h),
-    ``units()`` their units from :data:`UNITS`, ``repr`` a one-line summary
-    and ``plot()`` the result's figure where it has one.
-    """
-
-    def _extra(self) -> dict[str, Any]:
-        """Derived values added to :meth:`to_dict` (override)."""
-        return {}
-
-    def to_dict(self) -> dict[str, Any]:
-        """The fields (and derived values) as a JSON-ready dict."""
-        data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}  # type: ignore[arg-type]
-        data.update(self._extra())
-        return _plain(data)
-
-    def units(self) -> dict[str, str]:
-        """The unit of each key of :meth:`to_dict` that carries one."""
-        return units_of(self.to_dict())
-
-    def __repr__(self) -> str:
-        parts = [
-            f"{f.name}={_short(getattr(self, f.name))}"
-            for f in dataclasses.fields(self)  # type: ignore[arg-type]
-            if f.repr
-        ]
-        return f"{type(self).__name__}({', '.join(parts)})"
-
-    def plot(self, ax: Any = None) -> Any:
-        """The result's figure; results without one say so."""
-        raise NotImplementedError(f"{type(self).__name__} has no figure")

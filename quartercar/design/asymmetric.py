@@ -66,7 +66,7 @@ from quartercar.response.timedomain.callback import MemoisedSigma
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
 from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import simulate_sweep
-from quartercar.units import Result
+from quartercar.results import Result
 
 _IC = NONLINEAR_PARAMS.index("compression_factor")
 

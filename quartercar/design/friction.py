@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -17,7 +17,7 @@ from quartercar.optimize.sweep import sweep
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.base import ResponseModel
-from quartercar.units import Result
+from quartercar.results import Result, text_table
 
 ModelFactory = Callable[..., ResponseModel]
 
@@ -53,31 +53,64 @@ class FrictionSweep(Result):
     feasible: np.ndarray
     c1kr: float
 
-    def to_dict(self) -> dict[str, Any]:
-        """The fields as a JSON-ready dict (SI units, speeds in km/h)."""
-        return {
-            "friction": self.friction.tolist(),
-            "roads": list(self.roads),
-            "speeds_kmh": list(self.speeds_kmh),
-            "weights": list(self.weights),
-            "gamma": self.gamma.tolist(),
-            "gamma_grid": self.gamma_grid.tolist(),
-            "feasible": self.feasible.tolist(),
-            "c1kr": self.c1kr,
-        }
+    def table(self) -> list[dict[str, Any]]:
+        """One row per friction, road and speed: the NLP and grid optimum, feasibility."""
+        return [
+            {"friction": float(f), "road": road, "speed_kmh": float(v),
+             "gamma": float(self.gamma[i, r, k]), "gamma_grid": float(self.gamma_grid[i, r, k]),
+             "feasible": bool(self.feasible[i, r, k])}
+            for i, f in enumerate(self.friction)
+            for r, road in enumerate(self.roads)
+            for k, v in enumerate(self.speeds_kmh)
+        ]  # fmt: skip
 
-    def plot(self, axes: Any = None) -> Any:
-        """The figure of this result (:func:`quartercar.plotting.plot_friction_sweep`)."""
+    def _summary_head(self) -> list[str]:
+        w = self.weights
+        return [f"optimum gamma* (Ipopt) against dry friction F_T, weights {w[0]:g}/{w[1]:g}"]
+
+    def _summary_body(self) -> str:
+        rows = []
+        for i, f in enumerate(self.friction):
+            for r, road in enumerate(self.roads):
+                rows.append(
+                    [f, road]
+                    + [
+                        round(float(self.gamma[i, r, v]), 4)
+                        if self.feasible[i, r, v]
+                        else f"{self.gamma[i, r, v]:.3f} (infeasible)"
+                        for v in range(len(self.speeds_kmh))
+                    ]
+                )
+        return text_table(["F_T N", "road", *[f"{v:g} km/h" for v in self.speeds_kmh]], rows)
+
+    def plot(self, ax: Any = None) -> Any:
+        """The figure of this result on one axes per road ``ax``
+        (:func:`quartercar.plotting.plot_friction_sweep`)."""
         from quartercar.plotting.design import plot_friction_sweep
 
-        return plot_friction_sweep(self, axes)
+        return plot_friction_sweep(self, ax)
 
 
-def _run_case(task: tuple) -> tuple[list[Optimum], float]:
-    factory, params, kwargs, roads, speeds, study, weights = task
-    model = factory(params, **kwargs)
-    res = sweep(model, roads=roads, speeds_kmh=speeds, study=study)
-    return optimize(model, res, [weights], study.travel_limit), res.c1kr
+class CaseTask(NamedTuple):
+    """One model's sweep and optima, run in a worker (:func:`_run_case`).
+
+    ``options`` are the factory's keyword arguments of this case, e.g.
+    ``{"friction": F_T}`` (a friction sweep) or ``{"length": L}`` (a spread).
+    """
+
+    factory: ModelFactory
+    params: Params
+    options: dict[str, float]
+    roads: tuple[Road, ...]
+    speeds_kmh: tuple[float, ...]
+    study: Study
+    weights: tuple[float, float]
+
+
+def _run_case(task: CaseTask) -> tuple[list[Optimum], float]:
+    model = task.factory(task.params, **task.options)
+    res = sweep(model, roads=task.roads, speeds_kmh=task.speeds_kmh, study=task.study)
+    return list(optimize(model, res, [task.weights], task.study.travel_limit)), res.c1kr
 
 
 def friction_sweep(
@@ -113,9 +146,8 @@ def friction_sweep(
     Study(weights=(tuple(weights),))
     roads = tuple(roads or [params.road.with_class(r) for r in study.roads])
     speeds = tuple(float(v) for v in (speeds_kmh or study.speeds_kmh))
-    tasks = [
-        (factory, params, {"friction": float(x)}, roads, speeds, study, tuple(weights)) for x in f
-    ]
+    w = (float(weights[0]), float(weights[1]))
+    tasks = [CaseTask(factory, params, {"friction": float(x)}, roads, speeds, study, w) for x in f]
     outs = run_all(_run_case, tasks, executor)
     shape = (f.size, len(roads), len(speeds))
     gamma = np.empty(shape)

@@ -14,7 +14,7 @@ from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import sweep
 from quartercar.parameters.core import Road, Study
 from quartercar.response.base import ResponseModel
-from quartercar.units import Result
+from quartercar.results import Result, text_table
 
 
 @dataclass(frozen=True, repr=False)
@@ -45,17 +45,23 @@ class ParetoFront(Result):
     sigma_F: np.ndarray
     optima: list[Optimum]
 
-    def to_dict(self) -> dict[str, Any]:
-        """The fields as a JSON-ready dict (SI units, speeds in km/h)."""
-        return {
-            "model": self.model,
-            "road": self.road,
-            "speed_kmh": self.speed_kmh,
-            "gammas": self.gammas.tolist(),
-            "sigma_a": self.sigma_a.tolist(),
-            "sigma_F": self.sigma_F.tolist(),
-            "optima": [o.to_dict() for o in self.optima],
-        }
+    def table(self) -> list[dict[str, Any]]:
+        """One row per optimum along the front (every field of :class:`Optimum`)."""
+        return [o.to_dict() for o in self.optima]
+
+    def _summary_head(self) -> list[str]:
+        return [
+            f"{self.model} model, road {self.road}, {self.speed_kmh:g} km/h: "
+            "optima along the Pareto front"
+        ]
+
+    def _summary_body(self) -> str:
+        rows = [
+            [f"{o.weights[0]:g}/{o.weights[1]:g}", round(o.gamma, 4), o.sigma_a, o.sigma_F,
+             o.feasible]
+            for o in self.optima
+        ]  # fmt: skip
+        return text_table(["wk/wb", "gamma", "sigma_a m/s2", "sigma_F N", "feasible"], rows)
 
     def plot(self, ax: Any = None) -> Any:
         """The figure of this result (:func:`quartercar.plotting.plot_pareto`)."""
@@ -93,5 +99,5 @@ def pareto_front(
     optima = optimize(model, res, weights, study.travel_limit)
     s = res.sigma[0, 0]
     return ParetoFront(
-        model.name, road.name, float(speed_kmh), res.gammas, s[:, 0], s[:, 1], optima
+        model.name, road.name, float(speed_kmh), res.gammas, s[:, 0], s[:, 1], list(optima)
     )

@@ -12,11 +12,11 @@ from typing import Any
 
 import numpy as np
 
-from quartercar.design.friction import ModelFactory, _run_case
+from quartercar.design.friction import CaseTask, ModelFactory, _run_case
 from quartercar.errors import ParameterError
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Params, Road, Study
-from quartercar.units import Result
+from quartercar.results import Result
 
 
 @dataclass(frozen=True, repr=False)
@@ -110,14 +110,14 @@ def optimum_spread(
         for k in range(n_realisations):
             rd = replace(road, seed=first_seed + k, length=float(length))
             tasks.append(
-                (
+                CaseTask(
                     factory,
                     replace(params, road=rd),
                     {"length": float(length)},
-                    [rd],
-                    [float(speed_kmh)],
+                    (rd,),
+                    (float(speed_kmh),),
                     study,
-                    tuple(weights),
+                    (float(weights[0]), float(weights[1])),
                 )
             )
     outs = run_all(_run_case, tasks, executor)

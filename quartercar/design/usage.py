@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -31,6 +31,7 @@ from quartercar.errors import ParameterError, SolverError
 from quartercar.optimize.nlp import IpoptSettings, run_ipopt
 from quartercar.parameters.core import Params
 from quartercar.parameters.usage import UsageProfile
+from quartercar.results import Result, text_table
 from quartercar.units import units_of
 
 #: Tolerance [% of J] of "the NLP's J is not below the best grid point's".
@@ -39,8 +40,8 @@ J_TOLERANCE = 1e-6
 N_REFINED_STARTS = 3
 
 
-@dataclass(frozen=True)
-class CaseDesign:
+@dataclass(frozen=True, repr=False)
+class CaseDesign(Result):
     """How one case fares with the design, beside its own optimum.
 
     Attributes
@@ -81,24 +82,6 @@ class CaseDesign:
     own_Qz: float | None
     own_design: dict[str, float] = field(default_factory=dict)
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready fields (SI units, speed in km/h)."""
-        return {
-            "road": self.road,
-            "speed_kmh": self.speed_kmh,
-            "extra_mass": self.extra_mass,
-            "probability": self.probability,
-            "sigma_a": self.sigma_a,
-            "sigma_F": self.sigma_F,
-            "sigma_uz": self.sigma_uz,
-            "Qz": self.Qz,
-            "travel_ok": self.travel_ok,
-            "lift_off_probability": self.lift_off_probability,
-            "own_gamma": self.own_gamma,
-            "own_Qz": self.own_Qz,
-            "own_design": dict(self.own_design),
-        }
-
 
 #: The keys whose units :meth:`DesignResult.units` gives.
 _UNIT_KEYS = (
@@ -133,8 +116,8 @@ _UNIT_KEYS = (
 )
 
 
-@dataclass(frozen=True)
-class DesignResult:
+@dataclass(frozen=True, repr=False)
+class DesignResult(Result):
     """The design for a usage profile.
 
     Attributes
@@ -195,37 +178,60 @@ class DesignResult:
     sections: dict[str, dict[str, list]] = field(default_factory=dict, repr=False)
     wall_s: float = 0.0
 
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON object (keys ``design, gamma, objective, cases, multipliers, grid``)."""
-        return {
-            "model": self.model,
-            "design": dict(self.design),
-            "gamma": self.gamma,
-            "c1kr": self.c1kr,
-            "c_equivalent": self.c_equivalent,
-            "objective": self.objective,
-            "cases": [c.to_dict() for c in self.cases],
-            "multipliers": self.multipliers,
-            "grid": self.grid,
-            "travel_limit": self.travel_limit,
-            "lift_off_limit": self.lift_off_limit,
-            "solver_status": self.solver_status,
-            "agrees_with_grid": self.agrees_with_grid,
-            "wall_s": self.wall_s,
-        }
+    _hidden: ClassVar[tuple[str, ...]] = ("sections",)
 
     def units(self) -> dict[str, str]:
-        """Units of the fields of :meth:`to_dict` and of the design variables."""
-        return units_of(_UNIT_KEYS)
+        """Units of the fields of :meth:`to_dict`, of the design variables and the columns."""
+        return {**super().units(), **units_of(_UNIT_KEYS)}
 
-    def plot(self, axes: Any = None) -> Any:
-        """J along each variable and each case's Qz beside its own optimum.
+    def table(self) -> list[dict[str, Any]]:
+        """One row per case (:class:`CaseDesign`, without ``own_design``)."""
+        return [{k: v for k, v in c.to_dict().items() if k != "own_design"} for c in self.cases]
+
+    def _summary_head(self) -> list[str]:
+        design = ", ".join(f"{k} = {v:.6g}" for k, v in self.design.items())
+        crit = f"c1kr = {self.c1kr:.1f} N s/m of the empty vehicle"
+        if self.c_equivalent is None:
+            gamma = f"gamma = {self.gamma:.4f} ({crit})"
+        else:
+            gamma = (
+                f"equivalent gamma = {self.gamma:.4f} (the table's c_eq = "
+                f"{self.c_equivalent:.1f} N s/m at scale 1, {crit})"
+            )
+        head = [
+            f"{self.model} model: {design}; {gamma}",
+            f"J = {self.objective:.4f} % ({self.solver_status}); {self.grid['kind']} best "
+            f"J = {self.grid['objective']:.4f} % at "
+            + ", ".join(f"{k} = {v:.6g}" for k, v in self.grid["design"].items()),
+        ]
+        m = self.multipliers
+        if m["travel"]:
+            head.append(
+                f"travel limit active: J gains {m['travel_dJ_per_mm']:.4g} % per mm of r_zg"
+            )
+        for b in m["bounds"]:
+            head.append(f"bound active: {b['variable']} at its {b['side']} bound")
+        return head
+
+    def _summary_body(self) -> str:
+        rows = [
+            [c.road, c.speed_kmh, c.extra_mass, round(c.probability, 4), c.sigma_a, c.sigma_F,
+             c.sigma_uz, c.Qz, c.travel_ok, c.lift_off_probability,
+             "-" if c.own_gamma is None else round(c.own_gamma, 4),
+             "-" if c.own_Qz is None else c.own_Qz]
+            for c in self.cases
+        ]  # fmt: skip
+        heads = ["road", "km/h", "+kg", "p", "sigma_a", "sigma_F", "sigma_uz", "Qz %", "travel"]
+        return text_table([*heads, "P lift-off", "own gamma", "own Qz %"], rows)
+
+    def plot(self, ax: Any = None) -> Any:
+        """J along each variable and each case's Qz beside its own optimum (on axes ``ax``).
 
         See :func:`quartercar.plotting.usage.plot_design`; returns the figure.
         """
         from quartercar.plotting.usage import plot_design
 
-        return plot_design(self, axes)
+        return plot_design(self, ax)
 
 
 def _options(settings: IpoptSettings, hessian: str) -> dict[str, Any]:

@@ -4,9 +4,10 @@ Ipopt NLP, each checking the other (:class:`Optimum`).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Any
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
@@ -24,7 +25,7 @@ from quartercar.optimize.sweep import SweepResult
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Study
 from quartercar.response.base import ResponseModel
-from quartercar.units import Result
+from quartercar.results import Result, text_table
 
 
 @dataclass(frozen=True, repr=False)
@@ -105,6 +106,163 @@ class Optimum(Result):
     def _extra(self) -> dict[str, Any]:
         return {"has_friction": self.has_friction, "travel_active": self.travel_active}
 
+    def plot(self, ax: Any = None, sweep: SweepResult | None = None) -> Any:
+        """Qz against gamma with this optimum marked (the NLP's and the grid's).
+
+        With ``sweep`` (the sweep it came from) the Qz curves of its road are
+        drawn (:func:`quartercar.plotting.sweep.plot_qz`); without it, the two
+        optima alone. Draws on ``ax`` (default: a new figure); returns the figure.
+        """
+        from quartercar.plotting.sweep import plot_optimum
+
+        return plot_optimum(self, ax, sweep)
+
+
+class _Problem(NamedTuple):
+    """The Ipopt problem of one case (the arguments of :func:`solve_nlp` before ``x0``)."""
+
+    fn: Any
+    p: Any
+    norm: Any
+    weights: tuple[float, float]
+    r_zg: float
+    gamma_min: float
+    gamma_max: float
+
+
+class _CaseTask(NamedTuple):
+    """One case's optima computed in a worker (:func:`_case_optima`'s arguments)."""
+
+    model: ResponseModel
+    result: SweepResult
+    i: int
+    j: int
+    weights: tuple[tuple[float, float], ...]
+    r_zg: float
+    settings: IpoptSettings
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class Optima(Result, Sequence[Optimum]):
+    """The optima of a sweep: a sequence of :class:`Optimum`, by road, speed, weight set.
+
+    Iterating, ``len`` and indexing give the optima; ``to_dict()``,
+    ``table()``, ``summary()`` and ``plot()`` render them all.
+
+    Attributes
+    ----------
+    results : tuple of Optimum
+        The optima.
+    model : str
+        ``"linear"`` or ``"nonlinear"``.
+    omega01 : float
+        Lower undamped natural frequency [rad/s] of the linear model.
+    c1kr : float
+        Critical damping [N s/m].
+    travel_limit : float
+        ``r_zg`` [m].
+    gamma_min, gamma_max : float
+        The gamma domain [-].
+    speeds_kmh : tuple of float
+        The speeds studied together [km/h] (Qz's offsets depend on them).
+    sweep : SweepResult or None
+        The sweep they came from (for the figure; not in :meth:`to_dict`).
+    """
+
+    results: tuple[Optimum, ...]
+    model: str
+    omega01: float
+    c1kr: float
+    travel_limit: float
+    gamma_min: float
+    gamma_max: float
+    speeds_kmh: tuple[float, ...]
+    sweep: SweepResult | None = field(default=None, repr=False)
+
+    _hidden: ClassVar[tuple[str, ...]] = ("sweep",)
+
+    def __len__(self) -> int:
+        return len(self.results)
+
+    def __getitem__(self, index: Any) -> Any:
+        return list(self.results)[index] if isinstance(index, slice) else self.results[index]
+
+    def __iter__(self) -> Iterator[Optimum]:
+        return iter(self.results)
+
+    def table(self) -> list[dict[str, Any]]:
+        """One row per optimum: every field of :class:`Optimum` (``weights`` as a list)."""
+        return [o.to_dict() for o in self.results]
+
+    def _summary_head(self) -> list[str]:
+        return [
+            f"{self.model} model optimum (gamma: Ipopt NLP, gamma_grid: grid sweep)",
+            f"omega01 = {self.omega01:.4f} rad/s, f01 = {self.omega01 / (2 * math.pi):.4f} Hz, "
+            f"c1kr = {self.c1kr:.1f} N s/m",
+            *self._weighting_line(),
+        ]
+
+    def _weighting_line(self) -> list[str]:
+        if self.sweep is None or self.sweep.weighting == "none":
+            return []
+        return ["sigma_a is the ISO 2631-1 W_k-weighted body acceleration (--comfort iso2631)"]
+
+    def summary(self, context: Sequence[str] = ()) -> str:
+        """The optima's table under the header lines and ``context``, then notes on
+        infeasible, on-bound and NLP-against-grid cases (:meth:`Result.summary`)."""
+        speeds = ", ".join(f"{v:g}" for v in self.speeds_kmh)
+        qz_line = f"Qz: WP shifts over the speeds studied together ({speeds} km/h; see --help)"
+        return super().summary([*context, qz_line])
+
+    def _summary_body(self) -> str:
+        rows = [
+            [o.road, o.speed_kmh, f"{o.weights[0]:g}/{o.weights[1]:g}", round(o.gamma, 4),
+             o.gamma_grid, o.c1, o.Qz, o.feasible, o.solver_status]
+            for o in self.results
+        ]  # fmt: skip
+        heads = ["road", "V km/h", "wk/wb", "gamma", "gamma_grid", "c1 N s/m", "Qz %"]
+        return text_table([*heads, "feasible", "Ipopt"], rows)
+
+    def _summary_notes(self) -> list[str]:
+        lo, hi, r_zg = self.gamma_min, self.gamma_max, self.travel_limit
+        notes = []
+        for o in self.results:
+            if not o.feasible:
+                notes.append(
+                    f"road {o.road}, {o.speed_kmh:g} km/h: INFEASIBLE, no gamma in "
+                    f"[{lo:g}, {hi:g}] meets 6 sigma_uz <= {r_zg:g} m; closest gamma = "
+                    f"{o.gamma:.3f} (6 sigma_uz = {6 * o.sigma_uz:.4f} m)"
+                )
+            elif o.on_bound:
+                notes.append(
+                    f"road {o.road}, {o.speed_kmh:g} km/h, weights {o.weights[0]:g}/"
+                    f"{o.weights[1]:g}: the optimum gamma = {o.gamma:.4f} lies ON THE BOUND of "
+                    f"the domain [{lo:g}, {hi:g}]; the true optimum may lie beyond "
+                    "(widen --gamma-min/--gamma-max)"
+                )
+            if not o.agrees_with_grid:
+                notes.append(
+                    f"road {o.road}, {o.speed_kmh:g} km/h: NLP gamma {o.gamma:.4f} disagrees "
+                    f"with grid gamma {o.gamma_grid:.3f}"
+                )
+        return notes
+
+    def plot(self, ax: Any = None) -> Any:
+        """sigma_a, sigma_F, sigma_uz and Qz against gamma per road, the optima marked.
+
+        Needs the sweep (``optimize`` keeps it); without it, each optimum alone
+        (:meth:`Optimum.plot`) on ``ax``. Returns the figure.
+        """
+        from quartercar.plotting.sweep import plot_optimum, plot_sweep_qz
+
+        if self.sweep is not None and ax is None:
+            return plot_sweep_qz(self.sweep, None, self.results)
+        fig = None
+        for o in self.results:
+            fig = plot_optimum(o, ax, self.sweep)
+            ax = fig.axes[0] if ax is None else ax
+        return fig
+
 
 def optimize(
     model: ResponseModel,
@@ -112,7 +270,7 @@ def optimize(
     weights: Sequence[tuple[float, float]] | None = None,
     travel_limit: float | None = None,
     settings: IpoptSettings = IpoptSettings(),
-) -> list[Optimum]:
+) -> Optima:
     """Grid and NLP optimum for every road, speed and weight set of a sweep.
 
     Parameters
@@ -128,8 +286,8 @@ def optimize(
 
     Returns
     -------
-    list of Optimum
-        Ordered by road, speed, weight set.
+    Optima
+        A sequence of :class:`Optimum`, ordered by road, speed, weight set.
 
     Raises
     ------
@@ -145,14 +303,25 @@ def optimize(
     if executor is not None and len(cases) > 1:
         # the cases' NLPs run where the sweep ran, each on its own simulations
         worker = model.detached()
-        tasks = [(worker, result, i, j, weights, r_zg, settings) for i, j in cases]
+        tasks = [_CaseTask(worker, result, i, j, weights, r_zg, settings) for i, j in cases]
         parts = run_all(_case_task, tasks, executor)
     else:
         parts = [_case_optima(model, result, i, j, weights, r_zg, settings) for i, j in cases]
-    return [o for part in parts for o in part]
+    g = result.gammas
+    return Optima(
+        results=tuple(o for part in parts for o in part),
+        model=result.model,
+        omega01=result.omega01,
+        c1kr=result.c1kr,
+        travel_limit=r_zg,
+        gamma_min=float(g[0]),
+        gamma_max=float(g[-1]),
+        speeds_kmh=result.speeds_kmh,
+        sweep=replace(result, weights=weights, travel_limit=r_zg),
+    )
 
 
-def _case_task(task: tuple) -> list[Optimum]:
+def _case_task(task: _CaseTask) -> list[Optimum]:
     return _case_optima(*task)
 
 
@@ -185,9 +354,8 @@ def _case_optima(
         q_grid = qz(s[:, 0], s[:, 1], norm, w)
         k, objective = grid_start(q_grid, feasible_grid, s[:, 2])
         try:
-            x, status = _solve(
-                (fn, p, norm, w, r_zg, *bounds), g, s, k, objective, hess, settings, jet, warm
-            )
+            problem = _Problem(fn, p, norm, w, r_zg, *bounds)
+            x, status = _solve(problem, g, s, k, objective, hess, settings, jet, warm)
         except SolverError as exc:
             raise SolverError(
                 f"{exc} (road {road.name}, {v:g} km/h, weights {w}); "
@@ -225,7 +393,7 @@ def _case_optima(
 
 
 def _solve(
-    problem: tuple,
+    problem: _Problem,
     g: np.ndarray,
     s: np.ndarray,
     k: int,
@@ -237,17 +405,18 @@ def _solve(
 ) -> tuple[np.ndarray, str]:
     """Ipopt for one case: warm from the interpolated start, else cold from the grid.
 
-    ``problem`` is ``(fn, p, norm, weights, r_zg, gamma_min, gamma_max)`` of
-    :func:`solve_nlp`. With ``warm`` (a simulated model's case jet: exact
-    gradient, a Hessian from the grid) and an optimum more than a quarter grid
-    step inside the domain, Ipopt starts warm next to it
-    (:func:`interpolated_start`; where the travel limit is active around the
-    grid optimum, with its multiplier estimated from the grid): a few Newton
-    steps, one simulation each. Otherwise, or if that fails, it starts from
-    the grid optimum as a cold interior-point solve.
+    ``problem`` holds the arguments of :func:`solve_nlp` before the start.
+    With ``warm`` (a simulated model's case jet: exact gradient, a Hessian
+    from the grid) and an optimum more than a quarter grid step inside the
+    domain, Ipopt starts warm next to it (:func:`interpolated_start`; where
+    the travel limit is active around the grid optimum, with its multiplier
+    estimated from the grid): a few Newton steps, one simulation each.
+    Otherwise, or if that fails, it starts from the grid optimum as a cold
+    interior-point solve.
     """
     case_jet = warm  # the jet is a simulated model's, its Hessian from the grid
-    norm, w, r_zg, lo, hi = problem[2:]
+    norm, w, r_zg = problem.norm, problem.weights, problem.r_zg
+    lo, hi = problem.gamma_min, problem.gamma_max
     x0 = interpolated_start(g, s, k, norm, w, r_zg, objective)
     step = float(g[1] - g[0]) if len(g) > 1 else 0.0
     near = s[max(k - 1, 0) : k + 2, 2]

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -34,7 +34,7 @@ from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import sweep
 from quartercar.parameters.core import Road, Study
 from quartercar.response.base import SENSITIVITY_PARAMS, ResponseModel
-from quartercar.units import Result
+from quartercar.results import Result, text_table
 
 
 @dataclass(frozen=True, repr=False)
@@ -67,20 +67,36 @@ class Sensitivity(Result):
     optimum: Optimum = field(repr=False)
     theta: dict[str, float] = field(default_factory=dict)
 
-    def to_dict(self) -> dict[str, Any]:
-        """The fields as a JSON-ready dict (SI units, speeds in km/h)."""
+    _hidden: ClassVar[tuple[str, ...]] = ("optimum",)
+
+    def _extra(self) -> dict[str, Any]:
+        o = self.optimum
         return {
-            "gamma": self.gamma,
-            "c1": self.c1,
-            "d_gamma_d": dict(self.d_gamma_d),
-            "elasticity": dict(self.elasticity),
-            "condition": self.condition,
-            "theta": dict(self.theta),
-            "feasible": self.optimum.feasible,
-            "road": self.optimum.road,
-            "speed_kmh": self.optimum.speed_kmh,
-            "weights": list(self.optimum.weights),
+            "feasible": o.feasible,
+            "road": o.road,
+            "speed_kmh": o.speed_kmh,
+            "weights": list(o.weights),
         }
+
+    def table(self) -> list[dict[str, Any]]:
+        """One row per parameter: its value ``theta``, ``d_gamma_d`` and ``elasticity``."""
+        return [
+            {"parameter": k, "theta": self.theta.get(k, 0.0), "d_gamma_d": v,
+             "elasticity": self.elasticity[k]}
+            for k, v in self.d_gamma_d.items()
+        ]  # fmt: skip
+
+    def _summary_head(self) -> list[str]:
+        o = self.optimum
+        return [
+            f"{o.model} model, road {o.road}, {o.speed_kmh:g} km/h, "
+            f"weights {o.weights[0]:g}/{o.weights[1]:g}",
+            f"gamma* = {self.gamma:.4f}, c1* = {self.c1:.1f} N s/m ({self.condition})",
+        ]
+
+    def _summary_body(self) -> str:
+        rows = [[r["parameter"], r["theta"], r["d_gamma_d"], r["elasticity"]] for r in self.table()]
+        return text_table(["parameter", "value", "d gamma*/d", "elasticity"], rows)
 
     def plot(self, ax: Any = None) -> Any:
         """The figure of this result (:func:`quartercar.plotting.plot_tornado`)."""

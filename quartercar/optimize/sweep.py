@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -17,7 +17,7 @@ from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.base import ResponseModel
-from quartercar.units import Result
+from quartercar.results import Result, text_table
 
 
 @dataclass(frozen=True, repr=False)
@@ -44,12 +44,18 @@ class SweepResult(Result):
         Dry friction F_T [N] in the model (0 when off, and for the linear model).
     weighting : str
         ``"none"``, or ``"iso2631"``: sigma_a is W_k weighted.
+    weights : tuple of (float, float)
+        The study's weight sets ``(w_k, w_b)``: :meth:`table` gives Qz of each.
+    travel_limit : float or None
+        The study's ``r_zg`` [m]: :meth:`table` gives ``travel_ok`` with it.
 
     Examples
     --------
-    ``result.sel(road="C", speed_kmh=60).sigma_a`` is sigma_a [m/s^2] on the
-    gamma grid for road C at 60 km/h; ``result.qz((0.5, 0.5))`` is Qz [%].
+    ``result.sel(road="C", speed_kmh=60).sigma_a[0, 0]`` is sigma_a [m/s^2] on
+    the gamma grid for road C at 60 km/h; ``result.qz((0.5, 0.5))`` is Qz [%].
     """
+
+    title: ClassVar[str] = "sweep"
 
     model: str
     roads: tuple[Road, ...]
@@ -60,6 +66,8 @@ class SweepResult(Result):
     sigma: np.ndarray
     friction: float = 0.0
     weighting: str = "none"
+    weights: tuple[tuple[float, float], ...] = ()
+    travel_limit: float | None = None
 
     @property
     def c1(self) -> np.ndarray:
@@ -83,7 +91,7 @@ class SweepResult(Result):
 
     @property
     def sigma_a(self) -> np.ndarray:
-        """sigma_a [m/s^2], shape ``(n_roads, n_speeds, n_gamma)`` (squeezed by :meth:`sel`)."""
+        """sigma_a [m/s^2], shape ``(n_roads, n_speeds, n_gamma)``."""
         return self.sigma[..., 0]
 
     @property
@@ -98,6 +106,11 @@ class SweepResult(Result):
 
     def sel(self, road: str | None = None, speed_kmh: float | None = None) -> SweepResult:
         """The same result for one road (ISO class or name) and/or one speed [km/h].
+
+        The selection keeps its road and speed axes, of length one (every
+        method and plotting helper indexes them, e.g. ``sel(road="C")`` is
+        road 0 of the selection): ``sel(road="C", speed_kmh=60).sigma_a[0, 0]``
+        is sigma_a on the gamma grid.
 
         Raises
         ------
@@ -137,38 +150,36 @@ class SweepResult(Result):
             "roads": [r.name for r in self.roads],
             "has_friction": self.has_friction,
             "f01": self.f01,
+            "results": self.table(),
         }
 
-    def to_dataframe(self) -> Any:
-        """:meth:`table` as a pandas DataFrame (needs pandas, which quartercar does not require)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise ParameterError(
-                "to_dataframe needs pandas (pip install pandas); use table()"
-            ) from None
-        return pd.DataFrame(self.table())
+    def plot(self, ax: Any = None, road: str | None = None) -> Any:
+        """sigma_a, sigma_F, sigma_uz against gamma for one road (default: the first).
 
-    def plot(self, road: str | None = None, ax: Any = None) -> Any:
-        """sigma_a, sigma_F, sigma_uz against gamma for one road (default: the first)."""
+        ``ax`` is three axes to draw on (default: a new figure); returns the figure.
+        """
         from quartercar.plotting.sweep import plot_sweep
 
         return plot_sweep(self, road, ax)
 
     def table(
         self,
-        weights: Sequence[Sequence[float]] = (),
+        weights: Sequence[Sequence[float]] | None = None,
         travel_limit: float | None = None,
     ) -> list[dict[str, Any]]:
         """One dict per (road, speed, gamma), SI units, speeds in km/h.
 
         Parameters
         ----------
-        weights : sequence of (w_k, w_b)
+        weights : sequence of (w_k, w_b), optional
             Weight sets; each adds ``Qz_1``, ``Qz_2``, ... [%] (:meth:`qz`).
+            Default: the study's (:attr:`weights`).
         travel_limit : float, optional
             ``r_zg`` [m]; adds ``travel_ok`` (``6 sigma_uz <= r_zg``).
+            Default: the study's (:attr:`travel_limit`).
         """
+        weights = self.weights if weights is None else weights
+        travel_limit = self.travel_limit if travel_limit is None else travel_limit
         qzs = [self.qz(w) for w in weights]
         out = []
         for i, road in enumerate(self.roads):
@@ -190,6 +201,40 @@ class SweepResult(Result):
                         row["travel_ok"] = bool(travel_feasible(su, travel_limit))
                     out.append(row)
         return out
+
+    def _summary_head(self) -> list[str]:
+        return [f"{self.model} model sweep", *_model_lines(self)]
+
+    def _summary_body(self) -> str:
+        rows = [
+            [r["road"], r["speed_kmh"], r["gamma"], r["c1"], r["sigma_a"], r["sigma_F"],
+             r["sigma_uz"], *(r[f"Qz_{n}"] for n in range(1, len(self.weights) + 1)),
+             *([r["travel_ok"]] if self.travel_limit is not None else [])]
+            for r in self.table()
+        ]  # fmt: skip
+        heads = [
+            "road",
+            "V km/h",
+            "gamma",
+            "c1 N s/m",
+            "sigma_a m/s2",
+            "sigma_F N",
+            "sigma_uz m",
+            *(f"Qz {w[0]:g}/{w[1]:g} %" for w in self.weights),
+            *(["6sigma_uz<=r_zg"] if self.travel_limit is not None else []),
+        ]
+        return text_table(heads, rows)
+
+
+def _model_lines(result: Any) -> list[str]:
+    """The lines on the linear model's frequencies and the comfort weighting."""
+    lines = [
+        f"omega01 = {result.omega01:.4f} rad/s, f01 = {result.f01:.4f} Hz, "
+        f"c1kr = {result.c1kr:.1f} N s/m"
+    ]
+    if result.weighting != "none":
+        lines.append("sigma_a is the ISO 2631-1 W_k-weighted body acceleration (--comfort iso2631)")
+    return lines
 
 
 def _gammas(study: Study) -> np.ndarray:
@@ -263,6 +308,8 @@ def submit_sweep(
             sigma=sigma,
             friction=model.friction,
             weighting=model.weighting,
+            weights=tuple((float(w[0]), float(w[1])) for w in study.weights),
+            travel_limit=float(study.travel_limit),
         )
 
     return model.submit_grid(roads, speeds, g).then(finish)

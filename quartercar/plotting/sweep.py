@@ -226,19 +226,63 @@ def plot_sweep(result: SweepResult, road: str | None = None, axes: Any = None) -
     return fig
 
 
-def plot_sweep_qz(result: SweepResult, study: Any, optima: Sequence[Optimum] = ()) -> Any:
+def plot_optimum(optimum: Optimum, ax: Any = None, sweep: SweepResult | None = None) -> Any:
+    """One optimum on Qz against gamma: the NLP's (circle) and the grid's (square).
+
+    Parameters
+    ----------
+    optimum : Optimum
+        The optimum.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+    sweep : SweepResult, optional
+        The sweep it came from: its Qz curves of the optimum's road and
+        weight set are drawn too.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from quartercar.plotting.base import new_figure
+
+    if ax is None:
+        fig, ax = new_figure(figsize=(6.0, 4.0))
+    else:
+        fig = ax.figure
+    label = f"{optimum.road}, {optimum.speed_kmh:g} km/h, w = {optimum.weights[0]:g}/"
+    label += f"{optimum.weights[1]:g}"
+    if sweep is not None:
+        names = [r.name for r in sweep.roads]
+        i = names.index(optimum.road)
+        j = next(k for k, v in enumerate(sweep.speeds_kmh) if v == optimum.speed_kmh)
+        q = sweep.qz(optimum.weights)[i, j]
+        ax.plot(sweep.gammas, q, color=_colour(j), lw=1.4, label=f"Qz, {label}")
+    ax.plot(optimum.gamma, optimum.Qz, "o", color="k", ms=6, label="NLP optimum")
+    ax.plot(optimum.gamma_grid, optimum.Qz_grid, "s", mfc="none", color="k", ms=7, label="grid")
+    ax.set_xlabel(_GAMMA_LABEL)
+    ax.set_ylabel(r"$Q_z$ [%]")
+    ax.set_title(label, loc="left", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_sweep_qz(result: SweepResult, study: Any = None, optima: Sequence[Optimum] = ()) -> Any:
     """sigma_a, sigma_F, sigma_uz and Qz against gamma, one row per road (a new figure).
 
     Parameters
     ----------
     result : SweepResult
         The sweep.
-    study : Study
-        Its weight sets and travel limit (for Qz and the infeasible stretches).
+    study : Study, optional
+        Its weight sets and travel limit (for Qz and the infeasible stretches);
+        default: the sweep's own (``result.weights``, ``result.travel_limit``).
     optima : sequence of Optimum
         Optima to mark on the Qz panels.
     """
     from quartercar.plotting.base import new_figure
+
+    study = result if study is None else study
 
     n = len(result.roads)
     fig, axes = new_figure(figsize=(15.0, 3.4 * n), nrows=n, ncols=4, squeeze=False)

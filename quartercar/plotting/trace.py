@@ -9,7 +9,7 @@ import numpy as np
 from quartercar.plotting.base import SPEED_COLOURS, new_figure
 
 
-def plot_trace(trace: Any, seconds: float = 5.0) -> Any:
+def plot_trace(trace: Any, seconds: float = 5.0, axes: Any = None) -> Any:
     """The first ``seconds`` [s] of a trace, four panels sharing the time axis.
 
     Panels: road height, wheel and body displacement [mm]; suspension travel
@@ -22,6 +22,8 @@ def plot_trace(trace: Any, seconds: float = 5.0) -> Any:
         The time histories (``simulate(..., trace=True).trace``).
     seconds : float
         Length of the time span shown [s], from the trace's first row.
+    axes : sequence of four matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
 
     Returns
     -------
@@ -32,7 +34,10 @@ def plot_trace(trace: Any, seconds: float = 5.0) -> Any:
         raise ValueError("the trace is empty")
     keep = t <= t[0] + seconds
     tt = t[keep]
-    fig, axes = new_figure(nrows=4, sharex=True, figsize=(7.0, 7.5), layout="constrained")
+    if axes is None:
+        fig, axes = new_figure(nrows=4, sharex=True, figsize=(7.0, 7.5), layout="constrained")
+    else:
+        fig = axes[0].figure
     blue, green, orange, red = SPEED_COLOURS[:4]
     ax = axes[0]
     ax.plot(tt, 1e3 * trace.zeta[keep], color="0.5", lw=0.8, label=r"road $\zeta$")

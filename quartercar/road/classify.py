@@ -60,13 +60,15 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from quartercar.errors import ParameterError
 from quartercar.parameters.core import ISO_CLASSES
+from quartercar.results import Result, text_table
 from quartercar.road.iri import rectified_slope
 from quartercar.road.readers import uniform_samples
 from quartercar.road.spectrum import OMEGA0
@@ -360,8 +362,8 @@ _UNITS = {
 }
 
 
-@dataclass(frozen=True, eq=False)
-class Classification:
+@dataclass(frozen=True, eq=False, repr=False)
+class Classification(Result):
     """ISO 8608 class, free PSD fit and IRI of a profile.
 
     Attributes
@@ -397,53 +399,58 @@ class Classification:
     spacing: float
     name: str
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary in SI units (see :meth:`units`)."""
-        return {
-            "sd0": self.sd0,
-            "iso_class": self.iso_class,
-            "fit": {
-                "sd0": self.fit.sd0,
-                "waviness": self.fit.waviness,
-                "sd0_ci": list(self.fit.sd0_ci),
-                "waviness_ci": list(self.fit.waviness_ci),
-                "level": self.fit.level,
-            },
-            "iri": self.iri,
-            "segments": [
-                {
-                    "start": s.start,
-                    "end": s.end,
-                    "sd0": s.sd0,
-                    "iso_class": s.iso_class,
-                    "iri": s.iri,
-                }
-                for s in self.segments
-            ],
-            "profile": self.name,
-            "length": self.length,
-            "spacing": self.spacing,
-            "band": list(self.band),
-        }
+    _hidden: ClassVar[tuple[str, ...]] = ("psd", "name")
 
-    @staticmethod
-    def units() -> dict[str, str]:
-        """Unit of each key of :meth:`to_dict` (nested keys joined by ``.``)."""
-        return dict(_UNITS)
+    def _extra(self) -> dict[str, Any]:
+        return {"profile": self.name}
+
+    def units(self) -> dict[str, str]:
+        """Unit of each key of :meth:`to_dict` (nested keys joined by ``.``) and column."""
+        return {**super().units(), **_UNITS}
+
+    def table(self) -> list[dict[str, Any]]:
+        """One row per segment: ``start``, ``end`` [m], ``sd0``, ``iso_class``, ``iri``."""
+        return [
+            {"start": s.start, "end": s.end, "sd0": s.sd0, "iso_class": s.iso_class, "iri": s.iri}
+            for s in self.segments
+        ]
+
+    def _summary_head(self) -> list[str]:
+        fit = self.fit
+        pct = f"{100 * fit.level:g} %"
+        return [
+            f"profile {self.name}: {self.length:.6g} m, step {self.spacing:.4g} m; "
+            f"fit band {self.band[0]:.3g}-{self.band[1]:.3g} cycles/m",
+            f"ISO 8608 (w = 2): S_d(Omega0) = {self.sd0:.4g} m^3/rad, class {self.iso_class}",
+            f"free fit: S_d(Omega0) = {fit.sd0:.4g} m^3/rad ({pct}: {fit.sd0_ci[0]:.4g} .. "
+            f"{fit.sd0_ci[1]:.4g}), w = {fit.waviness:.3f} ({pct}: {fit.waviness_ci[0]:.3f} .. "
+            f"{fit.waviness_ci[1]:.3f})",
+            f"IRI = {self.iri:.3f} m/km",
+        ]
+
+    def summary(self, context: Sequence[str] = ()) -> str:
+        """The profile, both fits, the IRI, then the segments' table (:meth:`Result.summary`)."""
+        rows = [[s.start, s.end, s.sd0, s.iso_class, s.iri] for s in self.segments]
+        table = text_table(["start m", "end m", "sd0 m^3/rad", "class", "IRI m/km"], rows)
+        return "\n".join([*self._summary_head(), *context, ""]) + table
 
     @property
     def class_bounds(self) -> dict[str, tuple[float, float]]:
         """The ISO 8608 class bounds of ``S_d(Omega0)`` [m^3/rad] (:func:`class_bounds`)."""
         return class_bounds()
 
-    def plot(self) -> Any:
+    def plot(self, ax: Any = None) -> Any:
         """The figure of the classification (matplotlib ``Figure``).
+
+        It lays out its own three panels: a given ``ax`` must be None.
 
         The PSD over the ISO class bands with both fits, and the class and IRI
         along the distance: :func:`quartercar.plotting.road.plot_classification`.
         """
         from quartercar.plotting.road import plot_classification
 
+        if ax is not None:
+            raise ParameterError("Classification.plot lays out its own figure: call plot()")
         return plot_classification(self)
 
 

@@ -13,7 +13,8 @@ import typing
 import pytest
 
 import quartercar
-from quartercar.units import UNITS, Result
+from quartercar.results import Result
+from quartercar.units import UNITS
 
 SUBPACKAGES = [
     "quartercar",

@@ -11,7 +11,7 @@ import time
 import warnings
 from dataclasses import dataclass, replace
 from functools import cache, lru_cache
-from typing import Any
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -37,8 +37,8 @@ from quartercar.response.timedomain.graph import (
 )
 from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.trace import Trace, make_trace, run_trace
+from quartercar.results import NoFigureError, Result
 from quartercar.road.profiles import RoadProfile, random_profile
-from quartercar.units import Result
 
 
 @dataclass(frozen=True, repr=False)
@@ -99,37 +99,34 @@ class SimulationResult(Result):
         note = None if self.crest_factor is None else crest_factor_note(self.crest_factor)
         return [note] if note else []
 
+    _hidden: ClassVar[tuple[str, ...]] = ("gradient", "trace")
+    title: ClassVar[str] = "simulation"
+
     def plot(self, ax: Any = None) -> Any:
-        """The first seconds of the trace (run with ``trace=True``)."""
+        """The first seconds of the trace (run with ``trace=True``) on four axes ``ax``.
+
+        Raises
+        ------
+        NoFigureError
+            Without a trace.
+        """
         if self.trace is None:
-            raise NotImplementedError("this SimulationResult has no trace: simulate(trace=True)")
-        return self.trace.plot()
+            raise NoFigureError("this SimulationResult has no trace: simulate(trace=True)")
+        return self.trace.plot(ax)
 
     @property
     def sigmas(self) -> np.ndarray:
         """``[sigma_a, sigma_F, sigma_uz]``."""
         return np.array([self.sigma_a, self.sigma_F, self.sigma_uz])
 
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON fields (SI units)."""
-        out = {
-            "sigma_a": self.sigma_a,
-            "sigma_F": self.sigma_F,
-            "sigma_uz": self.sigma_uz,
-            "steps": self.steps,
-            "wall_s": self.wall_s,
-            "lift_off_fraction": self.lift_off_fraction,
-            "min_tyre_force": self.min_tyre_force,
-            "dt": self.dt,
-            "vdv": self.vdv,
-            "mtvv": self.mtvv,
-            "crest_factor": self.crest_factor,
-            "window_s": self.window_s,
-            "notes": self.notes,
-        }
+    def _extra(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"notes": self.notes}
         if self.gradient is not None:
             out["dsigma_dgamma"] = [float(v) for v in self.gradient]
         return out
+
+    def _summary_notes(self) -> list[str]:
+        return [f"note: {n}" for n in self.notes]
 
 
 @dataclass(frozen=True, eq=False)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import io
 from dataclasses import dataclass
 from functools import cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 import numpy as np
@@ -32,22 +32,25 @@ from quartercar.response.timedomain.graph import (
     _n_acc,
     _suffix,
 )
+from quartercar.results import Result
+from quartercar.units import units_of
 
 if TYPE_CHECKING:  # pragma: no cover
     from quartercar.response.timedomain.run import _Setup
 
 __all__ = ["TRACE_COLUMNS", "Trace", "trace_csv"]
 
-#: Columns of ``trace.csv``: (column name with unit, :class:`Trace` attribute).
-TRACE_COLUMNS: tuple[tuple[str, str], ...] = (
-    ("t_s", "t"),
-    ("zeta_m", "zeta"),
-    ("z1_m", "z1"),
-    ("z2_m", "z2"),
-    ("travel_m", "travel"),
-    ("suspension_velocity_m_s", "suspension_velocity"),
-    ("body_acceleration_m_s2", "body_acceleration"),
-    ("tyre_force_N", "tyre_force"),
+#: Columns of ``trace.csv`` and of :meth:`Trace.table`: the :class:`Trace`
+#: attributes, their units in :data:`quartercar.units.UNITS` (the CSV's second row).
+TRACE_COLUMNS: tuple[str, ...] = (
+    "t",
+    "zeta",
+    "z1",
+    "z2",
+    "travel",
+    "suspension_velocity",
+    "body_acceleration",
+    "tyre_force",
 )
 
 
@@ -55,7 +58,7 @@ _A_ROW = TRACE_ROWS.index("body_acceleration")
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class Trace:
+class Trace(Result):
     """Time histories over the statistics window (settling excluded).
 
     Attributes
@@ -104,20 +107,37 @@ class Trace:
 
     def columns(self) -> dict[str, np.ndarray]:
         """The arrays by their ``trace.csv`` column names."""
-        return {name: getattr(self, attr) for name, attr in TRACE_COLUMNS}
+        return {name: getattr(self, name) for name in TRACE_COLUMNS}
 
-    def plot(self, seconds: float = 5.0) -> object:
-        """The first ``seconds`` of the trace (:func:`quartercar.plotting.trace.plot_trace`)."""
+    def table(self) -> list[dict[str, Any]]:
+        """One row per sample: the :data:`TRACE_COLUMNS` (SI units, :meth:`units`)."""
+        data = np.column_stack([getattr(self, name) for name in TRACE_COLUMNS]).tolist()
+        return [dict(zip(TRACE_COLUMNS, row, strict=True)) for row in data]
+
+    def units(self) -> dict[str, str]:
+        """The unit of each column."""
+        return units_of(TRACE_COLUMNS)
+
+    def _summary_body(self) -> str:
+        return repr(self)
+
+    def plot(self, ax: Any = None, seconds: float = 5.0) -> Any:
+        """The first ``seconds`` of the trace on four axes ``ax`` (default: a new figure).
+
+        See :func:`quartercar.plotting.trace.plot_trace`.
+        """
         from quartercar.plotting.trace import plot_trace
 
-        return plot_trace(self, seconds)
+        return plot_trace(self, seconds, ax)
 
 
 def trace_csv(trace: Trace) -> bytes:
-    """``trace.csv``: a header of the :data:`TRACE_COLUMNS` names, then one row per sample."""
-    data = np.column_stack([getattr(trace, attr) for _, attr in TRACE_COLUMNS])
+    """``trace.csv``: the :data:`TRACE_COLUMNS` names, their units, then one row per sample."""
+    data = np.column_stack([getattr(trace, name) for name in TRACE_COLUMNS])
+    units = trace.units()
     buf = io.StringIO()
-    buf.write(",".join(name for name, _ in TRACE_COLUMNS) + "\n")
+    buf.write(",".join(TRACE_COLUMNS) + "\n")
+    buf.write(",".join(units[name] for name in TRACE_COLUMNS) + "\n")
     np.savetxt(buf, data, fmt="%.9g", delimiter=",")
     return buf.getvalue().encode()
 

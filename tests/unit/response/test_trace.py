@@ -90,9 +90,10 @@ def test_simulate_out_writes_trace_json_and_plot(tmp_path, capsys) -> None:
     assert sorted(p.name for p in out.iterdir()) == ["simulate.json", "trace.csv", "trace.png"]
     with open(out / "trace.csv", newline="") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == [name for name, _ in TRACE_COLUMNS]
-    assert rows[0][:2] == ["t_s", "zeta_m"] and rows[0][-1] == "tyre_force_N"
-    t = np.array([float(r[0]) for r in rows[1:]])
+    assert rows[0] == list(TRACE_COLUMNS)
+    assert rows[0][:2] == ["t", "zeta"] and rows[0][-1] == "tyre_force"
+    assert rows[1][:2] == ["s", "m"] and rows[1][-1] == "N"  # the units row
+    t = np.array([float(r[0]) for r in rows[2:]])
     assert np.allclose(np.diff(t), 3 * 0.002)
     data = json.loads((out / "simulate.json").read_text())
     assert {"vdv", "mtvv", "crest_factor", "window_s", "notes"} <= data.keys()
