@@ -312,7 +312,8 @@ def write_result(
             from quartercar.plotting.base import figure_bytes
 
             fig = result.plot()
-            fig.tight_layout()
+            if fig.get_layout_engine() is None:
+                fig.tight_layout()
             for fmt in formats:
                 blobs[f"{stem}.{fmt}"] = figure_bytes(fig, fmt)
         files = [str(p) for p in write_files(out, blobs)]

@@ -8,19 +8,10 @@ from pathlib import Path
 from typing import Any
 
 from quartercar.cli.inputs import _executor, _load, _model, _profile, _study
-from quartercar.cli.output import (
-    _emit,
-    _files_line,
-    _header,
-    _optimum_record,
-    _optimum_rows,
-    _table,
-    _write_study,
-)
+from quartercar.cli.output import _context, _emit, _publish, _with_provenance
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
-from quartercar.plotting.sweep import plot_sweep_qz
 from quartercar.units import units_of
 
 
@@ -34,54 +25,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     with _executor(args) as executor:
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile], study=study)
-    r_zg = study.travel_limit
-    records = result.table(study.weights, r_zg)
-    data = {
-        "model": result.model,
-        "results": records,
-        "weights": [list(w) for w in study.weights],
-        "omega01": result.omega01,
-        "f01": result.f01,
-        "c1kr": result.c1kr,
-        "travel_limit": r_zg,
-        "assumed": assumed_in_use(params),
-        "units": units_of([*records[0], "omega01", "f01", "c1kr", "travel_limit"]),
-    }
-    data["files"] = _write_study(args, "sweep", lambda: plot_sweep_qz(result, study), data, records)
-    rows = [
-        [
-            r["road"],
-            r["speed_kmh"],
-            r["gamma"],
-            r["c1"],
-            r["sigma_a"],
-            r["sigma_F"],
-            r["sigma_uz"],
-            *(r[f"Qz_{n}"] for n in range(1, len(study.weights) + 1)),
-            r["travel_ok"],
-        ]
-        for r in records
-    ]
-    text = (
-        f"{result.model} model sweep\n{_header(params, result)}\n"
-        + _table(
-            [
-                "road",
-                "V km/h",
-                "gamma",
-                "c1 N s/m",
-                "sigma_a m/s2",
-                "sigma_F N",
-                "sigma_uz m",
-                *(f"Qz {w[0]:g}/{w[1]:g} %" for w in study.weights),
-                "6sigma_uz<=r_zg",
-            ],
-            rows,
-        )
-        + _files_line(data["files"])
-    )
-    _emit(args, data, text)
-    return 0
+    context = _context(params, result.model, result.friction)
+    return _publish(args, result, "sweep", extra=_assumed(params), context=context)
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
@@ -96,64 +41,13 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile], study=study)
         optima = optimize(model, result, study.weights, study.travel_limit)
-    records = [_optimum_record(o) for o in optima]
-    data = {
-        "model": result.model,
-        "results": records,
-        "omega01": result.omega01,
-        "c1kr": result.c1kr,
-        "travel_limit": study.travel_limit,
-        "assumed": assumed_in_use(params),
-        "units": units_of([*records[0], "omega01", "c1kr", "travel_limit"]),
-    }
-    data["files"] = _write_study(
-        args, "optimize", lambda: plot_sweep_qz(result, study, optima), data, records
-    )
-    notes = []
-    for o in optima:
-        if not o.feasible:
-            notes.append(
-                f"road {o.road}, {o.speed_kmh:g} km/h: INFEASIBLE, no gamma in "
-                f"[{study.gamma_min:g}, {study.gamma_max:g}] meets 6 sigma_uz <= "
-                f"{study.travel_limit:g} m; closest gamma = {o.gamma:.3f} "
-                f"(6 sigma_uz = {6 * o.sigma_uz:.4f} m)"
-            )
-        elif o.on_bound:
-            notes.append(
-                f"road {o.road}, {o.speed_kmh:g} km/h, weights {o.weights[0]:g}/{o.weights[1]:g}: "
-                f"the optimum gamma = {o.gamma:.4f} lies ON THE BOUND of the domain "
-                f"[{study.gamma_min:g}, {study.gamma_max:g}]; the true optimum may lie beyond "
-                "(widen --gamma-min/--gamma-max)"
-            )
-        if not o.agrees_with_grid:
-            notes.append(
-                f"road {o.road}, {o.speed_kmh:g} km/h: NLP gamma {o.gamma:.4f} disagrees "
-                f"with grid gamma {o.gamma_grid:.3f}"
-            )
-    text = (
-        f"{result.model} model optimum (gamma: Ipopt NLP, gamma_grid: grid sweep)\n"
-        f"{_header(params, result)}\n"
-        f"Qz: WP shifts over the speeds studied together "
-        f"({', '.join(f'{v:g}' for v in study.speeds_kmh)} km/h; see --help)\n"
-        + _table(
-            [
-                "road",
-                "V km/h",
-                "wk/wb",
-                "gamma",
-                "gamma_grid",
-                "c1 N s/m",
-                "Qz %",
-                "feasible",
-                "Ipopt",
-            ],
-            _optimum_rows(optima),
-        )
-        + ("\n" + "\n".join(notes) if notes else "")
-        + _files_line(data["files"])
-    )
-    _emit(args, data, text)
-    return 0
+    context = _context(params, result.model, result.friction)
+    return _publish(args, optima, "optimize", extra=_assumed(params), context=context)
+
+
+def _assumed(params: Params) -> dict[str, Any]:
+    """``assumed``: the assumed values in use, for the JSON."""
+    return {"assumed": assumed_in_use(params)}
 
 
 def cmd_paper(args: argparse.Namespace) -> int:
@@ -213,15 +107,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         **res.to_dict(),
         "assumed": assumed_in_use(params),
     }
+    data["units"] = {**units_of(data), **res.units()}
     data["files"] = _simulate_files(args, res, data)
-    rows = [[k, v] for k, v in res.to_dict().items() if not isinstance(v, (list, dict))]
     damper = f"damper table x {nl.damper_scale:g}" if gamma is None else f"gamma = {gamma:g}"
-    text = (
-        f"{args.model} model, road {road_name}, {args.speed:g} km/h, {damper}\n"
-        + _table(["quantity", "value"], rows)
-        + "".join(f"\nnote: {n}" for n in res.notes)
-        + "".join(f"\nwrote {f}" for f in data["files"])
-    )
+    head = f"{args.model} model, road {road_name}, {args.speed:g} km/h, {damper}"
+    text = res.summary([head]) + "".join(f"\nwrote {f}" for f in data["files"])
     _emit(args, data, text)
     return 0
 
@@ -273,10 +163,10 @@ def _simulate_files(args: argparse.Namespace, res: Any, data: dict[str, Any]) ->
     from quartercar.response.timedomain.trace import trace_csv
 
     names = ("trace.csv", "simulate.json", "trace.png")
-    record = {**data, "files": [str(Path(args.out) / n) for n in names]}
+    record = _with_provenance(args, {**data, "files": [str(Path(args.out) / n) for n in names]})
     files = {
         names[0]: trace_csv(res.trace),
         names[1]: (json.dumps(to_jsonable(record), indent=2) + "\n").encode(),
-        names[2]: figure_bytes(res.trace.plot(), "png"),
+        names[2]: figure_bytes(res.plot(), "png"),
     }
     return [str(p) for p in write_files(args.out, files)]

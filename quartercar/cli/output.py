@@ -11,46 +11,28 @@ from typing import Any
 from quartercar.io import to_jsonable
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
+from quartercar.results import Result, csv_with_units, text_table, write_result
+
+_table = text_table  # the commands' name for it
 
 
-def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
-    def fmt(v: Any) -> str:
-        if isinstance(v, bool):
-            return "yes" if v else "NO"
-        if isinstance(v, float):
-            return f"{v:.4g}" if abs(v) < 1e5 else f"{v:.4e}"
-        return str(v)
-
-    cells = [[fmt(v) for v in row] for row in rows]
-    widths = [
-        max(len(h), *(len(r[i]) for r in cells)) if cells else len(h) for i, h in enumerate(headers)
-    ]
-    lines = ["  ".join(h.rjust(w) for h, w in zip(headers, widths, strict=True))]
-    lines.append("  ".join("-" * w for w in widths))
-    lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
-    return "\n".join(lines)
-
-
-def _header(params: Params, result: Any) -> str:
-    lines = [
-        f"omega01 = {result.omega01:.4f} rad/s, f01 = {result.f01:.4f} Hz, "
-        f"c1kr = {result.c1kr:.1f} N s/m"
-    ]
-    if getattr(result, "weighting", "none") != "none":
-        lines.append("sigma_a is the ISO 2631-1 W_k-weighted body acceleration (--comfort iso2631)")
-    if result.model == "nonlinear":
+def _context(params: Params, model: str, friction: float) -> list[str]:
+    """The summary's lines on the inputs: the tyre and friction of the non-linear
+    model, the assumed values in use and the parameters' source."""
+    lines = []
+    if model == "nonlinear":
         road = params.road
         b1, b2, _ = params.nonlinear.tyre_coeffs(params.vehicle)
         lines.append(f"tyre b1 = {b1:.0f} N/m, b2 = {b2:.0f} N/m^2")
         lines.append(
-            f"dry friction F_T = {result.friction:g} N; road realisations of {road.length:g} m, "
+            f"dry friction F_T = {friction:g} N; road realisations of {road.length:g} m, "
             f"seed {road.seed}"
         )
     assumed = assumed_in_use(params)
     if assumed:
         lines.append("assumed values in use (docs/model.md): " + ", ".join(assumed))
     lines.append(_source_line(params))
-    return "\n".join(lines)
+    return lines
 
 
 def _source_line(params: Params) -> str:
@@ -65,14 +47,44 @@ def _source_line(params: Params) -> str:
     )
 
 
-def _with_provenance(args: argparse.Namespace, data: dict[str, Any]) -> dict[str, Any]:
-    """``data`` with the run's ``provenance`` when the command loaded parameters."""
+def _provenance(args: argparse.Namespace) -> dict[str, Any] | None:
+    """The run's provenance when the command loaded parameters (else None)."""
     params = getattr(args, "loaded_params", None)
-    if params is None or "provenance" in data:
-        return data
+    if params is None:
+        return None
     from quartercar.parameters.provenance import provenance
 
-    return {**data, "provenance": provenance(params, getattr(args, "model_options", None))}
+    return provenance(params, getattr(args, "model_options", None))
+
+
+def _with_provenance(args: argparse.Namespace, data: dict[str, Any]) -> dict[str, Any]:
+    """``data`` with the run's ``provenance`` when the command loaded parameters."""
+    if "provenance" in data or (record := _provenance(args)) is None:
+        return data
+    return {**data, "provenance": record}
+
+
+def _publish(
+    args: argparse.Namespace,
+    result: Result,
+    stem: str,
+    *,
+    extra: dict[str, Any] | None = None,
+    context: Sequence[str] = (),
+    provenance: dict[str, Any] | None = None,
+) -> int:
+    """Write ``result`` into ``--out`` (:func:`quartercar.results.write_result`) and
+    print its JSON (``--json``) or its summary; returns the exit code 0."""
+    rendered = write_result(
+        result,
+        getattr(args, "out", None),
+        stem,
+        provenance=provenance if provenance is not None else _provenance(args),
+        extra=extra,
+        context=context,
+    )
+    sys.stdout.write((rendered.json() if args.json else rendered.text) + "\n")
+    return 0
 
 
 def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
@@ -86,33 +98,6 @@ def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
         sys.stdout.write(json.dumps(to_jsonable(data)) + "\n")
     else:
         sys.stdout.write(text + "\n")
-
-
-def csv_with_units(rows: Sequence[dict[str, Any]]) -> bytes:
-    """A CSV of ``rows``: the header, then a row of units (``-`` where none), then the data."""
-    import csv
-    import io
-
-    from quartercar.units import unit
-
-    if not rows:
-        return b""
-    keys = list(rows[0])
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(keys)
-    writer.writerow([unit(k) or "" for k in keys])
-    for row in rows:
-        writer.writerow([_cell(row.get(k)) for k in keys])
-    return buf.getvalue().encode()
-
-
-def _cell(value: Any) -> Any:
-    if isinstance(value, float):
-        return repr(value)
-    if isinstance(value, (list, tuple)):
-        return " ".join(str(v) for v in value)
-    return value
 
 
 def _write_study(
@@ -150,26 +135,3 @@ def _write_study(
 def _files_line(files: Sequence[str]) -> str:
     """``wrote: a, b, ...`` (empty without files)."""
     return ("\nwrote: " + ", ".join(files)) if files else ""
-
-
-def _optimum_rows(optima: Sequence[Any]) -> list[list[Any]]:
-    return [
-        [
-            o.road,
-            o.speed_kmh,
-            f"{o.weights[0]:g}/{o.weights[1]:g}",
-            round(o.gamma, 4),
-            o.gamma_grid,
-            o.c1,
-            o.Qz,
-            o.feasible,
-            o.solver_status,
-        ]
-        for o in optima
-    ]
-
-
-def _optimum_record(o: Any) -> dict[str, Any]:
-    """An optimum as the JSON shows it: every field of :class:`~quartercar.optimize.Optimum`
-    (the same keys as the optima of results.json)."""
-    return o.to_dict()

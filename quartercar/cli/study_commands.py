@@ -16,7 +16,7 @@ from quartercar.cli.inputs import (
     _study,
     _weight_pair,
 )
-from quartercar.cli.output import _emit, _files_line, _table, _write_study
+from quartercar.cli.output import _emit, _files_line, _publish, _table, _write_study
 from quartercar.errors import ParameterError
 from quartercar.io import Progress, reporting
 from quartercar.parameters.assumed import assumed_in_use
@@ -41,7 +41,6 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         "through the road's spectrum (use optimize --profile for the optimum itself)",
     )
     from quartercar.optimize.sensitivity import optimum_sensitivity
-    from quartercar.plotting.design import plot_tornado
 
     params = _load(args)
     study = _study(args, params)
@@ -51,34 +50,15 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
     model = _model(args, params)
     road = params.road.with_class(study.roads[0])
     sens = optimum_sensitivity(model, road, study.speeds_kmh[0], weights, study, study.travel_limit)
-    from quartercar.plotting.base import new_figure
-
-    fig, ax = new_figure(figsize=(6.5, 4.0))
-    plot_tornado(sens, ax)
     if args.plot:
         from quartercar.io import atomic_save
 
+        fig = sens.plot()
         fig.tight_layout()
         fmt = args.plot.rsplit(".", 1)[-1].lower() if "." in args.plot else "png"
         atomic_save(args.plot, lambda fh: fig.savefig(fh, format=fmt, dpi=150))
-    rec = sens.to_dict()
-    rec["model"] = model.name
-    rec["assumed"] = assumed_in_use(params)
-    table = [
-        {"parameter": k, "theta": sens.theta.get(k, 0.0), "d_gamma_d": v,
-         "elasticity": sens.elasticity[k]}
-        for k, v in sens.d_gamma_d.items()
-    ]  # fmt: skip
-    rec["files"] = _write_study(args, "sensitivity", fig, rec, table)
-    rows = [[k, sens.theta.get(k, 0.0), v, sens.elasticity[k]] for k, v in sens.d_gamma_d.items()]
-    text = (
-        f"{model.name} model, road {road.name}, {study.speeds_kmh[0]:g} km/h, "
-        f"weights {weights[0]:g}/{weights[1]:g}\n"
-        f"gamma* = {sens.gamma:.4f}, c1* = {sens.c1:.1f} N s/m ({sens.condition})\n"
-        + _table(["parameter", "value", "d gamma*/d", "elasticity"], rows)
-    )
-    _emit(args, rec, text + _files_line(rec["files"]))
-    return 0
+    extra = {"model": model.name, "assumed": assumed_in_use(params)}
+    return _publish(args, sens, "sensitivity", extra=extra)
 
 
 def cmd_friction(args: argparse.Namespace) -> int:
@@ -87,8 +67,6 @@ def cmd_friction(args: argparse.Namespace) -> int:
     import numpy as np
 
     from quartercar.design.friction import friction_sweep
-    from quartercar.plotting.base import new_figure
-    from quartercar.plotting.design import plot_friction_sweep
 
     params = _load(args)
     study = _study(args, params)
@@ -106,50 +84,15 @@ def cmd_friction(args: argparse.Namespace) -> int:
             study=study,
             executor=executor,
         )
-    fig, axes = new_figure(
-        figsize=(4.2 * len(fs.roads), 3.8), ncols=len(fs.roads), sharey=True, squeeze=False
+    context = [f"roads of {params.road.length:g} m"]
+    return _publish(
+        args, fs, "friction_sweep", extra={"assumed": assumed_in_use(params)}, context=context
     )
-    plot_friction_sweep(fs, axes[0], domain=(study.gamma_min, study.gamma_max))
-    data = {
-        **fs.to_dict(),
-        "assumed": assumed_in_use(params),
-        "units": {"friction": "N", "gamma": "-", "speeds_kmh": "km/h", "c1kr": "N s/m"},
-    }
-    table = [
-        {"friction": float(f), "road": road, "speed_kmh": float(v),
-         "gamma": float(fs.gamma[i, r, k]), "gamma_grid": float(fs.gamma_grid[i, r, k]),
-         "feasible": bool(fs.feasible[i, r, k])}
-        for i, f in enumerate(fs.friction)
-        for r, road in enumerate(fs.roads)
-        for k, v in enumerate(fs.speeds_kmh)
-    ]  # fmt: skip
-    data["files"] = _write_study(args, "friction_sweep", fig, data, table)
-    rows = []
-    for i, f in enumerate(fs.friction):
-        for r, road in enumerate(fs.roads):
-            rows.append(
-                [f, road]
-                + [
-                    round(float(fs.gamma[i, r, v]), 4)
-                    if fs.feasible[i, r, v]
-                    else f"{fs.gamma[i, r, v]:.3f} (infeasible)"
-                    for v in range(len(fs.speeds_kmh))
-                ]
-            )
-    text = (
-        f"optimum gamma* (Ipopt) against dry friction F_T, weights {weights[0]:g}/{weights[1]:g}, "
-        f"roads of {params.road.length:g} m\n"
-        + _table(["F_T N", "road", *[f"{v:g} km/h" for v in fs.speeds_kmh]], rows)
-    )
-    _emit(args, data, text + _files_line(data["files"]))
-    return 0
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
     """``quartercar pareto``: the comfort-safety trade-off at one road and speed."""
     from quartercar.design.pareto import pareto_front
-    from quartercar.plotting.base import new_figure
-    from quartercar.plotting.design import plot_pareto
 
     params = _load(args)
     study = _study(args, params)
@@ -157,24 +100,7 @@ def cmd_pareto(args: argparse.Namespace) -> int:
     with _executor(args) as executor:
         model = _model(args, params, executor)
         front = pareto_front(model, params.road.with_class(road_name), speed, args.n_weights, study)
-    fig, ax = new_figure(figsize=(6.5, 4.5))
-    plot_pareto([front], ax)
-    data = {
-        **front.to_dict(),
-        "assumed": assumed_in_use(params),
-        "units": {"sigma_a": "m/s^2", "sigma_F": "N", "gamma": "-", "speed_kmh": "km/h"},
-    }
-    data["files"] = _write_study(args, "pareto", fig, data, [o.to_dict() for o in front.optima])
-    rows = [
-        [f"{o.weights[0]:g}/{o.weights[1]:g}", round(o.gamma, 4), o.sigma_a, o.sigma_F, o.feasible]
-        for o in front.optima
-    ]
-    text = (
-        f"{model.name} model, road {road_name}, {speed:g} km/h: optima along the Pareto front\n"
-        + _table(["wk/wb", "gamma", "sigma_a m/s2", "sigma_F N", "feasible"], rows)
-    )
-    _emit(args, data, text + _files_line(data["files"]))
-    return 0
+    return _publish(args, front, "pareto", extra={"assumed": assumed_in_use(params)})
 
 
 def cmd_confidence(args: argparse.Namespace) -> int:

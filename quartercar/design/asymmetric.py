@@ -159,9 +159,10 @@ class AsymmetricGrid(Result):
 
     def plot(self, ax: Any = None) -> Any:
         """The figure of this result (:func:`quartercar.plotting.plot_asymmetric`)."""
+        from quartercar.plotting.base import figure_of
         from quartercar.plotting.design import plot_asymmetric
 
-        return plot_asymmetric(self, None, ax)
+        return figure_of(plot_asymmetric(self, None, ax))
 
 
 @dataclass(frozen=True, repr=False)

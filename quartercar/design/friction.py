@@ -42,6 +42,8 @@ class FrictionSweep(Result):
         Same shape, bool.
     c1kr : float
         [N s/m], to convert gamma to c1.
+    gamma_min, gamma_max : float or None
+        The study's gamma domain [-] (its bounds are drawn in the figure).
     """
 
     friction: np.ndarray
@@ -52,6 +54,8 @@ class FrictionSweep(Result):
     gamma_grid: np.ndarray
     feasible: np.ndarray
     c1kr: float
+    gamma_min: float | None = None
+    gamma_max: float | None = None
 
     def table(self) -> list[dict[str, Any]]:
         """One row per friction, road and speed: the NLP and grid optimum, feasibility."""
@@ -86,9 +90,17 @@ class FrictionSweep(Result):
     def plot(self, ax: Any = None) -> Any:
         """The figure of this result on one axes per road ``ax``
         (:func:`quartercar.plotting.plot_friction_sweep`)."""
+        from quartercar.plotting.base import figure_of
         from quartercar.plotting.design import plot_friction_sweep
 
-        return plot_friction_sweep(self, ax)
+        domain = None if self.gamma_min is None else (self.gamma_min, self.gamma_max)
+        if ax is None:
+            from quartercar.plotting.base import new_figure
+
+            n = len(self.roads)
+            _, axes = new_figure(figsize=(4.2 * n, 3.8), ncols=n, sharey=True, squeeze=False)
+            ax = axes[0]
+        return figure_of(plot_friction_sweep(self, ax, domain=domain))
 
 
 class CaseTask(NamedTuple):
@@ -171,4 +183,6 @@ def friction_sweep(
         gamma_grid,
         feasible,
         outs[0][1],
+        gamma_min=float(study.gamma_min),
+        gamma_max=float(study.gamma_max),
     )

@@ -65,9 +65,10 @@ class ParetoFront(Result):
 
     def plot(self, ax: Any = None) -> Any:
         """The figure of this result (:func:`quartercar.plotting.plot_pareto`)."""
+        from quartercar.plotting.base import figure_of
         from quartercar.plotting.design import plot_pareto
 
-        return plot_pareto([self], ax)
+        return figure_of(plot_pareto([self], ax))
 
 
 def pareto_front(

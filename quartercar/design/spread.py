@@ -50,9 +50,10 @@ class OptimumSpread(Result):
 
     def plot(self, ax: Any = None) -> Any:
         """The figure of this result (:func:`quartercar.plotting.plot_spread`)."""
+        from quartercar.plotting.base import figure_of
         from quartercar.plotting.design import plot_spread
 
-        return plot_spread(self, ax)
+        return figure_of(plot_spread(self, ax))
 
 
 def optimum_spread(

@@ -100,9 +100,10 @@ class Sensitivity(Result):
 
     def plot(self, ax: Any = None) -> Any:
         """The figure of this result (:func:`quartercar.plotting.plot_tornado`)."""
+        from quartercar.plotting.base import figure_of
         from quartercar.plotting.design import plot_tornado
 
-        return plot_tornado(self, ax)
+        return figure_of(plot_tornado(self, ax))
 
 
 def optimum_sensitivity(

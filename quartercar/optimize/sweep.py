@@ -154,12 +154,18 @@ class SweepResult(Result):
         }
 
     def plot(self, ax: Any = None, road: str | None = None) -> Any:
-        """sigma_a, sigma_F, sigma_uz against gamma for one road (default: the first).
+        """The sweep's figure; returns it.
 
-        ``ax`` is three axes to draw on (default: a new figure); returns the figure.
+        With ``ax`` (three axes) or ``road``: sigma_a, sigma_F, sigma_uz against
+        gamma for that road (default: the first) on ``ax``
+        (:func:`~quartercar.plotting.sweep.plot_sweep`). Without either: a new
+        figure of every road, with Qz of :attr:`weights` (when the sweep has
+        them and a travel limit; :func:`~quartercar.plotting.sweep.plot_sweep_qz`).
         """
-        from quartercar.plotting.sweep import plot_sweep
+        from quartercar.plotting.sweep import plot_sweep, plot_sweep_qz
 
+        if ax is None and road is None and self.weights and self.travel_limit is not None:
+            return plot_sweep_qz(self)
         return plot_sweep(self, road, ax)
 
     def table(

@@ -3,16 +3,18 @@ software, in one JSON-ready record that every output carries."""
 
 from __future__ import annotations
 
+import hashlib
 import platform
 from dataclasses import asdict
 from datetime import UTC, datetime
+from pathlib import Path
 from typing import Any
 
 from quartercar.io import to_jsonable
 from quartercar.parameters.assumed import assumed_in_use, case_name
 from quartercar.parameters.core import Params
 
-__all__ = ["provenance"]
+__all__ = ["file_provenance", "provenance"]
 
 
 def provenance(params: Params, options: Any = None) -> dict[str, Any]:
@@ -34,11 +36,6 @@ def provenance(params: Params, options: Any = None) -> dict[str, Any]:
         ``sha256``, or None), ``model_options``, the quartercar, CasADi and
         numpy versions, and ``time_utc`` (ISO 8601).
     """
-    import casadi
-    import numpy
-
-    from quartercar import __version__
-
     if options is not None and hasattr(options, "to_dict"):
         options = options.to_dict()
     record = asdict(params)
@@ -52,6 +49,36 @@ def provenance(params: Params, options: Any = None) -> dict[str, Any]:
         if params.source is None
         else {"path": params.source, "sha256": params.source_sha256},
         "model_options": to_jsonable(options),
+        **_software(),
+    }
+
+
+def file_provenance(path: str | Path) -> dict[str, Any]:
+    """The record of a run on an input file without parameters (``classify``).
+
+    Parameters
+    ----------
+    path : path
+        The input file.
+
+    Returns
+    -------
+    dict
+        ``input_file`` (``path`` and ``sha256``), the quartercar, CasADi,
+        numpy and Python versions and ``time_utc``.
+    """
+    digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    return {"input_file": {"path": str(path), "sha256": digest}, **_software()}
+
+
+def _software() -> dict[str, Any]:
+    """The versions of the software and the time of the run."""
+    import casadi
+    import numpy
+
+    from quartercar import __version__
+
+    return {
         "quartercar_version": __version__,
         "casadi_version": casadi.__version__,
         "numpy_version": numpy.__version__,

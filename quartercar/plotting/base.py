@@ -101,3 +101,15 @@ def figure_bytes(fig: Figure, fmt: str) -> bytes:
     else:
         raise ValueError(f"figure format must be 'png' or 'pdf', got {fmt!r}")
     return buf.getvalue()
+
+
+def figure_of(drawn: Any) -> Any:
+    """The matplotlib Figure of what a plotting helper returned (a figure, axes or
+    an array of axes)."""
+    if hasattr(drawn, "savefig"):
+        return drawn
+    if hasattr(drawn, "figure"):
+        return drawn.figure
+    import numpy as np
+
+    return np.asarray(drawn, dtype=object).flat[0].figure

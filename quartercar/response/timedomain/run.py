@@ -100,7 +100,6 @@ class SimulationResult(Result):
         return [note] if note else []
 
     _hidden: ClassVar[tuple[str, ...]] = ("gradient", "trace")
-    title: ClassVar[str] = "simulation"
 
     def plot(self, ax: Any = None) -> Any:
         """The first seconds of the trace (run with ``trace=True``) on four axes ``ax``.
@@ -124,6 +123,9 @@ class SimulationResult(Result):
         if self.gradient is not None:
             out["dsigma_dgamma"] = [float(v) for v in self.gradient]
         return out
+
+    def _summary_head(self) -> list[str]:
+        return []  # the run's road, speed and damper are the caller's (summary(context))
 
     def _summary_notes(self) -> list[str]:
         return [f"note: {n}" for n in self.notes]

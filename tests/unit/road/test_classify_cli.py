@@ -47,7 +47,8 @@ def test_text_and_out_dir(capsys, profile_csv, tmp_path):
     names = {p.name for p in out.iterdir()}
     assert names == {"classify.json", "classify.csv", "classify.png", "classify.pdf"}
     rows = (out / "classify.csv").read_text().splitlines()
-    assert rows[0].startswith("start_m,end_m") and len(rows) == 3
+    assert rows[0] == "start,end,sd0,iso_class,iri" and len(rows) == 4
+    assert rows[1] == "m,m,m^3/rad,-,m/km"  # the units row, then one row per segment
     assert json.loads((out / "classify.json").read_text())["iso_class"] in "ABCDEFGH"
 
 
