@@ -20,6 +20,10 @@ UNITS: dict[str, str] = {
     "gradient": "m/s^2, N, m (per unit gamma)",
     "feasible": "-",
     "travel_ok": "-",
+    "travel_active": "-",
+    "on_bound": "-",
+    "agrees_with_grid": "-",
+    "has_friction": "-",
     # shock metrics (ISO 2631-1 section 6.3) and time histories
     "vdv": "m/s^1.75",
     "mtvv": "m/s^2",
