@@ -1,4 +1,5 @@
-"""What the commands print and write: text tables, headers, JSON."""
+"""What the commands print and write: the inputs' summary lines, provenance, and
+:func:`_publish` (a result through :func:`quartercar.results.write_result`)."""
 
 from __future__ import annotations
 
@@ -11,9 +12,7 @@ from typing import Any
 from quartercar.io import to_jsonable
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
-from quartercar.results import Result, csv_with_units, text_table, write_result
-
-_table = text_table  # the commands' name for it
+from quartercar.results import Result, write_result
 
 
 def _context(params: Params, model: str, friction: float) -> list[str]:
@@ -98,40 +97,3 @@ def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
         sys.stdout.write(json.dumps(to_jsonable(data)) + "\n")
     else:
         sys.stdout.write(text + "\n")
-
-
-def _write_study(
-    args: argparse.Namespace,
-    stem: str,
-    fig: Any,
-    data: dict[str, Any],
-    table: Sequence[dict[str, Any]] | None = None,
-) -> list:
-    """Figure, JSON (with provenance) and, given ``table``, CSV into ``--out``.
-
-    ``fig`` is a figure or a function that draws it, called only with
-    ``--out`` (drawing costs more than a short command's computing). All or
-    nothing (:func:`quartercar.io.write_files`); returns the paths.
-    """
-    if not getattr(args, "out", None):
-        return []
-    from quartercar.io import write_files
-    from quartercar.plotting.base import figure_bytes
-
-    data = _with_provenance(args, data)
-    if callable(fig):
-        fig = fig()
-    fig.tight_layout()
-    files = {
-        f"{stem}.png": figure_bytes(fig, "png"),
-        f"{stem}.pdf": figure_bytes(fig, "pdf"),
-        f"{stem}.json": (json.dumps(to_jsonable(data), indent=2) + "\n").encode(),
-    }
-    if table:
-        files[f"{stem}.csv"] = csv_with_units(table)
-    return [str(p) for p in write_files(args.out, files)]
-
-
-def _files_line(files: Sequence[str]) -> str:
-    """``wrote: a, b, ...`` (empty without files)."""
-    return ("\nwrote: " + ", ".join(files)) if files else ""

@@ -16,7 +16,7 @@ from quartercar.cli.inputs import (
     _study,
     _weight_pair,
 )
-from quartercar.cli.output import _emit, _files_line, _publish, _table, _write_study
+from quartercar.cli.output import _publish
 from quartercar.errors import ParameterError
 from quartercar.io import Progress, reporting
 from quartercar.parameters.assumed import assumed_in_use
@@ -112,8 +112,6 @@ def cmd_confidence(args: argparse.Namespace) -> int:
     )
 
     from quartercar.design.spread import optimum_spread
-    from quartercar.plotting.base import new_figure
-    from quartercar.plotting.design import plot_spread
 
     if args.length is not None:
         raise ParameterError(
@@ -138,41 +136,12 @@ def cmd_confidence(args: argparse.Namespace) -> int:
             executor,
             first_seed=params.road.seed,
         )
-    fig, ax = new_figure(figsize=(6.5, 4.2))
-    plot_spread(spread, ax, domain=(study.gamma_min, study.gamma_max))
-    data = {
-        **spread.to_dict(),
-        "assumed": assumed_in_use(params),
-        "units": {"lengths": "m", "gamma": "-", "speed_kmh": "km/h"},
-    }
-    table = [
-        {"lengths": float(length), "mean": float(m), "std": float(sd),
-         "ci_mean": [float(lo), float(hi)], "interval": [float(a), float(b)]}
-        for length, m, sd, (lo, hi), (a, b) in zip(
-            spread.lengths, spread.mean, spread.std, spread.ci_mean, spread.interval, strict=True
-        )
-    ]  # fmt: skip
-    data["files"] = _write_study(args, "confidence", fig, data, table)
-    rows = [
-        [length, round(float(m), 4), float(sd), f"{lo:.3f}..{hi:.3f}", f"{a:.3f}..{b:.3f}"]
-        for length, m, sd, (lo, hi), (a, b) in zip(
-            spread.lengths, spread.mean, spread.std, spread.ci_mean, spread.interval, strict=True
-        )
-    ]
-    text = (
-        f"non-linear model, road {road_name}, {speed:g} km/h, {args.realisations} realisations "
-        f"per length\n"
-        + _table(["length m", "mean gamma*", "std", "95% CI of mean", "95% one road"], rows)
-    )
-    _emit(args, data, text + _files_line(data["files"]))
-    return 0
+    return _publish(args, spread, "confidence", extra={"assumed": assumed_in_use(params)})
 
 
 def cmd_asymmetric(args: argparse.Namespace) -> int:
     """``quartercar asymmetric``: two-variable NLP over gamma and r (non-linear)."""
     from quartercar.design.asymmetric import optimize_asymmetric
-    from quartercar.plotting.base import new_figure
-    from quartercar.plotting.design import plot_asymmetric
 
     params = _load(args)
     study = _study(args, params)
@@ -182,7 +151,7 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
     if not lo < hi:
         raise ParameterError(f"--ratio-bounds expects LO < HI, got {lo:g} {hi:g}")
     with reporting(_progress(args), "asymmetric grid"):
-        opt, grid = optimize_asymmetric(
+        opt, _ = optimize_asymmetric(
             params,
             params.road.with_class(road_name),
             speed,
@@ -195,38 +164,4 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
             friction=args.friction,
             dt=args.dt,
         )
-    fig, ax = new_figure(figsize=(6.5, 4.5))
-    plot_asymmetric(grid, opt, ax)
-    data = {
-        **opt.to_dict(),
-        "assumed": assumed_in_use(params),
-        "units": {
-            "gamma": "-",
-            "ratio": "-",
-            "c1": "N s/m",
-            "Qz": "%",
-            "speed_kmh": "km/h",
-            "friction": "N",
-        },
-    }
-    data["files"] = _write_study(args, "asymmetric", fig, data, [opt.to_dict()])
-    rows = [
-        [
-            "asymmetric (NLP)",
-            round(opt.gamma, 4),
-            round(opt.ratio, 4),
-            opt.c1_compression,
-            opt.c1_rebound,
-            opt.Qz,
-        ],
-        ["asymmetric (grid)", opt.gamma_grid, opt.ratio_grid, "", "", opt.Qz_grid],
-        ["symmetric (NLP)", round(opt.gamma_symmetric, 4), 1.0, "", "", opt.Qz_symmetric],
-    ]
-    text = (
-        f"non-linear model, road {road_name}, {speed:g} km/h, weights "
-        f"{weights[0]:g}/{weights[1]:g}, F_T = {opt.friction:g} N "
-        f"({'feasible' if opt.feasible else 'INFEASIBLE'}; {opt.solver_status})\n"
-        + _table(["damper", "gamma", "r = kr/kc", "c1 comp N s/m", "c1 reb N s/m", "Qz %"], rows)
-    )
-    _emit(args, data, text + _files_line(data["files"]))
-    return 0
+    return _publish(args, opt, "asymmetric", extra={"assumed": assumed_in_use(params)})

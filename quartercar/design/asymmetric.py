@@ -44,8 +44,8 @@ checked against it: within one grid cell and Qz not below the best grid Qz.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
-from typing import Any
+from dataclasses import dataclass, field, replace
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -66,7 +66,7 @@ from quartercar.response.timedomain.callback import MemoisedSigma
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
 from quartercar.response.timedomain.options import SimulationOptions, resolve_options
 from quartercar.response.timedomain.run import simulate_sweep
-from quartercar.results import Result
+from quartercar.results import NoFigureError, Result, text_table
 
 _IC = NONLINEAR_PARAMS.index("compression_factor")
 
@@ -200,6 +200,8 @@ class AsymmetricOptimum(Result):
         optimum, and Qz not below the best grid Qz.
     road, speed_kmh, weights, friction, normalisation
         The case (speed in km/h, friction F_T in N).
+    grid : AsymmetricGrid or None
+        The grid it was found on (for the figure; not in :meth:`to_dict`).
     """
 
     road: str
@@ -227,6 +229,44 @@ class AsymmetricOptimum(Result):
     agrees_with_grid: bool
     friction: float
     normalisation: str
+    grid: AsymmetricGrid | None = field(default=None, repr=False, compare=False)
+
+    _hidden: ClassVar[tuple[str, ...]] = ("grid",)
+
+    def _summary_head(self) -> list[str]:
+        w = self.weights
+        return [
+            f"non-linear model, road {self.road}, {self.speed_kmh:g} km/h, weights "
+            f"{w[0]:g}/{w[1]:g}, F_T = {self.friction:g} N "
+            f"({'feasible' if self.feasible else 'INFEASIBLE'}; {self.solver_status})"
+        ]
+
+    def _summary_body(self) -> str:
+        rows = [
+            ["asymmetric (NLP)", round(self.gamma, 4), round(self.ratio, 4), self.c1_compression,
+             self.c1_rebound, self.Qz],
+            ["asymmetric (grid)", self.gamma_grid, self.ratio_grid, "", "", self.Qz_grid],
+            ["symmetric (NLP)", round(self.gamma_symmetric, 4), 1.0, "", "", self.Qz_symmetric],
+        ]  # fmt: skip
+        heads = ["damper", "gamma", "r = kr/kc", "c1 comp N s/m", "c1 reb N s/m", "Qz %"]
+        return text_table(heads, rows)
+
+    def plot(self, ax: Any = None) -> Any:
+        """Qz over the grid with this optimum marked (needs :attr:`grid`), on ``ax``.
+
+        Raises
+        ------
+        NoFigureError
+            Without the grid.
+        """
+        from quartercar.plotting.base import figure_of, new_figure
+        from quartercar.plotting.design import plot_asymmetric
+
+        if self.grid is None:
+            raise NoFigureError("this AsymmetricOptimum has no grid to draw on")
+        if ax is None:
+            _, ax = new_figure(figsize=(6.5, 4.5))
+        return figure_of(plot_asymmetric(self.grid, self, ax))
 
 
 def _ratio_grid(ratio_bounds: tuple[float, float], n_ratio: int) -> np.ndarray:
@@ -537,5 +577,6 @@ def optimize_asymmetric(
         agrees_with_grid=bool(agrees),
         friction=grid.friction,
         normalisation=grid.normalisation,
+        grid=grid,
     )
     return opt, grid

@@ -16,7 +16,7 @@ from quartercar.design.friction import CaseTask, ModelFactory, _run_case
 from quartercar.errors import ParameterError
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Params, Road, Study
-from quartercar.results import Result
+from quartercar.results import Result, text_table
 
 
 @dataclass(frozen=True, repr=False)
@@ -36,6 +36,8 @@ class OptimumSpread(Result):
     interval : numpy.ndarray
         Shape ``(n_lengths, 2)``: 95 % prediction interval of one
         realisation's optimum (``mean +- t s sqrt(1 + 1/N)``).
+    gamma_min, gamma_max : float or None
+        The study's gamma domain [-] (its bounds are drawn in the figure).
     """
 
     road: str
@@ -47,13 +49,43 @@ class OptimumSpread(Result):
     std: np.ndarray
     ci_mean: np.ndarray
     interval: np.ndarray
+    gamma_min: float | None = None
+    gamma_max: float | None = None
+
+    def table(self) -> list[dict[str, Any]]:
+        """One row per road length: the mean and std of gamma*, both 95 % intervals."""
+        return [
+            {"lengths": float(length), "mean": float(m), "std": float(sd),
+             "ci_mean": [float(lo), float(hi)], "interval": [float(a), float(b)]}
+            for length, m, sd, (lo, hi), (a, b) in zip(
+                self.lengths, self.mean, self.std, self.ci_mean, self.interval, strict=True
+            )
+        ]  # fmt: skip
+
+    def _summary_head(self) -> list[str]:
+        return [
+            f"non-linear model, road {self.road}, {self.speed_kmh:g} km/h, "
+            f"{self.gammas.shape[1]} realisations per length"
+        ]
+
+    def _summary_body(self) -> str:
+        rows = [
+            [r["lengths"], round(r["mean"], 4), r["std"], "{:.3f}..{:.3f}".format(*r["ci_mean"]),
+             "{:.3f}..{:.3f}".format(*r["interval"])]
+            for r in self.table()
+        ]  # fmt: skip
+        heads = ["length m", "mean gamma*", "std", "95% CI of mean", "95% one road"]
+        return text_table(heads, rows)
 
     def plot(self, ax: Any = None) -> Any:
-        """The figure of this result (:func:`quartercar.plotting.plot_spread`)."""
-        from quartercar.plotting.base import figure_of
+        """The figure of this result on ``ax`` (:func:`quartercar.plotting.plot_spread`)."""
+        from quartercar.plotting.base import figure_of, new_figure
         from quartercar.plotting.design import plot_spread
 
-        return figure_of(plot_spread(self, ax))
+        if ax is None:
+            _, ax = new_figure(figsize=(6.5, 4.2))
+        domain = None if self.gamma_min is None else (self.gamma_min, self.gamma_max)
+        return figure_of(plot_spread(self, ax, domain=domain))
 
 
 def optimum_spread(
@@ -138,4 +170,6 @@ def optimum_spread(
         std,
         np.stack([mean - half_mean, mean + half_mean], axis=1),
         np.stack([mean - half_pred, mean + half_pred], axis=1),
+        gamma_min=float(study.gamma_min),
+        gamma_max=float(study.gamma_max),
     )

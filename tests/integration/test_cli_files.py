@@ -32,6 +32,10 @@ RUNS = [
      "trace.csv", "trace.png"),
     (["friction", "--road", "B", "--speed", "30", "--friction-max", "100", "--friction-step",
       "100", *SHORT_NL], "friction_sweep.json", "friction_sweep.csv", "friction_sweep.png"),
+    (["confidence", "--road", "B", "--speed", "30", "--lengths", "150", "200", "--realisations",
+      "2", *SHORT_NL[2:]], "confidence.json", "confidence.csv", "confidence.png"),
+    (["asymmetric", "--road", "B", "--speed", "30", "--n-ratio", "3", *SHORT_NL],
+     "asymmetric.json", "asymmetric.csv", "asymmetric.png"),
 ]  # fmt: skip
 
 
