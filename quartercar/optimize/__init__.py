@@ -2,12 +2,13 @@
 the other), and its sensitivity to the parameters."""
 
 from quartercar.optimize.nlp import IpoptSettings
-from quartercar.optimize.optimum import Optimum, optimize
+from quartercar.optimize.optimum import Optima, Optimum, optimize
 from quartercar.optimize.sensitivity import Sensitivity, optimum_sensitivity
 from quartercar.optimize.sweep import SweepResult, sweep
 
 __all__ = [
     "IpoptSettings",
+    "Optima",
     "Optimum",
     "Sensitivity",
     "SweepResult",

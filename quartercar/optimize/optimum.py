@@ -4,7 +4,6 @@ Ipopt NLP, each checking the other (:class:`Optimum`).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar, NamedTuple
@@ -21,7 +20,7 @@ from quartercar.optimize.nlp import (
     resolve_travel_limit,
     solve_nlp,
 )
-from quartercar.optimize.sweep import SweepResult
+from quartercar.optimize.sweep import SweepResult, model_lines
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Study
 from quartercar.response.base import ResponseModel
@@ -165,6 +164,8 @@ class Optima(Result, Sequence[Optimum]):
         The gamma domain [-].
     speeds_kmh : tuple of float
         The speeds studied together [km/h] (Qz's offsets depend on them).
+    weighting : str
+        ``"none"``, or ``"iso2631"``: sigma_a is W_k weighted.
     sweep : SweepResult or None
         The sweep they came from (for the figure; not in :meth:`to_dict`).
     """
@@ -177,6 +178,7 @@ class Optima(Result, Sequence[Optimum]):
     gamma_min: float
     gamma_max: float
     speeds_kmh: tuple[float, ...]
+    weighting: str = "none"
     sweep: SweepResult | None = field(default=None, repr=False)
 
     _hidden: ClassVar[tuple[str, ...]] = ("sweep",)
@@ -197,15 +199,8 @@ class Optima(Result, Sequence[Optimum]):
     def _summary_head(self) -> list[str]:
         return [
             f"{self.model} model optimum (gamma: Ipopt NLP, gamma_grid: grid sweep)",
-            f"omega01 = {self.omega01:.4f} rad/s, f01 = {self.omega01 / (2 * math.pi):.4f} Hz, "
-            f"c1kr = {self.c1kr:.1f} N s/m",
-            *self._weighting_line(),
+            *model_lines(self.omega01, self.c1kr, self.weighting),
         ]
-
-    def _weighting_line(self) -> list[str]:
-        if self.sweep is None or self.sweep.weighting == "none":
-            return []
-        return ["sigma_a is the ISO 2631-1 W_k-weighted body acceleration (--comfort iso2631)"]
 
     def summary(self, context: Sequence[str] = ()) -> str:
         """The optima's table under the header lines and ``context``, then notes on
@@ -317,6 +312,7 @@ def optimize(
         gamma_min=float(g[0]),
         gamma_max=float(g[-1]),
         speeds_kmh=result.speeds_kmh,
+        weighting=result.weighting,
         sweep=replace(result, weights=weights, travel_limit=r_zg),
     )
 

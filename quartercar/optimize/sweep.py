@@ -209,7 +209,7 @@ class SweepResult(Result):
         return out
 
     def _summary_head(self) -> list[str]:
-        return [f"{self.model} model sweep", *_model_lines(self)]
+        return [f"{self.model} model sweep", *model_lines(self.omega01, self.c1kr, self.weighting)]
 
     def _summary_body(self) -> str:
         rows = [
@@ -232,13 +232,23 @@ class SweepResult(Result):
         return text_table(heads, rows)
 
 
-def _model_lines(result: Any) -> list[str]:
-    """The lines on the linear model's frequencies and the comfort weighting."""
+def model_lines(omega01: float, c1kr: float, weighting: str) -> list[str]:
+    """The summary lines on the linear model's frequencies and the comfort weighting.
+
+    Parameters
+    ----------
+    omega01 : float
+        Lower undamped natural frequency [rad/s].
+    c1kr : float
+        Critical damping [N s/m].
+    weighting : str
+        The comfort weighting of sigma_a (``"none"`` or ``"iso2631"``).
+    """
     lines = [
-        f"omega01 = {result.omega01:.4f} rad/s, f01 = {result.f01:.4f} Hz, "
-        f"c1kr = {result.c1kr:.1f} N s/m"
+        f"omega01 = {omega01:.4f} rad/s, f01 = {omega01 / (2 * math.pi):.4f} Hz, "
+        f"c1kr = {c1kr:.1f} N s/m"
     ]
-    if result.weighting != "none":
+    if weighting != "none":
         lines.append("sigma_a is the ISO 2631-1 W_k-weighted body acceleration (--comfort iso2631)")
     return lines
 
