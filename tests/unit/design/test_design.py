@@ -90,7 +90,7 @@ def test_spread_statistics_are_student_t_intervals(paper) -> None:
     np.testing.assert_allclose(spread.ci_mean.mean(axis=1), mean)
     lo, hi = stats.t.interval(0.95, df=n - 1, loc=mean, scale=sd / np.sqrt(n))
     np.testing.assert_allclose(spread.ci_mean, np.column_stack([lo, hi]))
-    ax = spread.plot()
+    (ax,) = spread.plot().axes  # plot() gives the figure
     # the interval (below and above the CI) and the CI; n scatters + mean
     assert len(ax.collections) == 3 and len(ax.lines) == n + 1
     with pytest.raises(ParameterError, match="n_realisations"):
