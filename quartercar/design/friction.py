@@ -18,7 +18,7 @@ from quartercar.parallel import run_all
 from quartercar.parameters.core import Params, Road
 from quartercar.parameters.schema import check
 from quartercar.response.base import ResponseModel
-from quartercar.units import Result
+from quartercar.results import Result, text_table
 
 #: ``factory(params)`` builds the response model of a case, e.g.
 #: ``functools.partial(make_model, "nonlinear", settings=settings)``.
@@ -58,6 +58,8 @@ class FrictionSweep(Result):
         Same shape, bool.
     c1kr : float
         [N s/m], to convert gamma to c1.
+    gamma_min, gamma_max : float or None
+        The study's gamma domain [-] (its bounds are drawn in the figure).
     """
 
     friction: np.ndarray
@@ -68,32 +70,60 @@ class FrictionSweep(Result):
     gamma_grid: np.ndarray
     feasible: np.ndarray
     c1kr: float
+    gamma_min: float | None = None
+    gamma_max: float | None = None
 
-    def to_dict(self) -> dict[str, Any]:
-        """The fields as a JSON-ready dict (SI units, speeds in km/h)."""
-        return {
-            "friction": self.friction.tolist(),
-            "roads": list(self.roads),
-            "speeds_kmh": list(self.speeds_kmh),
-            "weights": list(self.weights),
-            "gamma": self.gamma.tolist(),
-            "gamma_grid": self.gamma_grid.tolist(),
-            "feasible": self.feasible.tolist(),
-            "c1kr": self.c1kr,
-        }
+    def table(self) -> list[dict[str, Any]]:
+        """One row per friction, road and speed: the NLP and grid optimum, feasibility."""
+        return [
+            {"friction": float(f), "road": road, "speed_kmh": float(v),
+             "gamma": float(self.gamma[i, r, k]), "gamma_grid": float(self.gamma_grid[i, r, k]),
+             "feasible": bool(self.feasible[i, r, k])}
+            for i, f in enumerate(self.friction)
+            for r, road in enumerate(self.roads)
+            for k, v in enumerate(self.speeds_kmh)
+        ]  # fmt: skip
 
-    def plot(self, axes: Any = None) -> Any:
-        """The figure of this result (:func:`quartercar.plotting.plot_friction_sweep`)."""
+    def _summary_head(self) -> list[str]:
+        w = self.weights
+        return [f"optimum gamma* (Ipopt) against dry friction F_T, weights {w[0]:g}/{w[1]:g}"]
+
+    def _summary_body(self) -> str:
+        rows = []
+        for i, f in enumerate(self.friction):
+            for r, road in enumerate(self.roads):
+                rows.append(
+                    [f, road]
+                    + [
+                        round(float(self.gamma[i, r, v]), 4)
+                        if self.feasible[i, r, v]
+                        else f"{self.gamma[i, r, v]:.3f} (infeasible)"
+                        for v in range(len(self.speeds_kmh))
+                    ]
+                )
+        return text_table(["F_T N", "road", *[f"{v:g} km/h" for v in self.speeds_kmh]], rows)
+
+    def plot(self, ax: Any = None) -> Any:
+        """The figure of this result on one axes per road ``ax``
+        (:func:`quartercar.plotting.plot_friction_sweep`)."""
+        from quartercar.plotting.base import figure_of
         from quartercar.plotting.design import plot_friction_sweep
 
-        return plot_friction_sweep(self, axes)
+        domain = None if self.gamma_min is None else (self.gamma_min, self.gamma_max)
+        if ax is None:
+            from quartercar.plotting.base import new_figure
+
+            n = len(self.roads)
+            _, axes = new_figure(figsize=(4.2 * n, 3.8), ncols=n, sharey=True, squeeze=False)
+            ax = axes[0]
+        return figure_of(plot_friction_sweep(self, ax, domain=domain))
 
 
 def run_optimum_task(task: OptimumTask) -> tuple[list[Optimum], float]:
     """The optima of ``task`` (one per road and speed) and ``c1kr`` [N s/m]."""
     model = task.factory(task.params)
     res = sweep(model, roads=task.roads, speeds_kmh=task.speeds_kmh)
-    return optimize(model, res, [task.weights], task.params.study.travel_limit), res.c1kr
+    return list(optimize(model, res, [task.weights], task.params.study.travel_limit)), res.c1kr
 
 
 def friction_sweep(
@@ -158,4 +188,6 @@ def friction_sweep(
         gamma_grid,
         feasible,
         outs[0][1],
+        gamma_min=float(params.study.gamma_min),
+        gamma_max=float(params.study.gamma_max),
     )
