@@ -35,7 +35,7 @@ class ParameterError(QuartercarError, ValueError):
         The one-line message.
     path : str, optional
         The field's path (``vehicle.m1``, ``road.length``; see
-        :mod:`quartercar.parameters.schema`) when one field is at fault, so
+        :mod:`quartercar.fields`) when one field is at fault, so
         that the command-line tool can name the flag that set it.
     """
 

@@ -5,13 +5,17 @@ from __future__ import annotations
 
 from typing import Any
 
+from quartercar.fields import FIELDS
+
 __all__ = ["KMH_PER_MS", "UNITS", "kmh_to_ms", "ms_to_kmh", "unit", "units_of"]
 
 #: km/h in one m/s: public functions take speeds in km/h (``speed_kmh``), the
 #: equations use m/s; these two functions are the only place the two meet.
 KMH_PER_MS = 3.6
 
-#: The unit of every reported quantity, by its key (SI; speeds in km/h).
+#: The unit of every reported quantity, by its key (SI; speeds in km/h): the
+#: outputs' own keys here, and every input field's unit from the field schema
+#: (:data:`quartercar.fields.FIELDS`, where each is declared once).
 UNITS: dict[str, str] = {
     # response statistics
     "sigma_a": "m/s^2",
@@ -44,25 +48,11 @@ UNITS: dict[str, str] = {
     "body_acceleration": "m/s^2",
     "tyre_force": "N",
     # measured components
-    "damper_scale": "-",
     "c_equivalent": "N s/m",
-    # vehicle parameters (as design variables)
-    "m1": "kg",
-    "m2": "kg",
-    "k1": "N/m",
-    "k2": "N/m",
-    "c2": "N s/m",
-    "contact_length": "m",
-    "damper_knee": "m/s",
-    "damper_post_knee_ratio": "-",
-    "compression_factor": "-",
-    "rebound_factor": "-",
     # usage-profile design
     "objective": "%",
     "own_Qz": "%",
     "own_gamma": "-",
-    "extra_mass": "kg",
-    "probability": "-",
     "lift_off_probability": "-",
     "dJ_per_mm": "% per mm of r_zg",
     # damping and the optimum
@@ -70,9 +60,6 @@ UNITS: dict[str, str] = {
     "gammas": "-",
     "gamma_grid": "-",
     "gamma_symmetric": "-",
-    "gamma_min": "-",
-    "gamma_max": "-",
-    "gamma_step": "-",
     "c1": "N s/m",
     "c1kr": "N s/m",
     "c1_compression": "N s/m",
@@ -86,20 +73,12 @@ UNITS: dict[str, str] = {
     "Qz_grid": "%",
     "Qz_symmetric": "%",
     "qz": "%",
-    "weights": "-",
-    "travel_limit": "m",
     "travel_margin": "m",
     "omega01": "rad/s",
     "f01": "Hz",
     # conditions
     "speed_kmh": "km/h",
-    "speeds_kmh": "km/h",
-    "friction": "N",
-    "sd0": "m^3/rad",
-    "length": "m",
     "lengths": "m",
-    "dt": "s",
-    "settle": "s",
     "steps": "-",
     "wall_s": "s",
     # usage-profile design results
@@ -124,6 +103,7 @@ UNITS: dict[str, str] = {
     "interval": "-",
     "samples": "-",
 }
+UNITS.update({f.key: f.unit for f in FIELDS.values() if f.key not in UNITS})
 
 
 def kmh_to_ms(speed_kmh: Any) -> Any:

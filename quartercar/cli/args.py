@@ -17,7 +17,7 @@ from typing import Any, NoReturn
 
 from quartercar import __version__
 from quartercar.errors import ParameterError
-from quartercar.parameters.schema import check, entry_expected, field_of
+from quartercar.fields import check, entry_expected, field_of
 
 #: The flags that set a field, by their argparse destination: the field's path.
 #: The one place where a path (in an error, in the provenance) maps to a flag.

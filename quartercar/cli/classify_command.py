@@ -14,4 +14,4 @@ def cmd_classify(args: argparse.Namespace) -> int:
     from quartercar.road.readers import read_profile_data
 
     result = classify(read_profile_data(args.profile, args.height_unit))
-    return _publish(args, result, "classify", provenance=file_provenance(args.profile))
+    return _publish(args, result, "classify", file_provenance(args.profile))

@@ -6,8 +6,16 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from quartercar.cli.inputs import _executor, _load, _model, _profile, _settings, _study
-from quartercar.cli.output import _context, _emit, _publish, _with_provenance
+from quartercar.cli.inputs import (
+    _executor,
+    _load,
+    _model,
+    _profile,
+    _provenance,
+    _settings,
+    _study,
+)
+from quartercar.cli.output import _context, _emit, _publish
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
@@ -24,7 +32,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile])
     context = _context(params, result.model, result.friction)
-    return _publish(args, result, "sweep", extra=_assumed(params), context=context)
+    prov = _provenance(params, model)
+    return _publish(args, result, "sweep", prov, extra=_assumed(params), context=context)
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
@@ -40,7 +49,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         result = sweep(model, roads=None if profile is None else [profile])
         optima = optimize(model, result, study.weights, study.travel_limit)
     context = _context(params, result.model, result.friction)
-    return _publish(args, optima, "optimize", extra=_assumed(params), context=context)
+    prov = _provenance(params, model)
+    return _publish(args, optima, "optimize", prov, extra=_assumed(params), context=context)
 
 
 def _assumed(params: Params) -> dict[str, Any]:
@@ -102,6 +112,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         "spring_table": nl.spring_table.source if tables and nl.spring_table else None,
         **res.to_dict(),
         "assumed": assumed_in_use(params),
+        "provenance": _provenance(params, settings=settings, name=args.model),
     }
     data["units"] = {**units_of(data), **res.units()}
     data["files"] = _simulate_files(args, res, data)
@@ -159,7 +170,7 @@ def _simulate_files(args: argparse.Namespace, res: Any, data: dict[str, Any]) ->
     from quartercar.response.timedomain.trace import trace_csv
 
     names = ("trace.csv", "simulate.json", "trace.png")
-    record = _with_provenance(args, {**data, "files": [str(Path(args.out) / n) for n in names]})
+    record = {**data, "files": [str(Path(args.out) / n) for n in names]}
     files = {
         names[0]: trace_csv(res.trace),
         names[1]: (json.dumps(to_jsonable(record), indent=2) + "\n").encode(),

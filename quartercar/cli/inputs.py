@@ -60,7 +60,6 @@ def _load(args: argparse.Namespace) -> Params:
         params = params.updated(changes)
     except ParameterError as exc:
         raise _flag_error(exc, args) from None
-    args.loaded_params = params  # for the provenance of the output (cli.output._emit)
     return params
 
 
@@ -120,14 +119,23 @@ def _model(
         model = make_model("linear", params, settings)
     else:
         model = make_model(args.model, params, settings, executor=executor)
-    args.model_options = _options_record(model)  # for the provenance (cli.output._emit)
     return model
 
 
-def _options_record(model: Any) -> dict[str, Any]:
-    """The model and the numerical settings it runs with, as the outputs record
-    them (friction, road length and seed are in the parameters)."""
-    return {"model": model.name, "time_domain": model.time_domain, **model.settings.to_dict()}
+def _provenance(params: Params, model: Any = None, settings: Settings | None = None,
+                name: str = "nonlinear") -> dict[str, Any]:  # fmt: skip
+    """The record of a run's inputs (:func:`quartercar.parameters.provenance.provenance`):
+    ``params`` and the model's name and numerical settings, from ``model`` or,
+    for the commands that build a model per case, from ``settings`` and ``name``
+    (friction, road length and seed are in ``params``)."""
+    from quartercar.parameters.provenance import provenance
+
+    if model is not None:
+        options = {"model": model.name, "time_domain": model.time_domain}
+        settings = model.settings
+    else:
+        options = {"model": name, "time_domain": name != "linear"}
+    return provenance(params, {**options, **(settings or Settings()).to_dict()})
 
 
 def _nonlinear_factory(args: argparse.Namespace, sweeps_friction: bool = False) -> Any:

@@ -46,39 +46,26 @@ def _source_line(params: Params) -> str:
     )
 
 
-def _provenance(args: argparse.Namespace) -> dict[str, Any] | None:
-    """The run's provenance when the command loaded parameters (else None)."""
-    params = getattr(args, "loaded_params", None)
-    if params is None:
-        return None
-    from quartercar.parameters.provenance import provenance
-
-    return provenance(params, getattr(args, "model_options", None))
-
-
-def _with_provenance(args: argparse.Namespace, data: dict[str, Any]) -> dict[str, Any]:
-    """``data`` with the run's ``provenance`` when the command loaded parameters."""
-    if "provenance" in data or (record := _provenance(args)) is None:
-        return data
-    return {**data, "provenance": record}
-
-
 def _publish(
     args: argparse.Namespace,
     result: Result,
     stem: str,
+    provenance: dict[str, Any],
     *,
     extra: dict[str, Any] | None = None,
     context: Sequence[str] = (),
-    provenance: dict[str, Any] | None = None,
 ) -> int:
     """Write ``result`` into ``--out`` (:func:`quartercar.results.write_result`) and
-    print its JSON (``--json``) or its summary; returns the exit code 0."""
+    print its JSON (``--json``) or its summary; returns the exit code 0.
+
+    ``provenance`` is the record of the run's inputs
+    (:func:`quartercar.cli.inputs._provenance`, or a file's for ``classify``).
+    """
     rendered = write_result(
         result,
         getattr(args, "out", None),
         stem,
-        provenance=provenance if provenance is not None else _provenance(args),
+        provenance=provenance,
         extra=extra,
         context=context,
     )
@@ -87,12 +74,7 @@ def _publish(
 
 
 def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
-    """Print ``data`` as one JSON object (``--json``) or ``text``.
-
-    The JSON gains the run's ``provenance`` (parameters, their file, the
-    model options, versions, time) when the command loaded parameters.
-    """
-    data = _with_provenance(args, data)
+    """Print ``data`` as one JSON object (``--json``) or ``text``."""
     if args.json:
         sys.stdout.write(json.dumps(to_jsonable(data)) + "\n")
     else:

@@ -2,7 +2,7 @@
 
 ``python -m quartercar.cli.reference > docs/cli.md`` writes it; a test checks
 that ``docs/cli.md`` is what this module generates, so the reference cannot
-fall behind the parser or the parameter dataclasses.
+fall behind the parser or the field schema (:mod:`quartercar.fields`).
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import sys
 from typing import Any
 
 from quartercar.cli.args import build_parser
-from quartercar.parameters.core import NonlinearParams, Road, Study, Vehicle
+from quartercar.fields import field_of, section_fields
 
 __all__ = ["cli_reference", "field_docs"]
 
@@ -108,31 +108,57 @@ def field_docs(cls: type) -> list[tuple[str, str, str, str]]:
     return out
 
 
+def _paper_value(path: str) -> str:
+    """The paper case's value at ``path``: what an absent key keeps."""
+    from quartercar.parameters.assumed import paper_case
+
+    base = paper_case()
+    table, _, key = path.partition(".")
+    holder = {
+        "vehicle": base.vehicle,
+        "nonlinear": base.vehicle.nonlinear,
+        "road": base.study.roads[0],
+        "study": base.study,
+    }[table]
+    if path == "road.class":
+        return "(the study's roads)"
+    if path == "study.roads":
+        return " ".join(base.study.road_names)
+    value = getattr(holder, key)
+    if value is None:
+        return "derived" if field_of(path).optional else "none"
+    if isinstance(value, tuple):
+        return " ".join(str(list(v)) if isinstance(v, tuple) else f"{v:g}" for v in value)
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
 def _toml_section() -> list[str]:
+    """The keys of a parameter file, one table per section, from the field schema."""
     lines = [
         "## Parameter files (TOML)",
         "",
         "`--params FILE.toml` replaces the paper case table by table; an absent",
-        "table or key keeps the paper case's value. An unknown key (with a",
-        "suggestion), a missing required key, a wrong type or a value outside its",
-        "range is an error naming the key and its line.",
+        "table or key keeps the paper case's value (the default column). In",
+        "`[vehicle]`, `m1`, `m2`, `k1`, `k2` and `c2` are required; `[road]` takes",
+        "exactly one of `class` and `sd0`. An unknown key (with a suggestion), a",
+        "missing required key, a wrong type or a value outside its range is an",
+        "error naming the key and its line. The same field schema checks the",
+        "flags that set these values (`--friction` is `nonlinear.friction`,",
+        "`--length` `road.length`, ...).",
         "",
     ]
-    road_keys = {"class": ("str", "''", "ISO 8608 class A-H (sets sd0 to the class mean)")}
-    for table, cls in (
-        ("vehicle", Vehicle),
-        ("nonlinear", NonlinearParams),
-        ("road", Road),
-        ("study", Study),
-    ):
-        lines += [f"### [{table}]", "", "| key | type | default | meaning |", "|---|---|---|---|"]
-        rows = field_docs(cls)
-        if table == "road":
-            rows = [(k, *v) for k, v in road_keys.items()] + [r for r in rows if r[0] != "name"]
-        for name, t, default, d in rows:
-            lines.append(
-                f"| `{name}` | {t.replace('|', '/')} | {default} | {d.replace('|', '/')} |"
-            )
+    for table in ("vehicle", "nonlinear", "road", "study"):
+        lines += [
+            f"### [{table}]",
+            "",
+            "| key | unit | default | expects | meaning |",
+            "|---|---|---|---|---|",
+        ]
+        for f in section_fields(table):
+            if f.path == "road.name":
+                continue
+            cells = (f"`{f.key}`", f.unit, _paper_value(f.path), f.expected(), f.doc)
+            lines.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")
         lines.append("")
     return lines
 

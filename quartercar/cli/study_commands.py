@@ -12,6 +12,7 @@ from quartercar.cli.inputs import (
     _model,
     _nonlinear_factory,
     _profile,
+    _provenance,
     _settings,
     _single_case,
     _study,
@@ -59,7 +60,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         fmt = args.plot.rsplit(".", 1)[-1].lower() if "." in args.plot else "png"
         atomic_save(args.plot, lambda fh: fig.savefig(fh, format=fmt, dpi=150))
     extra = {"model": model.name, "assumed": assumed_in_use(params)}
-    return _publish(args, sens, "sensitivity", extra=extra)
+    return _publish(args, sens, "sensitivity", _provenance(params, model), extra=extra)
 
 
 def cmd_friction(args: argparse.Namespace) -> int:
@@ -85,9 +86,9 @@ def cmd_friction(args: argparse.Namespace) -> int:
             executor=executor,
         )
     context = [f"roads of {study.roads[0].length:g} m"]
-    return _publish(
-        args, fs, "friction_sweep", extra={"assumed": assumed_in_use(params)}, context=context
-    )
+    prov = _provenance(params, settings=_settings(args))
+    extra = {"assumed": assumed_in_use(params)}
+    return _publish(args, fs, "friction_sweep", prov, extra=extra, context=context)
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
@@ -100,7 +101,8 @@ def cmd_pareto(args: argparse.Namespace) -> int:
     with _executor(args) as executor:
         model = _model(args, params, executor)
         front = pareto_front(model, road, speed, args.n_weights)
-    return _publish(args, front, "pareto", extra={"assumed": assumed_in_use(params)})
+    prov = _provenance(params, model)
+    return _publish(args, front, "pareto", prov, extra={"assumed": assumed_in_use(params)})
 
 
 def cmd_confidence(args: argparse.Namespace) -> int:
@@ -134,7 +136,8 @@ def cmd_confidence(args: argparse.Namespace) -> int:
             executor,
             first_seed=road.seed,
         )
-    return _publish(args, spread, "confidence", extra={"assumed": assumed_in_use(params)})
+    prov = _provenance(params, settings=_settings(args))
+    return _publish(args, spread, "confidence", prov, extra={"assumed": assumed_in_use(params)})
 
 
 def cmd_asymmetric(args: argparse.Namespace) -> int:
@@ -160,4 +163,5 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
             normalisation_mode=args.normalisation,
             settings=_settings(args),
         )
-    return _publish(args, opt, "asymmetric", extra={"assumed": assumed_in_use(params)})
+    prov = _provenance(params, settings=_settings(args))
+    return _publish(args, opt, "asymmetric", prov, extra={"assumed": assumed_in_use(params)})

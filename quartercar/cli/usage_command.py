@@ -10,7 +10,7 @@ def cmd_design(args: argparse.Namespace) -> int:
     import functools
 
     from quartercar.cli.commands import _components
-    from quartercar.cli.inputs import _load, _refuse_time_domain_flags, _settings
+    from quartercar.cli.inputs import _load, _provenance, _refuse_time_domain_flags, _settings
     from quartercar.cli.output import _publish
     from quartercar.design.usage import design
     from quartercar.parameters.usage import load_usage
@@ -20,5 +20,7 @@ def cmd_design(args: argparse.Namespace) -> int:
     usage = load_usage(args.usage)
     if args.model == "linear":
         _refuse_time_domain_flags(args)
-    factory = functools.partial(make_model, args.model, settings=_settings(args))
-    return _publish(args, design(factory, params, usage), "design")
+    settings = _settings(args)
+    factory = functools.partial(make_model, args.model, settings=settings)
+    prov = _provenance(params, settings=settings, name=args.model)
+    return _publish(args, design(factory, params, usage), "design", prov)

@@ -52,6 +52,7 @@ import numpy as np
 
 from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
 from quartercar.errors import ParameterError, SolverError
+from quartercar.fields import check
 from quartercar.io import report
 from quartercar.models.nonlinear import NONLINEAR_PARAMS
 from quartercar.optimize.nlp import (
@@ -62,7 +63,6 @@ from quartercar.optimize.nlp import (
     solve_nlp,
 )
 from quartercar.parameters.core import Params, Road
-from quartercar.parameters.schema import check
 from quartercar.parameters.settings import Settings
 from quartercar.response.timedomain.callback import MemoisedSigma
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet

@@ -12,11 +12,11 @@ from typing import Any
 import numpy as np
 
 from quartercar.errors import ParameterError
+from quartercar.fields import check
 from quartercar.optimize.optimum import Optimum, optimize
 from quartercar.optimize.sweep import sweep
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Params, Road
-from quartercar.parameters.schema import check
 from quartercar.response.base import ResponseModel
 from quartercar.results import Result, text_table
 

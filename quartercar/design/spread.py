@@ -14,9 +14,9 @@ import numpy as np
 
 from quartercar.design.friction import ModelFactory, OptimumTask, run_optimum_task
 from quartercar.errors import ParameterError
+from quartercar.fields import check
 from quartercar.parallel import run_all
 from quartercar.parameters.core import Params, Road
-from quartercar.parameters.schema import check
 from quartercar.results import Result, text_table
 
 

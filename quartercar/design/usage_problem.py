@@ -60,12 +60,12 @@ import numpy as np
 from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
 from quartercar.design.usage_jets import JET_VARIABLES, TABLE_VARIABLE, JetSigma
 from quartercar.errors import ParameterError
+from quartercar.fields import FIELDS
 from quartercar.models.linear import critical_damping
 from quartercar.models.tables import equivalent_damping
 from quartercar.optimize.nlp import resolve_travel_limit
 from quartercar.parameters.core import Params, Road
 from quartercar.parameters.laden import laden
-from quartercar.parameters.schema import FIELDS
 from quartercar.parameters.usage import UsageCase, UsageProfile
 from quartercar.response.base import ResponseModel
 from quartercar.response.factory import make_model

@@ -13,10 +13,10 @@ import numpy as np
 
 from quartercar.criteria import Normalisation, normalisation, qz_grid, travel_feasible
 from quartercar.errors import ParameterError
+from quartercar.fields import check
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Study
-from quartercar.parameters.schema import check
 from quartercar.response.base import ResponseModel
 from quartercar.results import Result, text_table
 

@@ -561,6 +561,7 @@ def summary_json(ps: PaperStudy, files: Sequence[Path]) -> dict[str, Any]:
         "c1_eq16_17": data["c1_eq16_17"],
         "comparison": data["comparison"],
         "timings_s": data["timings_s"],
+        "provenance": data["provenance"],
     }
 
 

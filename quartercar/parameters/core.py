@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, fields, replace
 from typing import Any, ClassVar
 
 from quartercar.errors import ParameterError
-from quartercar.parameters.schema import FIELDS, check, check_choice, check_fields, field_of
+from quartercar.fields import FIELDS, check, check_choice, check_fields, field_of
 from quartercar.parameters.tables import MeasuredTable
 
 #: ISO 8608 road classes: ``S_d(Omega0)`` in m^3/rad at ``Omega0 = 1 rad/m``
@@ -50,7 +50,7 @@ class Vehicle:
 
     Masses, spring, tyre, and (in ``nonlinear``) the non-linear spring,
     damper, friction and tyre. Every value must lie in its plausible range
-    (:data:`~quartercar.parameters.schema.FIELDS`); the derived ``omega01``
+    (:data:`~quartercar.fields.FIELDS`); the derived ``omega01``
     and ``c1kr`` must be finite and positive and the dry friction must not
     exceed :data:`FRICTION_MAX_FRACTION` of ``m1 g``. The non-linear tyre is
     checked when a non-linear model takes its coefficients
@@ -342,7 +342,7 @@ class Study:
     weights : tuple of (float, float)
         Weight sets ``(w_k, w_b)`` for comfort and safety, each in [0, 1],
         with ``w_k + w_b = 1`` (to
-        :data:`~quartercar.parameters.schema.WEIGHT_SUM_TOLERANCE`), so that
+        :data:`~quartercar.fields.WEIGHT_SUM_TOLERANCE`), so that
         Qz is a percentage.
     travel_limit : float
         Suspension displacement limit ``r_zg`` [m], 1e-3 to 1; the
@@ -474,7 +474,7 @@ class Params:
         ----------
         changes : mapping of str to value
             ``{"nonlinear.friction": 0.0, "road.length": 300.0, ...}``: paths
-            of :data:`~quartercar.parameters.schema.FIELDS` in the tables
+            of :data:`~quartercar.fields.FIELDS` in the tables
             ``vehicle``, ``nonlinear``, ``road`` (applied to every road of
             the study) and ``study`` (``study.roads`` names ISO classes,
             which take the band and realisation settings of the first road).

@@ -31,8 +31,8 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from quartercar.errors import ParameterError
+from quartercar.fields import check
 from quartercar.parameters.core import Params
-from quartercar.parameters.schema import check
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ not among ``study.roads`` is an error naming both.
 TOML file's folder), read by :func:`quartercar.parameters.tables.read_table`.
 Unknown keys, wrong types and non-physical values are errors that name the
 file, the key, its line, and what is expected: every value is checked by the
-field schema (:mod:`quartercar.parameters.schema`).
+field schema (:mod:`quartercar.fields`).
 """
 
 from __future__ import annotations
@@ -25,9 +25,9 @@ from pathlib import Path
 from typing import Any
 
 from quartercar.errors import ParameterError
+from quartercar.fields import check, section_fields
 from quartercar.parameters.assumed import paper_case
 from quartercar.parameters.core import Params, Road
-from quartercar.parameters.schema import check, section_fields
 from quartercar.parameters.tables import read_table
 from quartercar.parameters.tomlfile import TomlFile, read_toml, suggest
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Any, ClassVar
 
-from quartercar.parameters.schema import check_fields
+from quartercar.fields import check_fields
 
 __all__ = ["DEFAULT_DT", "DEFAULT_SETTLE", "WEIGHTINGS", "Settings"]
 

@@ -31,8 +31,8 @@ from pathlib import Path
 from typing import Any
 
 from quartercar.errors import ParameterError
+from quartercar.fields import check
 from quartercar.parameters.core import ISO_CLASSES, NonlinearParams, Vehicle, field_names
-from quartercar.parameters.schema import check
 from quartercar.parameters.tomlfile import TomlFile, read_toml, suggest
 
 #: Keys of [vehicle] and [nonlinear] that can be design variables (numbers).

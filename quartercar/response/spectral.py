@@ -38,11 +38,11 @@ import casadi as ca
 import numpy as np
 
 from quartercar.errors import ParameterError, QuartercarWarning
+from quartercar.fields import check
 from quartercar.models.iso2631 import wk_gain2
 from quartercar.models.linear import LINEAR_PARAMS, critical_damping, linear_model
 from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Vehicle
-from quartercar.parameters.schema import check
 from quartercar.parameters.settings import Settings
 from quartercar.road.spectrum import _temporal_band, _temporal_psd
 from quartercar.units import kmh_to_ms, ms_to_kmh

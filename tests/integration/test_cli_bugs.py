@@ -61,8 +61,8 @@ def test_weights_not_summing_to_one_are_refused(capsys, argv: str) -> None:
 
 def test_study_api_refuses_weights_not_summing_to_one() -> None:
     from quartercar.errors import ParameterError
+    from quartercar.fields import WEIGHT_SUM_TOLERANCE
     from quartercar.parameters import Study
-    from quartercar.parameters.schema import WEIGHT_SUM_TOLERANCE
 
     Study(weights=((0.3, 0.7 + WEIGHT_SUM_TOLERANCE / 2),))
     with pytest.raises(ParameterError, match=r"w_k \+ w_b must equal 1"):

@@ -56,7 +56,7 @@ def test_the_docs_cover_the_model_and_the_outputs() -> None:
 
 #: Objects whose keys are names of parameters, variants or variables, not outputs.
 _MAPS = {"parameters", "units", "d_gamma_d", "elasticity", "theta", "design", "timings_s",
-         "own_design", "bounds", "model_options", "road_sd0", "nonlinear_options",
+         "own_design", "bounds", "model_options", "road_sd0", "road_length", "settings",
          "assumed_values"}  # fmt: skip
 EXAMPLES = DOCS / "examples"
 _RUNS = [

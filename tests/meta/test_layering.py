@@ -17,7 +17,7 @@ PKG = Path(__file__).resolve().parents[2] / "quartercar"
 #: The stages, top first; a module may import its own stage and those below.
 STAGES = ("cli", "paper", "design", "optimize", "response", "models", "road", "parameters")
 #: Modules any stage may import; they import no stage (plotting: only lazily for types).
-LEAVES = ("errors", "units", "results", "criteria", "io", "parallel", "plotting")
+LEAVES = ("errors", "fields", "units", "results", "criteria", "io", "parallel", "plotting")
 #: The package's entry points: they sit above every stage (``python -m quartercar`` runs the CLI).
 ENTRY = ("__init__", "__main__")
 

@@ -10,9 +10,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from quartercar.errors import ParameterError
+from quartercar.fields import check
 from quartercar.models.nonlinear import general_structure
 from quartercar.parameters.core import Params, Road
-from quartercar.parameters.schema import check
 from quartercar.parameters.settings import Settings
 from quartercar.response.timedomain.graph import _N_Q, _SUMS, _U, CHUNK_STEPS, _jet_chunk
 from quartercar.response.timedomain.run import (

@@ -17,10 +17,10 @@ import casadi as ca
 import numpy as np
 
 from quartercar.errors import ParameterError, QuartercarWarning, SimulationDivergedError
+from quartercar.fields import check
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.models.nonlinear import DAMPER_SCALE_INDEX, NonlinearQuarterCar, structure_key
 from quartercar.parameters.core import Params, Road
-from quartercar.parameters.schema import check
 from quartercar.parameters.settings import Settings
 from quartercar.response.shock import crest_factor_note, shock_metrics
 from quartercar.response.timedomain.graph import (

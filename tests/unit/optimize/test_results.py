@@ -6,7 +6,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-from dataclasses import replace
 
 import matplotlib
 
@@ -20,7 +19,7 @@ from quartercar.errors import ParameterError
 from quartercar.optimize import optimize, sweep
 from quartercar.optimize.nlp import IpoptSettings
 from quartercar.optimize.optimum import Optima, _case_optima
-from quartercar.parameters import Road, Study
+from quartercar.parameters import Road
 from quartercar.response import LinearSpectral
 from quartercar.response.timedomain.run import simulate
 from quartercar.results import NoFigureError, write_result
@@ -32,9 +31,9 @@ WEIGHTS = ((0.5, 0.5), (0.4, 0.6))
 @pytest.fixture(scope="module")
 def case(paper):
     """A linear spectral sweep and its optima: road C, two speeds."""
-    model = LinearSpectral(paper)
-    study = replace(paper.study, weights=WEIGHTS)
-    res = sweep(model, roads=[Road.iso("C")], speeds_kmh=[60.0, 90.0], study=study)
+    model = LinearSpectral(paper.updated({"study.weights": WEIGHTS}))
+    study = model.params.study
+    res = sweep(model, roads=[Road.iso("C")], speeds_kmh=[60.0, 90.0])
     return model, res, optimize(model, res, WEIGHTS, study.travel_limit)
 
 
@@ -82,9 +81,10 @@ def test_optima_iterate_as_the_optima_of_each_case(case) -> None:
 
 
 def test_optima_summary_names_every_optimum_and_the_bound(paper) -> None:
-    model = LinearSpectral(paper)
-    study = replace(paper.study, gamma_max=0.2, weights=WEIGHTS)  # the optima lie above 0.2
-    res = sweep(model, roads=[Road.iso("B")], speeds_kmh=[60.0], study=study)
+    # the optima lie above 0.2
+    model = LinearSpectral(paper.updated({"study.gamma_max": 0.2, "study.weights": WEIGHTS}))
+    study = model.params.study
+    res = sweep(model, roads=[Road.iso("B")], speeds_kmh=[60.0])
     optima = optimize(model, res, WEIGHTS, study.travel_limit)
     text = optima.summary()
     assert all(o.on_bound for o in optima)
@@ -160,7 +160,7 @@ def test_write_result_gives_json_csv_figure_and_text(case, tmp_path) -> None:
 
 
 def test_study_weights_reach_the_sweep(paper) -> None:
-    study = Study(weights=WEIGHTS, travel_limit=0.1)
-    res = sweep(LinearSpectral(paper), roads=[Road.iso("A")], speeds_kmh=[60.0], study=study)
+    params = paper.updated({"study.weights": WEIGHTS, "study.travel_limit": 0.1})
+    res = sweep(LinearSpectral(params), roads=[Road.iso("A")], speeds_kmh=[60.0])
     assert res.weights == WEIGHTS and res.travel_limit == 0.1
     assert {"Qz_1", "Qz_2", "travel_ok"} <= set(res.table()[0])

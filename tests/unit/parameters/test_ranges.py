@@ -1,5 +1,5 @@
 """Every parameter has a plausible range, checked on construction (issue 11, bug 7),
-by the one field schema (:mod:`quartercar.parameters.schema`)."""
+by the one field schema (:mod:`quartercar.fields`)."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from quartercar.errors import ParameterError, SimulationDivergedError
+from quartercar.fields import FIELDS, check
 from quartercar.parameters import Settings, paper_case
 from quartercar.parameters.core import FRICTION_MAX_FRACTION, SPRING_TERM_MAX, Study
-from quartercar.parameters.schema import FIELDS, check
 
 #: The bounded number fields, by path.
 BOUNDED = sorted(
