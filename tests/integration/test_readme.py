@@ -63,7 +63,13 @@ def test_every_readme_command_runs(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("index", range(len(_blocks("python"))))
-def test_every_readme_python_block_runs(index: int, tmp_path: Path, monkeypatch) -> None:
-    monkeypatch.chdir(tmp_path)
-    code = _blocks("python")[index]
-    exec(compile(code, f"README.md python block {index + 1}", "exec"), {"__name__": "__readme__"})
+def test_every_readme_python_block_runs(index: int, tmp_path: Path) -> None:
+    """Each block runs as a script pasted into a file (``__main__``, so a guarded
+    block runs too) and prints what it shows."""
+    script = tmp_path / f"readme_block_{index + 1}.py"
+    script.write_text(_blocks("python")[index])
+    proc = subprocess.run(
+        [sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=600
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert proc.stdout.strip(), "the block printed nothing"
