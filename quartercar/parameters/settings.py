@@ -7,9 +7,10 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Any, ClassVar
 
+from quartercar.errors import ParameterError
 from quartercar.fields import check_fields
 
-__all__ = ["DEFAULT_DT", "DEFAULT_SETTLE", "WEIGHTINGS", "Settings"]
+__all__ = ["DEFAULT_DT", "DEFAULT_SETTLE", "WEIGHTINGS", "Settings", "settings_or_default"]
 
 #: Default integrator step [s] (justified by the step-halving convergence test).
 DEFAULT_DT = 2e-3
@@ -47,3 +48,18 @@ class Settings:
     def to_dict(self) -> dict[str, Any]:
         """The settings as a JSON-ready dict (SI units)."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+def settings_or_default(settings: Settings | None) -> Settings:
+    """``settings``, or the defaults for None.
+
+    Raises
+    ------
+    ParameterError
+        If ``settings`` is something else (naming what it is).
+    """
+    if settings is None:
+        return Settings()
+    if not isinstance(settings, Settings):
+        raise ParameterError(f"settings must be a Settings, got {type(settings).__name__}")
+    return settings

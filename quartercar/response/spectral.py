@@ -43,7 +43,7 @@ from quartercar.models.iso2631 import wk_gain2
 from quartercar.models.linear import LINEAR_PARAMS, critical_damping, linear_model
 from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Vehicle
-from quartercar.parameters.settings import Settings
+from quartercar.parameters.settings import Settings, settings_or_default
 from quartercar.road.spectrum import _temporal_band, _temporal_psd
 from quartercar.units import kmh_to_ms, ms_to_kmh
 
@@ -324,9 +324,7 @@ class LinearSpectral:
         settings: Settings | None = None,
         quadrature: SpectralSettings = SpectralSettings(),
     ) -> None:
-        settings = Settings() if settings is None else settings
-        if not isinstance(settings, Settings):
-            raise ParameterError(f"settings must be a Settings, got {type(settings).__name__}")
+        settings = settings_or_default(settings)
         self.params = params
         self.settings = settings
         self.quadrature = quadrature

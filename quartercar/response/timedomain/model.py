@@ -59,7 +59,7 @@ from quartercar.models.linear import critical_damping
 from quartercar.models.nonlinear import NONLINEAR_PARAMS
 from quartercar.parallel import Pending, submit_all
 from quartercar.parameters.core import Params, Road
-from quartercar.parameters.settings import Settings
+from quartercar.parameters.settings import Settings, settings_or_default
 from quartercar.response.base import SENSITIVITY_PARAMS
 from quartercar.response.timedomain.callback import simulated_sigma_function
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
@@ -114,9 +114,7 @@ class SimulatedModel:
         settings: Settings | None = None,
         executor: Executor | None = None,
     ) -> None:
-        settings = Settings() if settings is None else settings
-        if not isinstance(settings, Settings):
-            raise ParameterError(f"settings must be a Settings, got {type(settings).__name__}")
+        settings = settings_or_default(settings)
         self.params = params
         self.name = model
         self.settings = settings

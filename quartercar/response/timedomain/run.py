@@ -21,7 +21,7 @@ from quartercar.fields import check
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.models.nonlinear import DAMPER_SCALE_INDEX, NonlinearQuarterCar, structure_key
 from quartercar.parameters.core import Params, Road
-from quartercar.parameters.settings import Settings
+from quartercar.parameters.settings import Settings, settings_or_default
 from quartercar.response.shock import crest_factor_note, shock_metrics
 from quartercar.response.timedomain.graph import (
     _LIN_PARAMS,
@@ -198,9 +198,7 @@ def _setup(
         raise ParameterError(f"params must be a quartercar Params, got {type(params).__name__}")
     if model not in MODELS:
         raise ParameterError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
-    settings = Settings() if settings is None else settings
-    if not isinstance(settings, Settings):
-        raise ParameterError(f"settings must be a Settings, got {type(settings).__name__}")
+    settings = settings_or_default(settings)
     speed_kmh = check("run.speed_kmh", speed_kmh)
     dt, settle, weighting = settings.dt, settings.settle, settings.weighting
     speed = kmh_to_ms(speed_kmh)
