@@ -149,7 +149,6 @@ def nonlinear_steps() -> None:
 
 
 def structures() -> None:
-    from dataclasses import replace
 
     from quartercar.parameters import Road, paper_case
     from quartercar.response import simulate
@@ -157,8 +156,9 @@ def structures() -> None:
 
     params, road = paper_case(), Road.iso("B", seed=41)
     # a compression factor 1e-12 off the rebound one takes the general structure
-    nl = replace(params.nonlinear, compression_factor=params.nonlinear.rebound_factor + 1e-12)
-    general = replace(params, nonlinear=nl)
+    general = params.updated(
+        {"nonlinear.compression_factor": params.nonlinear.rebound_factor + 1e-12}
+    )
     for p in (params, general):
         simulate_sweep(p, road, 30.0, [0.3])
         simulate(p, road, 30.0, 0.3, trace=True)
@@ -404,15 +404,15 @@ def derivative_costs() -> None:
 def dt_convergence() -> None:
     import numpy as np
 
-    from quartercar.parameters import Road, paper_case
+    from quartercar.parameters import Road, Settings, paper_case
     from quartercar.response import simulate
 
     params = paper_case()
     worst = 0.0
     for cls, speed, gamma in (("B", 30.0, 0.1), ("C", 90.0, 0.3), ("D", 120.0, 0.1)):
         road = Road.iso(cls)
-        a = simulate(params, road, speed, gamma, dt=2e-3).sigmas
-        b = simulate(params, road, speed, gamma, dt=1e-3).sigmas
+        a = simulate(params, road, speed, gamma, settings=Settings(dt=2e-3)).sigmas
+        b = simulate(params, road, speed, gamma, settings=Settings(dt=1e-3)).sigmas
         worst = max(worst, float(np.max(np.abs(b / a - 1))))
     row(
         "dt 2 ms -> 1 ms, largest change of a sigma",
@@ -442,7 +442,7 @@ def usage_design() -> None:
     params = paper_case()
     two = UsageProfile(cases=(UsageCase("C", 60.0, 0.0, 0.5), UsageCase("C", 90.0, 200.0, 0.5)))
     design("nonlinear", params, two)  # compile outside the timing
-    road = params.road.with_class("C")
+    road = params.study.road("C")
     t0 = time.perf_counter()
     make_model("nonlinear", params).grid([road], [60.0], params.study.gammas)
     make_model("nonlinear", laden(params, 200.0)).grid([road], [90.0], params.study.gammas)
@@ -487,7 +487,6 @@ def usage_design() -> None:
 
 def _table_design(params: object, usage: object, viscous: object) -> None:
     """The damper-scale design of a straight-line table against the c1 design."""
-    from dataclasses import replace
 
     import numpy as np
 
@@ -498,7 +497,7 @@ def _table_design(params: object, usage: object, viscous: object) -> None:
     c0 = 1500.0  # N s/m
     v = np.linspace(-1.5, 1.5, 7)
     table = MeasuredTable("damper", tuple(v), tuple(c0 * v))
-    tabled = replace(params, nonlinear=replace(params.nonlinear, damper_table=table))
+    tabled = params.updated({"nonlinear.damper_table": table})
     scale = UsageProfile(cases=usage.cases, variables=("damper_scale",))
     design("nonlinear", tabled, scale)  # compile outside the timing
     t0 = time.perf_counter()

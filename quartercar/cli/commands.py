@@ -31,7 +31,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     with _executor(args) as executor:
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile])
-    context = _context(params, result.model, result.friction)
+    context = _context(params, result.model)
     prov = _provenance(params, model)
     return _publish(args, result, "sweep", prov, extra=_assumed(params), context=context)
 
@@ -48,7 +48,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile])
         optima = optimize(model, result, study.weights, study.travel_limit)
-    context = _context(params, result.model, result.friction)
+    context = _context(params, result.model)
     prov = _provenance(params, model)
     return _publish(args, optima, "optimize", prov, extra=_assumed(params), context=context)
 

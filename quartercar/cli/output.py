@@ -15,16 +15,17 @@ from quartercar.parameters.core import Params
 from quartercar.results import Result, write_result
 
 
-def _context(params: Params, model: str, friction: float) -> list[str]:
-    """The summary's lines on the inputs: the tyre and friction of the non-linear
-    model, the assumed values in use and the parameters' source."""
+def _context(params: Params, model: str) -> list[str]:
+    """The summary's lines on the inputs: the tyre, friction and roads of the
+    non-linear model, the assumed values in use and the parameters' source."""
     lines = []
     if model == "nonlinear":
         road = params.study.roads[0]
         b1, b2, _ = params.nonlinear.tyre_coeffs(params.vehicle)
         lines.append(f"tyre b1 = {b1:.0f} N/m, b2 = {b2:.0f} N/m^2")
         lines.append(
-            f"dry friction F_T = {friction:g} N; road realisations of {road.length:g} m, "
+            f"dry friction F_T = {params.nonlinear.friction:g} N; "
+            f"road realisations of {road.length:g} m, "
             f"seed {road.seed}"
         )
     assumed = assumed_in_use(params)

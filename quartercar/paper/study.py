@@ -5,10 +5,11 @@ paper case) and the optimum (grid and Ipopt NLP, both weight sets) for three
 model variants, all through the one :class:`~quartercar.response.base.ResponseModel`
 interface of :func:`~quartercar.make_model`:
 
-* ``linear``: ``make_model("linear", params)``;
-* ``nonlinear``: ``make_model("nonlinear", params, friction=F_T, **options)``
-  with ``F_T = params.nonlinear.friction``;
-* ``nonlinear_no_friction``: the same with ``friction=0``.
+* ``linear``: ``make_model("linear", params, settings)``;
+* ``nonlinear``: ``make_model("nonlinear", params, settings)`` with the
+  vehicle's own dry friction ``F_T = params.nonlinear.friction``;
+* ``nonlinear_no_friction``: the same on
+  ``params.updated({"nonlinear.friction": 0.0})``.
 
 :func:`write_outputs` renders the figures (:mod:`quartercar.plotting`),
 ``results.json``, ``results.csv`` and ``report.md`` in memory and only then
