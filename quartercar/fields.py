@@ -92,14 +92,14 @@ class Field:
     def expected(self) -> str:
         """The expected form, in words (for messages and docs)."""
         if self.kind == "number":
-            return _range_words(self, "a number")
+            return _number_words(self)
         if self.kind == "integer":
             return "a non-negative integer"
         if self.kind == "choice":
             return "one of " + ", ".join(self.choices)
         if self.kind == "numbers":
             n = f"{self.length} numbers" if self.length else "a list of numbers"
-            return _range_words(self, n, each=True)
+            return f"{n}, each {_number_words(self)}"
         if self.kind == "pairs":
             return "a list of pairs [w_k, w_b], each weight in [0, 1], summing to 1"
         if self.kind == "pair":
@@ -118,26 +118,22 @@ def entry_expected(f: Field) -> str:
     if f.kind in ("pairs", "pair"):
         return "numbers in [0, 1] (w_k and w_b, summing to 1)"
     if f.kind == "numbers":
-        one = Field(f.path, "number", f.unit, f.doc, f.low, f.high, f.positive)
-        return one.expected()
+        return _number_words(f)
     return f.expected()
 
 
-def _range_words(f: Field, what: str, each: bool = False) -> str:
-    """``a positive number from 1 to 1e4 kg``, ``a non-negative number [N]``, ..."""
+def _number_words(f: Field) -> str:
+    """One number of ``f`` in words: ``a positive number from 1 to 1e4 kg``,
+    ``a non-negative number [N]``, ``a number from -1e10 to 1e10 N/m^3``."""
     unit = "" if f.unit in ("-", "") else f.unit
     sign = "positive " if f.positive else ("non-negative " if f.low == 0 else "")
-    head = f"{what}, each " if each else "a "
-    noun = "number" if each or what == "a number" else what
     if f.low not in (None, 0) and f.high is not None:
-        tail = f" from {f.low:g} to {f.high:g}{' ' + unit if unit else ''}"
+        tail = f" from {f.low:g} to {f.high:g}" + (f" {unit}" if unit else "")
     elif f.high is not None:
-        tail = f" up to {f.high:g}{' ' + unit if unit else ''}"
+        tail = f" up to {f.high:g}" + (f" {unit}" if unit else "")
     else:
         tail = f" [{unit}]" if unit else ""
-    if each:
-        return f"{head}{sign}{tail.lstrip()}".rstrip() if tail else f"{head}{sign}number".rstrip()
-    return f"{head}{sign}{noun}{tail}"
+    return f"a {sign}number{tail}"
 
 
 def _f(
