@@ -263,6 +263,26 @@ FIELDS: dict[str, Field] = {
             "a measured spring curve about the static equilibrium (replaces k1 and a2..a5)",
             kind="table",
         ),
+        # the whole vehicle's body (half and full car) and the driver's seat
+        _f("vehicle.wheelbase", "m", "wheelbase L = a + b", 0.0, 10.0, positive=True),
+        _f(
+            "vehicle.dynamic_index",
+            "-",
+            "dynamic index I_y / (M a b) (1 decouples the axles)",
+            0.1,
+            10.0,
+            positive=True,
+        ),
+        _f(
+            "seat.x",
+            "m",
+            "seat ahead of the centre of gravity (default: 1.05 m behind the front axle)",
+            -10.0,
+            10.0,
+            optional=True,
+        ),
+        _f("seat.y", "m", "seat left of the centre line", -2.0, 2.0),
+        _f("seat.h", "m", "seat above the roll and pitch axes", -1.0, 3.0),
         # a random road (ISO 8608)
         _f("road.class", "-", "ISO 8608 class", kind="choice", choices=tuple("ABCDEFGH")),
         _f("road.name", "-", "the road's name: its ISO class, or custom", kind="text"),

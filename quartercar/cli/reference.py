@@ -16,6 +16,7 @@ from typing import Any
 
 from quartercar.cli.args import build_parser
 from quartercar.fields import field_of, section_fields
+from quartercar.parameters.loader import FILE_KEYS
 
 __all__ = ["cli_reference", "field_docs"]
 
@@ -155,7 +156,7 @@ def _toml_section() -> list[str]:
             "|---|---|---|---|---|",
         ]
         for f in section_fields(table):
-            if f.path == "road.name":
+            if f.key not in FILE_KEYS[table]:
                 continue
             cells = (f"`{f.key}`", f.unit, _paper_value(f.path), f.expected(), f.doc)
             lines.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")

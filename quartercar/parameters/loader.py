@@ -27,17 +27,26 @@ from typing import Any
 from quartercar.errors import ParameterError
 from quartercar.fields import check, section_fields
 from quartercar.parameters.assumed import paper_case
-from quartercar.parameters.core import Params, Road
+from quartercar.parameters.core import NonlinearParams, Params, Road, Study, Vehicle, field_names
 from quartercar.parameters.tables import read_table
 from quartercar.parameters.tomlfile import TomlFile, read_toml, suggest
 
 _REQUIRED_VEHICLE = ("m1", "m2", "k1", "k2", "c2")
 
-#: The keys of each table of a parameter file (from the field schema).
-_TABLES: dict[str, list[str]] = {
-    table: [f.key for f in section_fields(table) if f.path != "road.name"]
-    for table in ("vehicle", "nonlinear", "road", "study")
+#: The keys of each table of a parameter file: the field schema's, of the
+#: quarter car's dataclasses (``road.class`` for ``Road.name``).
+FILE_KEYS: dict[str, list[str]] = {
+    table: [
+        f.key for f in section_fields(table) if f.key in field_names(cls) or f.path == "road.class"
+    ]
+    for table, cls in (
+        ("vehicle", Vehicle),
+        ("nonlinear", NonlinearParams),
+        ("road", Road),
+        ("study", Study),
+    )
 }
+_TABLES = FILE_KEYS
 
 
 def load_params(path: str | Path) -> Params:

@@ -56,11 +56,9 @@ def spatial_psd(big_omega: Any, sd0: Any, waviness: Any = 2.0) -> Any:
     return sd0 * (np.asarray(big_omega, dtype=float) / OMEGA0) ** (-waviness)
 
 
-def tyre_filter(big_omega: Any, contact_length: Any) -> Any:
-    """Squared gain ``|H_f(Omega)|^2`` of the fixed-footprint tyre [-].
-
-    ``H_f = sin(Omega l_op) / (Omega l_op)`` with ``l_op = contact_length / 2``;
-    ``contact_length = 0`` gives 1 (point contact).
+def tyre_filter_gain(big_omega: Any, contact_length: Any) -> Any:
+    """Gain ``H_f(Omega) = sin(Omega l_op) / (Omega l_op)`` of the fixed-footprint
+    tyre [-], real and signed (``l_op = contact_length / 2``; 1 for a point contact).
 
     Parameters
     ----------
@@ -72,11 +70,23 @@ def tyre_filter(big_omega: Any, contact_length: Any) -> Any:
     if _is_symbolic(big_omega, contact_length):
         x = 0.5 * big_omega * contact_length
         small = ca.fabs(x) < 1e-4
-        sinc = ca.if_else(small, 1.0 - x**2 / 6.0, ca.sin(x) / ca.if_else(small, 1.0, x))
-        return sinc**2
+        return ca.if_else(small, 1.0 - x**2 / 6.0, ca.sin(x) / ca.if_else(small, 1.0, x))
     x = 0.5 * np.asarray(big_omega, dtype=float) * contact_length
-    sinc = np.sinc(x / np.pi)  # numpy's sinc is sin(pi t)/(pi t)
-    return sinc**2
+    return np.sinc(x / np.pi)  # numpy's sinc is sin(pi t)/(pi t)
+
+
+def tyre_filter(big_omega: Any, contact_length: Any) -> Any:
+    """Squared gain ``|H_f(Omega)|^2`` of the fixed-footprint tyre [-]
+    (:func:`tyre_filter_gain`, squared).
+
+    Parameters
+    ----------
+    big_omega : array_like or casadi symbol
+        Spatial angular frequency Omega [rad/m].
+    contact_length : float or casadi symbol
+        Tyre contact length ``2 l_op`` [m].
+    """
+    return tyre_filter_gain(big_omega, contact_length) ** 2
 
 
 def temporal_psd(

@@ -10,6 +10,7 @@ import pytest
 from quartercar.cli.args import FIELD_FLAGS, build_parser
 from quartercar.fields import FIELDS, KINDS, check
 from quartercar.parameters import NonlinearParams, Road, Settings, Study, UsageCase, Vehicle
+from quartercar.parameters.halfcar import HalfCar, Seat
 from quartercar.units import UNITS
 
 #: The dataclasses whose fields are inputs, by the table their fields sit in.
@@ -20,10 +21,13 @@ INPUTS = {
     "study": Study,
     "settings": Settings,
     "case": UsageCase,
+    "seat": Seat,
 }
+#: Vehicle kinds beyond the quarter car: their fields sit in [vehicle] too.
+KINDS_OF_VEHICLE = (HalfCar,)
 #: Fields that are not one quantity: a sub-table, and a case's road (a class, an
 #: sd0 or a file, each with its own entry: ``road.class``, ``case.sd0``, a path).
-NOT_QUANTITIES = {"vehicle.nonlinear", "case.road"}
+NOT_QUANTITIES = {"vehicle.nonlinear", "case.road", "vehicle.front", "vehicle.rear", "vehicle.seat"}
 
 
 @pytest.mark.parametrize("table", sorted(INPUTS))
@@ -33,6 +37,14 @@ def test_every_input_field_has_a_schema_entry(table: str) -> None:
         if f.name.startswith("_") or path in NOT_QUANTITIES:
             continue
         assert path in FIELDS, f"{path} has no entry in quartercar.fields.FIELDS"
+
+
+@pytest.mark.parametrize("cls", KINDS_OF_VEHICLE, ids=lambda c: c.__name__)
+def test_every_field_of_a_vehicle_kind_has_a_schema_entry(cls: type) -> None:
+    for f in dataclasses.fields(cls):
+        path = f"vehicle.{f.name}"
+        if not f.name.startswith("_") and path not in NOT_QUANTITIES:
+            assert path in FIELDS, f"{path} has no entry in quartercar.fields.FIELDS"
 
 
 def test_every_entry_is_complete() -> None:

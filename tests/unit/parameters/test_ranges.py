@@ -4,6 +4,7 @@ by the one field schema (:mod:`quartercar.fields`)."""
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ from quartercar.errors import ParameterError, SimulationDivergedError
 from quartercar.fields import FIELDS, check
 from quartercar.parameters import Settings, paper_case
 from quartercar.parameters.core import FRICTION_MAX_FRACTION, SPRING_TERM_MAX, Study
+from quartercar.parameters.halfcar import Seat, half_car
 
 #: The bounded number fields, by path.
 BOUNDED = sorted(
@@ -23,6 +25,10 @@ def _with(path: str, value: object) -> object:
     """What takes the value at ``path``: a case's field through :meth:`Params.updated`
     (so the dataclasses check it), the settings, or the schema itself."""
     table, _, key = path.partition(".")
+    if path in ("vehicle.wheelbase", "vehicle.dynamic_index"):  # a half car's body
+        return replace(half_car(), **{key: value})
+    if table == "seat":
+        return Seat(**{key: value})
     if table in ("vehicle", "nonlinear", "road", "study"):
         return paper_case().updated({path: value})
     if table == "settings":

@@ -1,0 +1,164 @@
+"""Spectral statistics of the linear half car on one track.
+
+The rear wheel meets the front's road ``tau = L / V`` later, so every output
+is ``H_f + H_r e^{-i omega tau}`` per unit road height (each wheel's input
+through its own tyre filter), and its variance is ``int S_zeta |H|^2 d
+omega`` over the analysis band of the road, the same band and the same
+composite Gauss rule in ``log omega`` as the quarter car's
+(:mod:`quartercar.response.spectral`); the delay's notches make the half car
+ask for more panels (:data:`HALF_CAR_QUADRATURE`).
+
+:func:`half_car_sigma_function` gives the CasADi Function ``(gamma_f,
+gamma_r, p) -> sigma`` (7 outputs, :data:`HALF_CAR_OUTPUTS`), differentiable
+in both dampings and every parameter; :func:`half_car_sigmas` evaluates it.
+Relative damping is per axle, ``gamma = c1 / c1kr`` with ``c1kr`` of the
+axle's quarter car.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from quartercar.errors import ParameterError
+from quartercar.fields import check
+from quartercar.models.halfcar import HALF_CAR_OUTPUTS, HALF_CAR_PARAMS, half_car_model
+from quartercar.models.iso2631 import wk_gain2
+from quartercar.models.linear import critical_damping
+from quartercar.parameters.core import Road
+from quartercar.parameters.halfcar import HalfCar
+from quartercar.response.spectral import SpectralSettings, spectral_params
+from quartercar.road.spectrum import _temporal_psd, tyre_filter_gain
+
+__all__ = [
+    "HALF_CAR_QUADRATURE",
+    "HALF_CAR_SPECTRAL_PARAMS",
+    "half_car_sigma_function",
+    "half_car_sigmas",
+    "half_car_spectral_params",
+]
+
+#: Names, in order, of the parameter vector of the half car's spectral
+#: Function: the model's, then the tyres' contact lengths [m], the road and
+#: speed (m/s) and the band, as the quarter car's (``Omega`` in rad/m,
+#: ``band_omega`` in rad/s).
+HALF_CAR_SPECTRAL_PARAMS: tuple[str, ...] = HALF_CAR_PARAMS + (
+    "contact_length_f", "contact_length_r", "sd0", "waviness", "speed",
+    "Omega_min", "Omega_max", "band_omega",
+)  # fmt: skip
+
+#: The half car's default quadrature: the delay puts a notch every
+#: ``2 pi / tau`` rad/s into the integrands, which the quarter car's 64
+#: panels resolve too coarsely at the top of the band (the convergence test
+#: checks this rule against a finer one).
+HALF_CAR_QUADRATURE = SpectralSettings(n_panels=256, n_gauss=8)
+
+
+def half_car_spectral_params(car: HalfCar, road: Road, speed_kmh: float) -> np.ndarray:
+    """The parameter vector (:data:`HALF_CAR_SPECTRAL_PARAMS`) of a car, road and speed.
+
+    Raises
+    ------
+    ParameterError
+        For an empty analysis band (as :func:`~quartercar.response.spectral.spectral_params`).
+    """
+    if not isinstance(car, HalfCar):
+        raise ParameterError(f"car must be a HalfCar, got {type(car).__name__}")
+    speed_kmh = check("run.speed_kmh", speed_kmh)
+    quarter = spectral_params(car.front, road, speed_kmh)  # checks the band, warns for sigma_F
+    road_part = quarter[-6:]  # sd0, waviness, speed [m/s], Omega_min, Omega_max, band_omega
+    contacts = [car.front.contact_length, car.rear.contact_length]
+    from quartercar.models.halfcar import LinearHalfCar
+
+    return np.concatenate([LinearHalfCar.params(car), contacts, road_part])
+
+
+@lru_cache(maxsize=8)
+def half_car_sigma_function(
+    quadrature: SpectralSettings = HALF_CAR_QUADRATURE, weighting: str = "none"
+) -> ca.Function:
+    """The Function ``(gamma_f, gamma_r, p) -> sigma`` (7 x 1, :data:`HALF_CAR_OUTPUTS`).
+
+    Standard deviations of the seat's vertical, the body's heave and pitch
+    accelerations [m/s^2, m/s^2, rad/s^2], the tyre forces [N] and the
+    suspension travels [m] of the front and rear. With
+    ``weighting="iso2631"`` the seat's and the heave accelerations are W_k
+    weighted. Built once per quadrature and weighting.
+    """
+    weighting = check("settings.weighting", weighting)
+    model = half_car_model()
+    n_model = len(HALF_CAR_PARAMS)
+    s = ca.SX.sym("s")
+    gf, gr = ca.SX.sym("gamma_f"), ca.SX.sym("gamma_r")
+    p = ca.SX.sym("p", len(HALF_CAR_SPECTRAL_PARAMS))
+    pm = p[:n_model]
+    cl_f, cl_r, sd0, waviness, speed, om_min, om_max, band = (
+        p[i] for i in range(n_model, len(HALF_CAR_SPECTRAL_PARAMS))
+    )
+    c1f = gf * critical_damping(p[0], p[1], p[2], p[3])
+    c1r = gr * critical_damping(p[5], p[6], p[7], p[8])
+    tau = p[10] / speed
+    lo = ca.log(ca.fmax(speed * om_min, quadrature.omega_floor))
+    hi = ca.log(ca.fmin(ca.fmin(speed * om_max, band), quadrature.omega_ceiling))
+    hi = ca.fmax(hi, lo)
+    w = ca.exp(lo + s * (hi - lo))
+    big_omega = w / speed
+    psd = _temporal_psd(w, speed, sd0, waviness, 0.0)  # the tyres filter each wheel's input
+    h2 = model.frequency_response(
+        w, c1f, c1r, tau, tyre_filter_gain(big_omega, cl_f), tyre_filter_gain(big_omega, cl_r), pm
+    )
+    if weighting == "iso2631":
+        wk = wk_gain2(w)
+        h2 = ca.vertcat(h2[0] * wk, h2[1] * wk, h2[2:])
+    integrand = (hi - lo) * w * psd * h2
+    nodes, weights = quadrature.nodes()
+    node = ca.Function("half_car_node", [s, gf, gr, p], [integrand])
+    gf_mx, gr_mx = ca.MX.sym("gamma_f"), ca.MX.sym("gamma_r")
+    p_mx = ca.MX.sym("p", p.numel())
+    var = ca.mtimes(
+        node.map(len(nodes), "serial")(ca.DM(nodes).T, gf_mx, gr_mx, p_mx), ca.DM(weights)
+    )
+    fn = ca.Function(
+        "half_car_sigma",
+        [gf_mx, gr_mx, p_mx],
+        [ca.sqrt(var)],
+        ["gamma_f", "gamma_r", "p"],
+        ["sigma"],
+    )
+    return fn.expand()
+
+
+def half_car_sigmas(
+    car: HalfCar,
+    road: Road,
+    speed_kmh: float,
+    gamma_f: float,
+    gamma_r: float,
+    quadrature: SpectralSettings = HALF_CAR_QUADRATURE,
+    weighting: str = "none",
+) -> dict[str, float]:
+    """The half car's standard deviations on ``road`` at ``speed_kmh`` [km/h].
+
+    Parameters
+    ----------
+    car : HalfCar
+    road : Road
+    speed_kmh : float
+        Vehicle speed [km/h].
+    gamma_f, gamma_r : float
+        Relative damping of the front and rear axles [-] (``c1kr`` of each
+        axle's quarter car).
+    quadrature : SpectralSettings
+    weighting : {"none", "iso2631"}
+
+    Returns
+    -------
+    dict
+        ``sigma_<output>`` for each of :data:`HALF_CAR_OUTPUTS` (SI units).
+    """
+    g = [check("run.gamma", gamma_f), check("run.gamma", gamma_r)]
+    p = half_car_spectral_params(car, road, speed_kmh)
+    sig = np.asarray(half_car_sigma_function(quadrature, weighting)(*g, p)).ravel()
+    return {f"sigma_{name}": float(v) for (name, _), v in zip(HALF_CAR_OUTPUTS, sig, strict=True)}
