@@ -34,10 +34,12 @@ from quartercar.parameters.tomlfile import TomlFile, read_toml, suggest
 _REQUIRED_VEHICLE = ("m1", "m2", "k1", "k2", "c2")
 
 #: The keys of each table of a parameter file: the field schema's, of the
-#: quarter car's dataclasses (``road.class`` for ``Road.name``).
+#: quarter car's dataclasses (a road is named by its ``class``, not ``name``).
 FILE_KEYS: dict[str, list[str]] = {
     table: [
-        f.key for f in section_fields(table) if f.key in field_names(cls) or f.path == "road.class"
+        f.key
+        for f in section_fields(table)
+        if (f.key in field_names(cls) and f.path != "road.name") or f.path == "road.class"
     ]
     for table, cls in (
         ("vehicle", Vehicle),
