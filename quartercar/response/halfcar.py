@@ -120,14 +120,15 @@ def half_car_sigma_function(
     var = ca.mtimes(
         node.map(len(nodes), "serial")(ca.DM(nodes).T, gf_mx, gr_mx, p_mx), ca.DM(weights)
     )
-    fn = ca.Function(
+    # kept as a map of the node (not expanded into one graph): the node holds an
+    # 8 x 8 solve, and the derivatives of a map are maps of the node's, cheap to build
+    return ca.Function(
         "half_car_sigma",
         [gf_mx, gr_mx, p_mx],
         [ca.sqrt(var)],
         ["gamma_f", "gamma_r", "p"],
         ["sigma"],
     )
-    return fn.expand()
 
 
 def half_car_sigmas(
