@@ -33,6 +33,7 @@ FIELD_FLAGS: dict[str, tuple[str, str]] = {
     "weights": ("--weights", "study.weights"),
     "travel_limit": ("--travel-limit", "study.travel_limit"),
     "dt": ("--dt", "settings.dt"),
+    "settle": ("--settle", "settings.settle"),
     "comfort": ("--comfort", "settings.weighting"),
 }
 
@@ -133,6 +134,13 @@ def _simulation_flags(
     )
     g.add_argument(
         "--dt", type=_flag_type("dt"), metavar="S", help="RK4 time step in s (default 0.002)"
+    )
+    g.add_argument(
+        "--settle",
+        type=_flag_type("settle"),
+        metavar="S",
+        help="settling time in s simulated before the statistics (default 10): before a "
+        "random road's origin, or on a measured profile's flat lead-in (never on the profile)",
     )
     if jobs:
         g.add_argument(

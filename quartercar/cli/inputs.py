@@ -70,7 +70,11 @@ def _study(args: argparse.Namespace, params: Params) -> Study:
 
 def _settings(args: argparse.Namespace) -> Settings:
     """The numerical settings of the flags (the defaults where none is given)."""
-    given = {"dt": getattr(args, "dt", None), "weighting": getattr(args, "comfort", None)}
+    given = {
+        "dt": getattr(args, "dt", None),
+        "settle": getattr(args, "settle", None),
+        "weighting": getattr(args, "comfort", None),
+    }
     try:
         return Settings(**{k: v for k, v in given.items() if v is not None})
     except ParameterError as exc:
@@ -79,7 +83,7 @@ def _settings(args: argparse.Namespace) -> Settings:
 
 def _refuse_time_domain_flags(args: argparse.Namespace) -> None:
     """The simulation flags with the spectral (linear) model: an error naming the flag."""
-    for flag in ("friction", "dt", "length", "seed"):
+    for flag in ("friction", "dt", "settle", "length", "seed"):
         if getattr(args, flag, None) is not None:
             raise ParameterError(
                 f"--{flag} applies to the time-domain model only (use --model nonlinear)"

@@ -45,6 +45,12 @@ the profile is not periodic, so a simulation must fit within it. It is used
 as given: no tyre filter is applied (a measured profile is taken to be the
 road under the tyre).
 
+Before its first sample a measured profile has a *flat lead-in* at its first
+height ``h(x_0)`` (zero slope): :meth:`RoadProfile.samples` at negative times
+gives ``[h(x_0), 0]``. A simulation starts on it at the static equilibrium
+raised by ``h(x_0)`` and settles there, so the statistics cover the whole
+profile (docs/roads.md).
+
 Integrator samples
 ------------------
 :meth:`RoadProfile.samples` gives ``[zeta, zeta']`` at ``t0 + j dt/2``,
@@ -134,7 +140,9 @@ class RoadProfile:
         n_steps : int
             Number of steps.
         t0 : float
-            Start time [s] (negative times are allowed on periodic roads).
+            Start time [s]. Negative times are allowed: a periodic road
+            wraps, a measured profile is then on its flat lead-in at its
+            first height (zero slope).
 
         Returns
         -------
@@ -156,11 +164,16 @@ class RoadProfile:
         if isinstance(self.spline, PeriodicCubic):  # wraps by itself
             out[:, 0], slope = self.spline.value_and_slope(self.start + speed * t)
             out[:, 1] = speed * slope
-        else:
-            x = self._wrap(self.start + speed * t)
+        else:  # t < 0: the flat lead-in at the first height (see the module docstring)
+            x = self._wrap(self.start + speed * np.maximum(t, 0.0))
             out[:, 0] = self.spline(x)
-            out[:, 1] = speed * self.spline(x, 1)
+            out[:, 1] = np.where(t < 0, 0.0, speed * self.spline(x, 1))
         return out
+
+    @property
+    def first_height(self) -> float:
+        """Height [m] at the profile's start (the level of a measured profile's lead-in)."""
+        return float(self.spline(np.array([self.start]))[0])
 
     @classmethod
     def from_csv(cls, path: str | Path, height_unit: str = "m") -> RoadProfile:

@@ -59,3 +59,14 @@ def test_commands_that_need_a_random_road_refuse_a_profile(capsys, command) -> N
 def test_a_profile_with_a_road_class_is_refused(capsys) -> None:
     assert main(["sweep", *FLAGS, "--road", "C"]) == 2
     assert "drop --road" in capsys.readouterr().err
+
+
+def test_settle_flag_sets_the_lead_in_and_keeps_the_whole_profile(capsys) -> None:
+    data = _json(capsys, ["simulate", *FLAGS[:5], "60", "--settle", "2"])
+    length = float(np.loadtxt(TRACK, delimiter=",", skiprows=1)[-1, 0])  # from 0 m
+    assert data["window_s"] == pytest.approx(length / (60 / 3.6), abs=2e-3)
+    assert data["steps"] == round(2 / 0.002) + round(data["window_s"] / 0.002)
+    assert data["provenance"]["model_options"]["settle"] == 2.0
+    # the lead-in is flat at rest: its length does not change the statistics
+    other = _json(capsys, ["simulate", *FLAGS[:5], "60", "--settle", "5"])
+    assert other["sigma_a"] == pytest.approx(data["sigma_a"], rel=1e-6)

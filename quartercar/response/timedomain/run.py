@@ -167,23 +167,34 @@ MIN_STAT_PERIODS = 5.0
 LIFT_OFF_WARN = 0.05
 
 
-def _check_window(params: Params, window: float, speed: float, settle: float) -> None:
+def _check_window(params: Params, window: float, speed: float, profile: RoadProfile) -> None:
     """At least :data:`MIN_STAT_PERIODS` periods of f01 in the statistics window [s].
 
     Raises
     ------
     ParameterError
-        Naming the road length (``--length``) that would be long enough.
+        Naming what would make it long enough: the road length (``--length``)
+        of a random road; a longer profile or a lower speed for a measured one
+        (the window is the whole profile, so ``--length`` and ``--settle`` do
+        not change it).
     """
     v = params.vehicle
     f01 = float(natural_frequencies(v.m1, v.m2, v.k1, v.k2)[0]) / (2 * math.pi)
     need = MIN_STAT_PERIODS / f01
     if window < need:
-        raise ParameterError(
+        head = (
             f"the statistics window of {window:.3g} s is shorter than {MIN_STAT_PERIODS:g} "
-            f"periods of the lowest natural frequency (f01 = {f01:.4g} Hz, {need:.3g} s); "
-            f"expected a road length (--length) of at least {(need + settle) * speed:.4g} m "
-            f"at {ms_to_kmh(speed):g} km/h"
+            f"periods of the lowest natural frequency (f01 = {f01:.4g} Hz, {need:.3g} s)"
+        )
+        if profile.periodic:
+            raise ParameterError(
+                f"{head}; expected a road length (--length) of at least "
+                f"{need * speed:.4g} m at {ms_to_kmh(speed):g} km/h"
+            )
+        raise ParameterError(
+            f"{head} on the profile {profile.name!r} ({profile.length:.4g} m at "
+            f"{ms_to_kmh(speed):g} km/h); expected a profile of at least {need * speed:.4g} m, "
+            f"or a speed of at most {ms_to_kmh(profile.length / need):.3g} km/h"
         )
 
 
@@ -215,18 +226,18 @@ def _setup(
     c1kr = float(critical_damping(v.m1, v.m2, v.k1, v.k2))
     n_settle = round(settle / dt)
     run_length = profile.length
+    t0 = -n_settle * dt  # settling before the road's origin (a measured one's lead-in)
     if profile.periodic:
         n_counted = round(run_length / (speed * dt))
-        t0 = -n_settle * dt
-    else:
-        n_counted = round(run_length / (speed * dt)) - n_settle
-        t0 = 0.0
+    else:  # the whole profile, its last step ending inside it
+        n_counted = math.floor(run_length / (speed * dt) * (1 + 1e-12))
     if n_counted < 2:
         raise ParameterError(
-            f"the road {profile.name!r} is too short for the settling time {settle} s at "
-            f"{speed_kmh} km/h with dt = {dt} s: no steps left for the statistics"
+            f"the road {profile.name!r} ({run_length:.4g} m) is too short at {speed_kmh} km/h "
+            f"with dt = {dt} s: no steps for the statistics; expected a longer road or a "
+            "lower speed"
         )
-    _check_window(params, n_counted * dt, speed, settle if not profile.periodic else 0.0)
+    _check_window(params, n_counted * dt, speed, profile)
     steps = n_settle + n_counted
     if steps > MAX_STEPS:
         raise ParameterError(
@@ -238,6 +249,8 @@ def _setup(
     samples, n_chunks = _samples(profile, speed, dt, steps, t0)
     sampling_s = time.perf_counter() - t_start
     acc0 = np.zeros(_n_acc(weighting))
+    if not profile.periodic:  # at rest on the lead-in: the equilibrium raised by h(x_0)
+        acc0[0:2] = profile.first_height
     acc0[_U] = samples[0]
     acc0[_MINFZ] = np.inf
     q = np.array([dt, float(n_settle), float(steps)])

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from quartercar.errors import NoCompilerWarning, ParameterError, SimulationDivergedError
+from quartercar.models.linear import natural_frequencies
 from quartercar.parameters import NonlinearParams, Road, paper_case
 from quartercar.parameters.settings import DEFAULT_DT, Settings
 from quartercar.response import simulate
@@ -177,10 +178,18 @@ def test_bad_road_and_params():
 
 
 def test_too_short_profile(tmp_path):
+    # 20 m at 30 km/h is 2.4 s, under 5 periods of f01 (5 / 1.22 Hz = 4.1 s): what helps
+    # is a longer profile (34 m) or a lower speed (at most 17.6 km/h), not --length
     f = tmp_path / "short.csv"
-    f.write_text("\n".join(f"{x},0.0" for x in np.linspace(0, 50, 11)))
-    with pytest.raises(ParameterError, match="too short for the settling time"):
+    f.write_text("\n".join(f"{x},0.0" for x in np.linspace(0, 20, 11)))
+    with pytest.raises(ParameterError) as err:
         simulate(PC, RoadProfile.from_csv(f), 30.0, 0.3)
+    v = PC.vehicle
+    f01 = natural_frequencies(v.m1, v.m2, v.k1, v.k2)[0] / (2 * np.pi)
+    message = str(err.value)
+    assert "short.csv" in message and "--length" not in message
+    assert f"at least {5 / f01 * 30 / 3.6:.4g} m" in message
+    assert f"at most {20 / (5 / f01) * 3.6:.3g} km/h" in message
 
 
 def test_dt_too_large_names_dt():

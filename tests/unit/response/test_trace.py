@@ -140,17 +140,19 @@ def test_decimate_needs_out(capsys) -> None:
     assert "--out" in capsys.readouterr().err
 
 
-def test_measured_profile_trace_starts_after_the_settling(paper, tmp_path) -> None:
+def test_measured_profile_trace_covers_the_whole_profile(paper, tmp_path) -> None:
     from quartercar.road.profiles import RoadProfile
 
     x = np.linspace(0.0, 100.0, 2001)
     csv_path = tmp_path / "profile.csv"
     csv_path.write_text("".join(f"{a},{0.01 * np.sin(a)}\n" for a in x))
-    res = simulate(
-        paper, RoadProfile.from_csv(csv_path), 36.0, 0.3, settings=Settings(settle=1.0), trace=True
-    )
+    profile = RoadProfile.from_csv(csv_path)
+    res = simulate(paper, profile, 36.0, 0.3, settings=Settings(settle=1.0), trace=True)
     tr = res.trace
-    assert tr.t[0] == pytest.approx(1.0) and res.window_s == pytest.approx(tr.t[-1] - 1.0 + res.dt)
+    # the settling runs on the lead-in: the window starts at the profile's first sample
+    # (t = 0, height h(0) - mean) and ends at its last (100 m at 10 m/s)
+    assert tr.t[0] == 0.0 and res.window_s == pytest.approx(10.0)
+    assert tr.zeta[0] == pytest.approx(-0.01 * np.mean(np.sin(x)), abs=1e-12)
     assert np.std(tr.travel) == pytest.approx(res.sigma_uz, rel=1e-9)
 
 
