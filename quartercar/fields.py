@@ -355,6 +355,13 @@ FIELDS: dict[str, Field] = {
         _f("case.sd0", "m^3/rad", "roughness S_d(Omega0) of the case's road", positive=True),
         _f("case.extra_mass", "kg", "payload on the sprung mass", 0.0),
         _f("case.probability", "-", "share of the vehicle's use (normalised)", 0.0),
+        _f(
+            "case.height_unit",
+            "-",
+            "unit of a case profile's heights (default: its header's, else m)",
+            kind="choice",
+            choices=("m", "mm"),  # quartercar.road.readers.HEIGHT_UNITS
+        ),
     )
 }
 

@@ -206,8 +206,9 @@ def _height_unit(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--height-unit",
         choices=["m", "mm"],
-        default="m",
-        help="unit of the heights of a CSV profile (default m)",
+        default=None,
+        help="unit of the heights of a CSV profile (default: the unit its header names, "
+        "e.g. height_mm, else m); refused when it contradicts the header",
     )
 
 

@@ -103,7 +103,7 @@ def _profile(args: argparse.Namespace) -> Any:
             )
     from quartercar.road.profiles import RoadProfile
 
-    return RoadProfile.from_file(path, getattr(args, "height_unit", "m"))
+    return RoadProfile.from_file(path, getattr(args, "height_unit", None))
 
 
 def _model(

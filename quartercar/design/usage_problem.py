@@ -123,7 +123,7 @@ def _road(case: UsageCase, params: Params, spectral: bool) -> Road | RoadProfile
             f"case road {case.road_label!r}: a measured profile needs a time-domain model "
             "(--model nonlinear)"
         )
-    return RoadProfile.from_csv(road)
+    return RoadProfile.from_file(road, case.height_unit)
 
 
 def _crit(vehicle: Any) -> float:

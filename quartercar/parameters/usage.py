@@ -14,6 +14,7 @@ its ``[design.bounds]`` and one ``[[case]]`` table per use::
     k1 = [25000.0, 60000.0]       # c1 default: gamma 0.10-0.60 of the base c1kr
     [[case]]
     road = "C"                    # ISO class; or sd0 = 2e-5; or profile = "road.csv"
+                                  # (with height_unit = "mm" if its heights are in mm)
     speed_kmh = 60
     extra_mass = 200.0            # payload on m1 [kg], default 0
     probability = 0.2
@@ -26,7 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -49,7 +50,7 @@ DESIGN_VARIABLES: tuple[str, ...] = ("c1",) + VEHICLE_VARIABLES + NONLINEAR_VARI
 DAMPING_VARIABLES: tuple[str, ...] = ("c1", "damper_scale")
 
 _DESIGN_KEYS = ("variables", "weights", "travel_limit", "lift_off_probability", "bounds")
-_CASE_KEYS = ("road", "sd0", "profile", "speed_kmh", "extra_mass", "probability")
+_CASE_KEYS = ("road", "sd0", "profile", "height_unit", "speed_kmh", "extra_mass", "probability")
 _TOP_KEYS = ("design", "case")
 
 
@@ -75,12 +76,16 @@ class UsageCase:
         Payload on the sprung mass [kg] (``m1 -> m1 + extra_mass``), >= 0.
     probability : float
         Share of the vehicle's use [-], >= 0 (normalised in the profile).
+    height_unit : {"m", "mm"}, optional
+        Unit of a measured profile's heights (None: the unit its header
+        names, else m); only with a profile.
     """
 
     road: str | float | Path
     speed_kmh: float
     extra_mass: float = 0.0
     probability: float = 1.0
+    height_unit: str | None = None
 
     def __post_init__(self) -> None:
         road = self.road
@@ -96,6 +101,13 @@ class UsageCase:
         object.__setattr__(self, "speed_kmh", check("case.speed_kmh", self.speed_kmh))
         object.__setattr__(self, "extra_mass", check("case.extra_mass", self.extra_mass))
         object.__setattr__(self, "probability", check("case.probability", self.probability))
+        if self.height_unit is not None:
+            if not isinstance(self.road, Path):
+                raise ParameterError(
+                    'case.height_unit applies to a measured road only (profile = "...")',
+                    path="case.height_unit",
+                )
+            object.__setattr__(self, "height_unit", check("case.height_unit", self.height_unit))
 
     @property
     def road_label(self) -> str:
@@ -149,9 +161,7 @@ class UsageProfile:
         total = sum(c.probability for c in cases)
         if not total > 0:
             raise ParameterError("case.probability: the probabilities must not all be zero")
-        cases = tuple(
-            UsageCase(c.road, c.speed_kmh, c.extra_mass, c.probability / total) for c in cases
-        )
+        cases = tuple(replace(c, probability=c.probability / total) for c in cases)
         object.__setattr__(self, "cases", cases)
         self._check_variables()
         self._check_bounds()
@@ -330,6 +340,7 @@ def _case(tab: Any, index: int, file: TomlFile, folder: Path | None) -> UsageCas
             speed_kmh=tab["speed_kmh"],
             extra_mass=tab.get("extra_mass", 0.0),
             probability=tab.get("probability", 1.0),
+            height_unit=tab.get("height_unit"),
         )
     except ParameterError as exc:
         raise case_file.placed(exc, index=index) from None

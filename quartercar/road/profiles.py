@@ -176,7 +176,7 @@ class RoadProfile:
         return float(self.spline(np.array([self.start]))[0])
 
     @classmethod
-    def from_csv(cls, path: str | Path, height_unit: str = "m") -> RoadProfile:
+    def from_csv(cls, path: str | Path, height_unit: str | None = None) -> RoadProfile:
         """Read a measured profile from a CSV file of ``distance [m], height`` rows.
 
         Parsing, checks and resampling are those of
@@ -186,8 +186,8 @@ class RoadProfile:
         ----------
         path : str or Path
             The file.
-        height_unit : {"m", "mm"}
-            Unit of the height column.
+        height_unit : {"m", "mm"}, optional
+            Unit of the height column (None: the unit the header names, else m).
 
         Raises
         ------
@@ -201,11 +201,12 @@ class RoadProfile:
         return cls.from_data(read_csv(path, height_unit))
 
     @classmethod
-    def from_file(cls, path: str | Path, height_unit: str = "m") -> RoadProfile:
+    def from_file(cls, path: str | Path, height_unit: str | None = None) -> RoadProfile:
         """Read a measured profile: OpenCRG for a ``.crg`` file, else CSV.
 
         See :func:`quartercar.road.readers.read_profile_data`; ``height_unit``
-        (``"m"`` or ``"mm"``) applies to CSV heights.
+        (``"m"``, ``"mm"``, or None for the header's unit, else m) applies to
+        CSV heights.
         """
         from quartercar.road.readers import read_profile_data
 

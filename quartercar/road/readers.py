@@ -6,12 +6,21 @@ distance grid [m], ready for a spline (:meth:`RoadProfile.from_file
 
 CSV
 ---
-Rows ``distance, height`` separated by a comma; the distance is in m, the
-height in m or mm (``height_unit``). One header line (any text that is not two
-numbers) may come first; lines starting with ``#`` and blank lines are
-skipped. The numbers are parsed by numpy in one pass over the whole text, so a
-file of 10^6 rows reads in a fraction of a second; only when that pass fails
-does a slower line-by-line pass run, to name the offending line.
+Rows ``distance, height``. The delimiter is that of the first data row: a
+tab, a semicolon (then a comma in a number is a decimal comma), a comma, or
+else spaces. Lines starting with ``#`` and blank lines are skipped. One header
+line (any text that is not numbers) may come first; when it names the columns
+(:data:`DISTANCE_NAMES`, :data:`HEIGHT_NAMES`, case-insensitive, e.g.
+``distance_m, height_mm`` or ``z [mm]; x [m]``) they are read by name, in
+either order, and a unit it names (``_mm``, `` mm``, ``[mm]``, ``(mm)``; any
+of :data:`HEADER_UNITS`) scales its column to m. Otherwise the columns are
+read by position, distance first, in m, the height in ``height_unit`` (m by
+default). A height unit given that contradicts the header's is refused. The
+numbers are parsed by numpy in one pass over the whole text, so a file of
+10^6 rows reads in a fraction of a second; only when that pass fails does a
+slower line-by-line pass run, to name the offending line. Heights whose
+slopes in m exceed :data:`MAX_PLAUSIBLE_SLOPE` draw a warning that they look
+like mm.
 
 OpenCRG
 -------
@@ -56,14 +65,18 @@ from typing import Any
 
 import numpy as np
 
-from quartercar.errors import InputFileError, ParameterError
+from quartercar.errors import InputFileError, ParameterError, QuartercarWarning
 
 __all__ = [
+    "HEADER_UNITS",
     "HEIGHT_UNITS",
     "MAX_GAP_FACTOR",
+    "MAX_PLAUSIBLE_SLOPE",
     "MIN_POINTS",
     "UNIFORM_RTOL",
     "ProfileData",
+    "max_slope",
+    "mm_hint",
     "read_crg",
     "read_csv",
     "read_profile_data",
@@ -198,15 +211,16 @@ def uniform_grid(
     return ProfileData(grid, np.interp(grid, x, h), dx, source, True)
 
 
-def read_csv(path: str | Path, height_unit: str = "m") -> ProfileData:
-    """Read a CSV profile of ``distance [m], height [height_unit]`` rows.
+def read_csv(path: str | Path, height_unit: str | None = None) -> ProfileData:
+    """Read a CSV profile of ``distance, height`` rows.
 
     Parameters
     ----------
     path : str or Path
         The file.
-    height_unit : {"m", "mm"}
-        Unit of the height column; the result is in m.
+    height_unit : {"m", "mm"}, optional
+        Unit of the height column; the result is in m. None: the unit the
+        header names (``height_mm``, ``height [mm]``, ...), else m.
 
     Returns
     -------
@@ -217,19 +231,172 @@ def read_csv(path: str | Path, height_unit: str = "m") -> ProfileData:
     ------
     InputFileError
         The file is unreadable, a row is not two numbers (the message names the
-        line and the expected form), or :func:`uniform_grid` refuses the data.
+        line, the delimiter and the expected form), or :func:`uniform_grid`
+        refuses the data.
+    ParameterError
+        If the header names a height unit other than ``height_unit``.
+
+    Warns
+    -----
+    QuartercarWarning
+        If the heights in m are implausible for a road (slopes steeper than
+        :data:`MAX_PLAUSIBLE_SLOPE`): they look like mm.
     """
-    scale = _height_scale(height_unit)
+    given = None if height_unit is None else _height_scale(height_unit)
     path = Path(path)
     text = _read_text(path).replace("\r\n", "\n")
-    first, offset = _first_data_line(text)
-    parsed = _fast_parse(text[offset:])
+    first, offset, header = _first_data_line(text)
+    delimiter = _sniff_delimiter(text[offset:])
+    columns = _header_columns(header, delimiter, path)
+    body = _normalised(text[offset:], delimiter)
+    parsed = _fast_parse(body)
     if parsed is None:
-        x, h, numbers = _slow_parse(text.splitlines(), first, path)
+        x, h, numbers = _slow_parse(body.split("\n"), first, path, delimiter)
     else:
         x, h = parsed
         numbers = np.arange(first + 1, first + 1 + x.size)
-    return uniform_grid(x, h * scale, str(path), numbers)
+    if columns.swapped:
+        x, h = h, x
+    scale = _height_unit_of(columns, height_unit, given, path)
+    data = uniform_grid(x * columns.distance_scale, h * scale, str(path), numbers)
+    _warn_if_mm(data)
+    return data
+
+
+#: Steepest slope [-] a road profile in m may have (45 degrees); a steeper one
+#: is a profile in mm read as m.
+MAX_PLAUSIBLE_SLOPE = 1.0
+
+#: Length units a CSV header may name, and their factor to m.
+HEADER_UNITS: dict[str, float] = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "km": 1e3, "um": 1e-6}
+
+#: Column names (lower case, unit removed) read as the distance and the height.
+DISTANCE_NAMES = ("distance", "dist", "x", "s", "u", "station", "chainage", "position")
+HEIGHT_NAMES = ("height", "h", "z", "y", "elevation", "elev", "altitude", "profile")
+
+_DELIMITERS = {",": "commas", ";": "semicolons", "\t": "tabs", " ": "spaces"}
+
+
+@dataclass(frozen=True)
+class _Columns:
+    """What a CSV header says: the order of the columns and their units."""
+
+    swapped: bool = False  # height first
+    distance_scale: float = 1.0
+    height_unit: str | None = None  # as the header names it
+    height_cell: str = ""
+
+
+def max_slope(distance: np.ndarray, height: np.ndarray) -> float:
+    """Steepest slope ``|dh/dx|`` [-] between neighbouring samples."""
+    x, h = np.asarray(distance, dtype=float), np.asarray(height, dtype=float)
+    if x.size < 2:
+        return 0.0
+    return float(np.max(np.abs(np.diff(h) / np.diff(x))))
+
+
+def mm_hint(distance: np.ndarray, height: np.ndarray) -> str | None:
+    """``"heights look like mm: ..."`` when the heights [m] are implausible, else None."""
+    steepest = max_slope(distance, height)
+    if steepest <= MAX_PLAUSIBLE_SLOPE:
+        return None
+    return (
+        f'heights look like mm: pass --height-unit mm (height_unit = "mm" in a usage '
+        f"case, or name the unit in the header, e.g. height_mm); read as m they have "
+        f"slopes up to {steepest:.3g}, steeper than any road ({MAX_PLAUSIBLE_SLOPE:g})"
+    )
+
+
+def _warn_if_mm(data: ProfileData) -> None:
+    hint = mm_hint(data.distance, data.height)
+    if hint:
+        warnings.warn(f"{data.source}: {hint}", QuartercarWarning, stacklevel=3)
+
+
+def _split_unit(cell: str) -> tuple[str, str | None]:
+    """``(name, unit)`` of a header cell: ``height_mm``, ``height [mm]``, ``height (mm)``."""
+    c = cell.strip().strip("\"'").strip().lower().replace("µ", "u")
+    m = re.fullmatch(r"(.*?)\s*[\[(]\s*([a-z]+)\s*[\])]", c)
+    if m:
+        return m.group(1).strip(), m.group(2)
+    m = re.fullmatch(r"(.*?)[\s_/-]+([a-z]+)", c)
+    if m and m.group(2) in HEADER_UNITS and m.group(1).strip():
+        return m.group(1).strip(), m.group(2)
+    return c, None
+
+
+def _header_columns(header: str | None, delimiter: str, path: Path) -> _Columns:
+    """The column order and units a header line names (positional without a header)."""
+    if header is None:
+        return _Columns()
+    cells = _cells(header, delimiter)
+    if len(cells) != 2:
+        return _Columns()  # the rows' check names the column count
+    names = [_split_unit(c) for c in cells]
+    kinds = ["d" if n in DISTANCE_NAMES else "h" if n in HEIGHT_NAMES else None for n, _ in names]
+    if kinds[0] is not None and kinds[0] == kinds[1]:
+        raise InputFileError(
+            f"{path}: the header {header.strip()!r} names two "
+            f"{'distance' if kinds[0] == 'd' else 'height'} columns; expected one distance "
+            "and one height column"
+        )
+    swapped = kinds[0] == "h" or kinds[1] == "d"
+    (d_name, d_unit), (h_name, h_unit) = names[::-1] if swapped else names
+    for unit, cell in ((d_unit, d_name), (h_unit, h_name)):
+        if unit is not None and unit not in HEADER_UNITS:
+            raise InputFileError(
+                f"{path}: the header names the unit {unit!r} for {cell!r}; expected one of "
+                f"{', '.join(HEADER_UNITS)}"
+            )
+    return _Columns(
+        swapped,
+        1.0 if d_unit is None else HEADER_UNITS[d_unit],
+        h_unit,
+        cells[0 if swapped else 1].strip(),
+    )
+
+
+def _height_unit_of(
+    columns: _Columns, height_unit: str | None, given: float | None, path: Path
+) -> float:
+    """The heights' factor to m: the header's unit, the given one, or m; refuses a contradiction."""
+    named = columns.height_unit
+    if named is None:
+        return 1.0 if given is None else given
+    if given is not None and not math.isclose(HEADER_UNITS[named], given):
+        raise ParameterError(
+            f"{path}: the header names the heights in {named} ({columns.height_cell!r}) but "
+            f"the height unit given is {height_unit} (--height-unit {height_unit}, "
+            "height_unit in a usage case); drop it or make the two agree",
+            path="case.height_unit",
+        )
+    return HEADER_UNITS[named]
+
+
+def _sniff_delimiter(body: str) -> str:
+    """The delimiter of the first data line: tab, semicolon, comma, else spaces."""
+    for line in body.split("\n", 20):
+        if not _is_skipped(line):
+            for d in ("\t", ";", ","):
+                if d in line:
+                    return d
+            return " "
+    return ","
+
+
+def _cells(line: str, delimiter: str) -> list[str]:
+    return line.split() if delimiter == " " else line.split(delimiter)
+
+
+def _normalised(body: str, delimiter: str) -> str:
+    """The rows with comma delimiters and decimal points (a ``;`` file may use decimal commas)."""
+    if delimiter == ",":
+        return body
+    if delimiter == ";":
+        return body.replace(",", ".").replace(";", ",")
+    if delimiter == "\t":
+        return body.replace("\t", ",")
+    return "\n".join(",".join(line.split()) for line in body.split("\n"))
 
 
 def _is_skipped(line: str) -> bool:
@@ -238,17 +405,17 @@ def _is_skipped(line: str) -> bool:
 
 
 def _is_header(line: str) -> bool:
-    cells = line.split(",")
+    cells = re.split(r"[,;\t]|\s+", line.strip())
     try:
-        [float(c) for c in cells]
+        [float(c) for c in cells if c]
     except ValueError:
         words = [c.strip().lower() for c in cells]
         return any(re.search(r"[a-z_]", w) and w not in ("nan", "inf", "-inf") for w in words)
     return False
 
 
-def _first_data_line(text: str) -> tuple[int, int]:
-    """Index and character offset of the first data line.
+def _first_data_line(text: str) -> tuple[int, int, str | None]:
+    """Index and character offset of the first data line, and the header line (or None).
 
     Leading comments and blank lines are skipped, and one header line.
     """
@@ -259,10 +426,10 @@ def _first_data_line(text: str) -> tuple[int, int]:
         line = text[offset:end]
         if not _is_skipped(line):
             if _is_header(line):
-                return index + 1, end + 1
-            return index, offset
+                return index + 1, end + 1, line
+            return index, offset, None
         index, offset = index + 1, end + 1
-    return index, offset
+    return index, offset, None
 
 
 def _fast_parse(body: str) -> tuple[np.ndarray, np.ndarray] | None:
@@ -286,20 +453,25 @@ def _fast_parse(body: str) -> tuple[np.ndarray, np.ndarray] | None:
 
 
 def _slow_parse(
-    lines: list[str], first: int, path: Path
+    lines: list[str], offset: int, path: Path, delimiter: str = ","
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Row by row, naming the first bad line."""
+    """Row by row (delimiters normalised to commas), naming the first bad line.
+
+    ``lines[i]`` is the file's line ``offset + i + 1``.
+    """
     xs: list[float] = []
     hs: list[float] = []
     numbers: list[int] = []
-    for lineno in range(first + 1, len(lines) + 1):
-        line = lines[lineno - 1]
+    sep = _DELIMITERS[delimiter]
+    for i, line in enumerate(lines):
+        lineno = offset + i + 1
         if _is_skipped(line):
             continue
         cells = line.split(",")
         if len(cells) != 2:
             raise InputFileError(
-                f"{path}:{lineno}: expected 2 columns 'distance, height', got {len(cells)}"
+                f"{path}:{lineno}: expected 2 columns 'distance, height' separated by {sep} "
+                f"(the delimiter of the first row), got {len(cells)}"
             )
         if any(not c.strip() for c in cells):
             raise InputFileError(
@@ -471,16 +643,16 @@ def _crg_column(channels: list[str], path: Path) -> int:
     )
 
 
-def read_profile_data(path: str | Path, height_unit: str = "m") -> ProfileData:
+def read_profile_data(path: str | Path, height_unit: str | None = None) -> ProfileData:
     """Read a profile by its suffix: ``.crg`` is OpenCRG, anything else CSV.
 
     Parameters
     ----------
     path : str or Path
         The file.
-    height_unit : {"m", "mm"}
-        Height unit of a CSV file; OpenCRG heights are in m and accept only
-        ``"m"``.
+    height_unit : {"m", "mm"}, optional
+        Height unit of a CSV file (None: the header's, else m); OpenCRG
+        heights are in m and accept only ``"m"`` or None.
 
     Returns
     -------
@@ -489,7 +661,7 @@ def read_profile_data(path: str | Path, height_unit: str = "m") -> ProfileData:
     """
     path = Path(path)
     if path.suffix.lower() == ".crg":
-        if _height_scale(height_unit) != 1.0:
+        if height_unit is not None and _height_scale(height_unit) != 1.0:
             raise ParameterError(
                 f"{path}: OpenCRG heights are in m; expected height_unit 'm', got {height_unit!r}"
             )

@@ -37,11 +37,39 @@ def test_optimize_on_a_profile_is_the_api_optimum_on_that_profile(capsys, model)
     assert row["road"] == road.name == str(TRACK)
 
 
-def test_heights_in_mm_are_read_as_mm(capsys) -> None:
+def _plain_header_copy(tmp_path) -> Path:
+    """The example track (header ``distance_m, height_mm``) with a header that names no unit."""
+    plain = tmp_path / "plain.csv"
+    rows = TRACK.read_text().splitlines()[1:]
+    plain.write_text("\n".join(["distance,height", *rows]) + "\n")
+    return plain
+
+
+def test_heights_in_mm_are_read_as_mm(capsys, tmp_path) -> None:
+    assert TRACK.read_text().startswith("distance_m, height_mm")
     mm = _json(capsys, ["sweep", "--model", "linear", *FLAGS])["results"]
-    as_m = _json(capsys, ["sweep", "--model", "linear", *FLAGS[:2], *FLAGS[4:]])["results"]
+    by_header = _json(capsys, ["sweep", "--model", "linear", *FLAGS[:2], *FLAGS[4:]])["results"]
+    assert [r["sigma_uz"] for r in by_header] == [r["sigma_uz"] for r in mm]
+    plain = _plain_header_copy(tmp_path)
+    assert main(["sweep", "--model", "linear", "--profile", str(plain), *FLAGS[4:], "--json"]) == 0
+    out = capsys.readouterr()
+    assert "warning: " in out.err and "heights look like mm: pass --height-unit mm" in out.err
+    as_m = json.loads(out.out)["results"]
     ratio = np.array([a["sigma_uz"] / b["sigma_uz"] for a, b in zip(as_m, mm, strict=True)])
     np.testing.assert_allclose(ratio, 1000.0, rtol=1e-9)  # a linear model: sigma ~ height
+
+
+def test_a_height_unit_against_the_header_exits_2_naming_both(capsys) -> None:
+    assert main(["classify", str(TRACK), "--height-unit", "m"]) == 2
+    err = capsys.readouterr().err
+    assert "header names the heights in mm" in err and "--height-unit m" in err
+
+
+def test_a_mm_profile_read_as_m_is_blamed_on_the_unit_not_dt(capsys, tmp_path) -> None:
+    plain = _plain_header_copy(tmp_path)
+    assert main(["simulate", "--profile", str(plain), "--speed", "60"]) == 2
+    err = capsys.readouterr().err
+    assert "heights look like mm: pass --height-unit mm" in err and "smaller dt" not in err
 
 
 def test_friction_sweep_on_a_profile(capsys) -> None:

@@ -378,6 +378,12 @@ def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
 
 def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
     if not np.all(np.isfinite(acc[:_MINFZ])):
+        hint = _mm_hint(setup.profile)
+        if hint:  # a profile in mm read as m, not a step too large
+            raise SimulationDivergedError(
+                f"the simulation diverged (non-finite state) on the profile "
+                f"{setup.profile.name!r}: {hint}"
+            )
         raise SimulationDivergedError(
             f"the simulation diverged (non-finite state) with dt = {setup.dt:g} s; "
             f"try a smaller dt, e.g. dt = {setup.dt / 4:g} s"
@@ -387,6 +393,19 @@ def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
     mean = s[0:6:2] / n
     var = np.maximum(s[1:6:2] / n - mean**2, 0.0)
     return np.sqrt(var), float(s[6] / n), float(acc[_MINFZ])
+
+
+def _mm_hint(profile: RoadProfile | None) -> str | None:
+    """The readers' "heights look like mm" hint for a measured profile, else None."""
+    if profile is None or profile.periodic:
+        return None
+    from quartercar.road.readers import mm_hint, uniform_samples
+
+    try:
+        x, h, _ = uniform_samples(profile)
+    except ParameterError:  # a profile not on a uniform grid: no hint
+        return None
+    return mm_hint(x, h)
 
 
 def _sigma_derivative(setup: _Setup, acc: np.ndarray, dacc: np.ndarray) -> np.ndarray:

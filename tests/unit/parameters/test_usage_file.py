@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from quartercar.cli.app import main
@@ -160,3 +161,26 @@ def test_cli_designs_the_scale_of_a_damper_table(tmp_path: Path, capsys) -> None
     bad = ["design", "--usage", str(c1_usage), "--damper-table", str(table), "--model", "nonlinear"]
     assert main(bad) == 2
     assert "design damper_scale instead" in capsys.readouterr().err
+
+
+def test_a_profile_case_takes_its_height_unit(tmp_path: Path) -> None:
+    from quartercar.design.usage_problem import _road
+    from quartercar.parameters import paper_case
+    from quartercar.road.profiles import RoadProfile
+
+    x = 0.1 * np.arange(300)
+    h_m = 0.004 * np.sin(x)
+    (tmp_path / "mm.csv").write_text(
+        "distance,height\n"
+        + "".join(f"{a:.17g},{1000 * b:.17g}\n" for a, b in zip(x, h_m, strict=True))
+    )
+    text = GOOD.replace('profile = "measured.csv"', 'profile = "mm.csv"\nheight_unit = "mm"')
+    case = load_usage(_write(tmp_path, text)).cases[2]
+    assert case.height_unit == "mm"
+    road = _road(case, paper_case(), spectral=False)
+    np.testing.assert_allclose(road.height(x), h_m - h_m.mean(), rtol=0, atol=1e-15)
+    assert isinstance(road, RoadProfile)
+    with pytest.raises(ParameterError, match=r"case\.height_unit.*m, mm|height_unit"):
+        load_usage(_write(tmp_path, text.replace('"mm"\n', '"cm"\n', 1)))
+    with pytest.raises(ParameterError, match="measured road only"):
+        load_usage(_write(tmp_path, text.replace('road = "c"', 'road = "c"\nheight_unit = "mm"')))

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from quartercar.errors import InputFileError, ParameterError
+from quartercar.errors import InputFileError, ParameterError, QuartercarWarning
 from quartercar.road.profiles import RoadProfile
 from quartercar.road.readers import read_crg, read_csv, read_profile_data
 
@@ -68,11 +68,9 @@ def test_csv_errors_name_file_line_and_form(tmp_path, text, match):
 
 def test_comments_blank_lines_and_crlf(tmp_path):
     f = tmp_path / "c.csv"
-    f.write_bytes(
-        b"# profilometer run 3\r\ndistance,height\r\n0,1\r\n\r\n0.5,2\r\n1,3\r\n1.5,4\r\n"
-    )
+    f.write_bytes(b"# run 3\r\ndistance,height\r\n0,0.01\r\n\r\n0.5,0.02\r\n1,0.03\r\n1.5,0.04\r\n")
     d = read_csv(f)
-    assert np.allclose(d.height, [1, 2, 3, 4]) and d.spacing == 0.5
+    assert np.allclose(d.height, [0.01, 0.02, 0.03, 0.04]) and d.spacing == 0.5
     with pytest.raises(InputFileError, match="cannot read"):
         read_csv(tmp_path / "none.csv")
 
@@ -177,3 +175,68 @@ def test_csv_reader_on_a_million_rows(tmp_path):
     d = read_csv(f)
     assert d.height.size == n and not d.resampled
     assert math.isclose(d.spacing, 0.01, rel_tol=1e-9)
+
+
+# the independent reference of the header tests: the same profile written in m, plain
+_X = 0.1 * np.arange(200)
+_H = 0.004 * np.sin(_X) + 0.002 * np.cos(3.1 * _X)
+
+
+def _fmt(v: float, decimal: str) -> str:
+    return repr(float(v)).replace(".", decimal)
+
+
+@pytest.mark.parametrize(
+    ("header", "sep", "decimal", "height_first", "x_scale", "h_scale"),
+    [
+        ("distance_m,height_mm", ",", ".", False, 1, 1000),
+        ("Distance [m];Height [mm]", ";", ",", False, 1, 1000),  # decimal commas
+        ("x (m)\tz (mm)", "\t", ".", False, 1, 1000),
+        ("height_mm,distance_m", ",", ".", True, 1, 1000),  # the other order, read by name
+        ("z mm;x m", ";", ".", True, 1, 1000),
+        ("distance_mm height_m", " ", ".", False, 1000, 1),
+        ("h [um], x [km]", ",", ".", True, 1e-3, 1e6),
+        ("distance;height", ";", ".", False, 1, 1),  # semicolons without units
+    ],
+)
+def test_header_names_units_order_and_delimiter(
+    tmp_path, header, sep, decimal, height_first, x_scale, h_scale
+):
+    rows = []
+    for a, b in zip(_X * x_scale, _H * h_scale, strict=True):
+        pair = (b, a) if height_first else (a, b)
+        rows.append(sep.join(_fmt(v, decimal) for v in pair))
+    f = tmp_path / "p.csv"
+    f.write_text("\n".join([header, *rows]) + "\n")
+    d = read_csv(f)
+    np.testing.assert_allclose(d.distance, _X, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(d.height, _H, rtol=1e-12, atol=1e-15)
+    # a unit given that agrees with the header's is accepted
+    if h_scale == 1000:
+        np.testing.assert_allclose(read_csv(f, "mm").height, _H, rtol=1e-12, atol=1e-15)
+
+
+def test_a_height_unit_that_contradicts_the_header_is_refused(tmp_path):
+    f = tmp_path / "mm.csv"
+    f.write_text("distance_m,height_mm\n" + "".join(f"{a:.17g},{b:.17g}\n" for a, b in
+                                                    zip(_X, 1000 * _H, strict=True)))  # fmt: skip
+    with pytest.raises(
+        ParameterError, match=r"header names the heights in mm.*height unit given is m"
+    ):
+        read_csv(f, "m")
+
+
+def test_heights_in_mm_read_as_m_are_flagged(tmp_path):
+    f = tmp_path / "plain.csv"
+    f.write_text("distance,height\n" + "".join(f"{a:.17g},{b:.17g}\n" for a, b in
+                                               zip(_X, 1000 * _H, strict=True)))  # fmt: skip
+    with pytest.warns(QuartercarWarning, match="heights look like mm: pass --height-unit mm"):
+        read_csv(f)
+    np.testing.assert_allclose(read_csv(f, "mm").height, _H, rtol=1e-12)  # no warning
+
+
+def test_semicolons_with_an_extra_column_name_the_delimiter(tmp_path):
+    f = tmp_path / "semi.csv"
+    f.write_text("0;0\n1;0;5\n2;0\n3;0\n")
+    with pytest.raises(InputFileError, match=r"semi\.csv:2: expected 2 columns.*semicolons"):
+        read_csv(f)
