@@ -24,6 +24,7 @@ UNITS: dict[str, str] = {
     "sigma": "m/s^2, N, m",
     "lift_off_fraction": "-",
     "min_tyre_force": "N",
+    "peak_travel": "m",
     "dsigma_dgamma": "m/s^2, N, m",
     "gradient": "m/s^2, N, m (per unit gamma)",
     "feasible": "-",
@@ -54,6 +55,7 @@ UNITS: dict[str, str] = {
     "own_Qz": "%",
     "own_gamma": "-",
     "lift_off_probability": "-",
+    "peak_travel_ok": "-",
     "dJ_per_mm": "% per mm of r_zg",
     # damping and the optimum
     "gamma": "-",

@@ -20,14 +20,20 @@ case's Qz and constraints alone): what the compromise costs it.
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
 
 from quartercar.criteria import TRAVEL_FACTOR, qz
-from quartercar.design.usage_problem import ModelSpec, UsageProblem, lift_off_probability
-from quartercar.errors import ParameterError, SolverError
+from quartercar.design.usage_problem import (
+    ModelSpec,
+    UsageProblem,
+    lift_off_probability,
+    simulated_case,
+)
+from quartercar.errors import ParameterError, QuartercarWarning, SolverError
 from quartercar.optimize.nlp import IpoptSettings, run_ipopt
 from quartercar.parameters.core import Params
 from quartercar.parameters.usage import UsageProfile
@@ -56,8 +62,10 @@ class CaseDesign(Result):
         The case's Qz at the design [%] (frozen normalisation).
     travel_ok : bool
         ``6 sigma_uz <= r_zg`` at the design.
-    lift_off_probability : float
-        ``Phi(-F_static / sigma_F)`` [-] at the design.
+    lift_off_probability : float or None
+        The spectral (linear) model's Gaussian estimate ``Phi(-F_static /
+        sigma_F)`` [-] at the design; None on a time-domain model, which
+        reports the simulated events instead.
     own_gamma : float or None
         The case's single-case optimum ``c1 / c1kr`` (base vehicle; with a
         damper table the equivalent gamma) [-]; None if no design meets its
@@ -66,6 +74,16 @@ class CaseDesign(Result):
         The Qz that optimum reaches [%].
     own_design : dict
         Its design ``{name: value}`` (SI units).
+    lift_off_fraction : float or None
+        Time-domain models: the simulated share [-] of the case's steps with
+        the wheel off the road at the design (None for the spectral model).
+    min_tyre_force : float or None
+        Time-domain models: the simulated smallest total tyre force [N].
+    peak_travel : float or None
+        Time-domain models: the simulated largest ``|u1|`` [m], against
+        ``r_zg`` beside ``6 sigma_uz``.
+    peak_travel_ok : bool or None
+        ``peak_travel <= r_zg`` (None for the spectral model).
     """
 
     road: str
@@ -77,10 +95,14 @@ class CaseDesign(Result):
     sigma_uz: float
     Qz: float
     travel_ok: bool
-    lift_off_probability: float
+    lift_off_probability: float | None
     own_gamma: float | None
     own_Qz: float | None
     own_design: dict[str, float] = field(default_factory=dict)
+    lift_off_fraction: float | None = None
+    min_tyre_force: float | None = None
+    peak_travel: float | None = None
+    peak_travel_ok: bool | None = None
 
 
 #: The keys whose units :meth:`DesignResult.units` gives.
@@ -111,6 +133,10 @@ _UNIT_KEYS = (
     "extra_mass",
     "probability",
     "lift_off_probability",
+    "lift_off_fraction",
+    "min_tyre_force",
+    "peak_travel",
+    "peak_travel_ok",
     "travel_limit",
     "dJ_per_mm",
 )
@@ -214,15 +240,20 @@ class DesignResult(Result):
         return head
 
     def _summary_body(self) -> str:
+        simulated = any(c.lift_off_fraction is not None for c in self.cases)
         rows = [
             [c.road, c.speed_kmh, c.extra_mass, round(c.probability, 4), c.sigma_a, c.sigma_F,
-             c.sigma_uz, c.Qz, c.travel_ok, c.lift_off_probability,
+             c.sigma_uz, c.Qz, c.travel_ok, *_events(c, simulated),
              "-" if c.own_gamma is None else round(c.own_gamma, 4),
              "-" if c.own_Qz is None else c.own_Qz]
             for c in self.cases
         ]  # fmt: skip
         heads = ["road", "km/h", "+kg", "p", "sigma_a", "sigma_F", "sigma_uz", "Qz %", "travel"]
-        return text_table([*heads, "P lift-off", "own gamma", "own Qz %"], rows)
+        if simulated:
+            events = ["peak travel mm", "peak <= r_zg", "lift-off (simulated)", "min Fz N"]
+        else:
+            events = ["P lift-off (Gaussian)"]
+        return text_table([*heads, *events, "own gamma", "own Qz %"], rows)
 
     def plot(self, ax: Any = None) -> Any:
         """J along each variable and each case's Qz beside its own optimum (on axes ``ax``).
@@ -232,6 +263,14 @@ class DesignResult(Result):
         from quartercar.plotting.usage import plot_design
 
         return plot_design(self, ax)
+
+
+def _events(case: CaseDesign, simulated: bool) -> list[Any]:
+    """The lift-off and travel cells of a case's row: simulated, or the Gaussian estimate."""
+    if not simulated:
+        return [case.lift_off_probability]
+    return [1000.0 * case.peak_travel, case.peak_travel_ok, case.lift_off_fraction,
+            case.min_tyre_force]  # fmt: skip
 
 
 def _options(settings: IpoptSettings, hessian: str) -> dict[str, Any]:
@@ -410,7 +449,7 @@ def design(
     assert best is not None
     jx, x, sol, status = best
     ev = problem.evaluate(x)
-    cases = _cases(problem, ev, points, q, g, settings)
+    cases = _cases(problem, ev, points, q, g, settings, x)
     grid = {
         "kind": kind,
         "points": int(points.shape[0]),
@@ -448,8 +487,10 @@ def _cases(
     q: np.ndarray,
     g: np.ndarray,
     settings: IpoptSettings,
+    x: np.ndarray,
 ) -> tuple[CaseDesign, ...]:
-    """Each case at the design, and its own single-case optimum."""
+    """Each case at the design ``x``, its simulated events (time-domain
+    models) and its own single-case optimum."""
     out = []
     sig, fstat = ev["sigma"], np.ravel(ev["F_static"])
     for i, cs in enumerate(problem.cases):
@@ -469,6 +510,8 @@ def _cases(
                 own_gamma = problem.gamma_of(own)
                 own_q = float(-sol["f"])
         c = cs.case
+        run = simulated_case(problem, i, _named(problem, x))
+        gaussian = lift_off_probability(float(sig[1, i]), float(fstat[i]))
         out.append(
             CaseDesign(
                 road=c.road_label,
@@ -480,13 +523,41 @@ def _cases(
                 sigma_uz=float(sig[2, i]),
                 Qz=float(np.ravel(ev["Qz"])[i]),
                 travel_ok=bool(TRAVEL_FACTOR * sig[2, i] <= problem.travel_limit * (1 + 1e-9)),
-                lift_off_probability=lift_off_probability(float(sig[1, i]), float(fstat[i])),
+                lift_off_probability=gaussian if run is None else None,
                 own_gamma=own_gamma,
                 own_Qz=own_q,
                 own_design=own,
+                lift_off_fraction=None if run is None else run.lift_off_fraction,
+                min_tyre_force=None if run is None else run.min_tyre_force,
+                peak_travel=None if run is None else run.peak_travel,
+                peak_travel_ok=None
+                if run is None
+                else bool(run.peak_travel <= problem.travel_limit * (1 + 1e-9)),
             )
         )
+        _warn_lift_off(problem, i, run)
     return tuple(out)
+
+
+def _warn_lift_off(problem: UsageProblem, index: int, run: Any) -> None:
+    """Warn when a case's simulated lift-off exceeds ``lift_off_probability``.
+
+    The NLP constrains the Gaussian estimate from sigma_F (a smooth function of
+    the design); the simulated fraction is a count of steps, not differentiable,
+    so it is checked here rather than constrained.
+    """
+    p_max = problem.usage.lift_off_probability
+    if run is None or p_max is None or not run.lift_off_fraction > p_max:
+        return
+    warnings.warn(
+        f"case {index + 1} ({problem.cases[index].case.road_label}): the wheel leaves the "
+        f"road {run.lift_off_fraction:.3g} of the simulated time at the design, more than "
+        f"lift_off_probability = {p_max:g}; the design constrains the Gaussian estimate "
+        "from sigma_F, which misses the events of a measured road (minimum tyre force "
+        f"{run.min_tyre_force:.4g} N)",
+        QuartercarWarning,
+        stacklevel=3,
+    )
 
 
 def _multipliers(problem: UsageProblem, sol: dict[str, Any], x: np.ndarray) -> dict[str, Any]:

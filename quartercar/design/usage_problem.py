@@ -70,7 +70,7 @@ from quartercar.parameters.usage import UsageCase, UsageProfile
 from quartercar.response.base import ResponseModel
 from quartercar.response.factory import make_model
 from quartercar.response.spectral import SPECTRAL_PARAMS, LinearSpectral
-from quartercar.response.timedomain.run import damper_scale_sweep
+from quartercar.response.timedomain.run import damper_scale_sweep, simulate
 from quartercar.road.profiles import RoadProfile
 
 #: A model by name ("linear", "nonlinear") or a factory ``params -> model``.
@@ -488,6 +488,33 @@ def _with_values(params: Params, values: dict[str, float]) -> Params:
             (f"vehicle.{k}" if f"vehicle.{k}" in FIELDS else f"nonlinear.{k}"): v
             for k, v in values.items()
         }
+    )
+
+
+def simulated_case(problem: UsageProblem, index: int, design: dict[str, float]) -> Any:
+    """The time-domain run of case ``index`` at ``design`` ({name: value}, SI).
+
+    Returns the :class:`~quartercar.response.timedomain.run.SimulationResult`
+    (its lift-off fraction, minimum tyre force and peak travel are the
+    events the sigma's do not show), or None for the spectral model.
+    """
+    if problem.spectral:
+        return None
+    cs = problem.cases[index]
+    others = {k: v for k, v in design.items() if k not in ("c1", TABLE_VARIABLE)}
+    params = _with_values(cs.params, others) if others else cs.params
+    gamma = None
+    if problem.damping == TABLE_VARIABLE:
+        params = params.updated({"nonlinear.damper_scale": design[TABLE_VARIABLE]})
+    else:
+        gamma = design["c1"] / cs.c1kr  # the laden vehicle's gamma unit, as the model's
+    return simulate(
+        params,
+        cs.road,
+        cs.case.speed_kmh,
+        gamma,
+        model=str(getattr(cs.model, "name", "nonlinear")),
+        settings=getattr(cs.model, "settings", None),
     )
 
 

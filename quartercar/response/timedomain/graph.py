@@ -40,7 +40,8 @@ sample, a step counter and the running sums of ``y`` and ``y^2`` for
 ``y`` = body acceleration ``z1''`` [m/s^2], dynamic tyre force ``F`` [N] and
 suspension deflection ``u1`` [m], the count of lift-off steps (tyre
 deflection ``delta <= 0``; for the linear model, a tensile total tyre force)
-and the minimum total tyre force ``Fz`` [N]. Memory does not grow with the
+the minimum total tyre force ``Fz`` [N] and the peak travel ``max |u1|`` [m]
+(against the travel limit ``r_zg``, beside ``6 sigma_uz``). Memory does not grow with the
 road length (beyond the road samples themselves). The outputs are taken at
 the start of every step after the settling time ``settle`` (default
 :data:`DEFAULT_SETTLE` = 10 s, during which the transient from the initial
@@ -143,7 +144,10 @@ _SUMS = slice(7, 14)  # a, a^2, F, F^2, u, u^2, lift
 _MINFZ = 14
 
 
-_N_ACC = 15
+_MAXU = 15  # peak |u1| over the counted steps
+
+
+_N_ACC = 16
 
 
 _N_Q = 3  # dt, first counted step, end of counted steps
@@ -270,7 +274,8 @@ def _block(
         w = ca.if_else(cnt >= n0, ca.if_else(cnt < n1, 1.0, 0.0), 0.0)
         sums = a[_SUMS] + w * ca.vertcat(ya, ya * ya, yf, yf * yf, yu, yu * yu, lift)
         minfz = ca.if_else(w > 0, ca.fmin(a[_MINFZ], fz), a[_MINFZ])
-        a = ca.vertcat(xn, ue, cnt + 1, sums, minfz, *tail)
+        maxu = ca.if_else(w > 0, ca.fmax(a[_MAXU], ca.fabs(yu)), a[_MAXU])
+        a = ca.vertcat(xn, ue, cnt + 1, sums, minfz, maxu, *tail)
     return a, [acc, cols, c1, p, q], n_p
 
 

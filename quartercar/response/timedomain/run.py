@@ -25,6 +25,7 @@ from quartercar.parameters.settings import Settings, settings_or_default
 from quartercar.response.shock import crest_factor_note, shock_metrics
 from quartercar.response.timedomain.graph import (
     _LIN_PARAMS,
+    _MAXU,
     _MINFZ,
     _SUMS,
     _U,
@@ -78,6 +79,9 @@ class SimulationResult(Result):
         Duration of the statistics window [s] (settling excluded).
     trace : Trace or None
         The time histories, when asked for (``trace=True`` or ``decimate``).
+    peak_travel : float or None
+        Largest suspension deflection ``max |u1|`` [m] over the counted steps
+        (the simulated counterpart of ``6 sigma_uz``, against ``r_zg``).
     """
 
     sigma_a: float
@@ -94,6 +98,7 @@ class SimulationResult(Result):
     crest_factor: float | None = None
     window_s: float = 0.0
     trace: Trace | None = None
+    peak_travel: float | None = None
 
     @property
     def notes(self) -> list[str]:
@@ -376,7 +381,8 @@ def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
     return acc, dacc
 
 
-def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
+def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float, float]:
+    """``(sigmas, lift-off fraction, minimum Fz [N], peak |u1| [m])`` of a final accumulator."""
     if not np.all(np.isfinite(acc[:_MINFZ])):
         hint = _mm_hint(setup.profile)
         if hint:  # a profile in mm read as m, not a step too large
@@ -392,7 +398,7 @@ def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
     s = acc[_SUMS]
     mean = s[0:6:2] / n
     var = np.maximum(s[1:6:2] / n - mean**2, 0.0)
-    return np.sqrt(var), float(s[6] / n), float(acc[_MINFZ])
+    return np.sqrt(var), float(s[6] / n), float(acc[_MINFZ]), float(acc[_MAXU])
 
 
 def _mm_hint(profile: RoadProfile | None) -> str | None:
@@ -490,7 +496,7 @@ def simulate(
         acc, a, rows = run_trace(setup, c1, keep, step)
         shock = shock_metrics(a, setup.dt) if np.all(np.isfinite(a)) else None
         history = None if rows is None else make_trace(setup, rows, step)
-    sig, lift, minfz = _finish(setup, acc)
+    sig, lift, minfz, peak = _finish(setup, acc)
     if lift > LIFT_OFF_WARN:
         warnings.warn(
             f"the tyre leaves the road {lift:.1%} of the time (more than "
@@ -506,6 +512,7 @@ def simulate(
         sigma_uz=float(sig[2]),
         lift_off_fraction=lift,
         min_tyre_force=minfz,
+        peak_travel=peak,
         steps=setup.steps,
         dt=setup.dt,
         wall_s=time.perf_counter() - t_start,
