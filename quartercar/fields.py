@@ -256,6 +256,13 @@ FIELDS: dict[str, Field] = {
             kind="table",
         ),
         _f(
+            "nonlinear.damper_table_positive",
+            "-",
+            "the direction the damper table file lists positive (rebound: the dyno layout)",
+            kind="choice",
+            choices=("compression", "rebound"),  # quartercar.parameters.tables.TABLE_POSITIVE
+        ),
+        _f(
             "nonlinear.damper_scale",
             "-",
             "factor on the damper table's force",

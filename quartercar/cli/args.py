@@ -380,14 +380,26 @@ def _add_simulate(sub: Any) -> None:
     _common(sm)
 
 
+def _damper_table_positive(g: Any) -> None:
+    g.add_argument(
+        "--damper-table-positive",
+        type=_field_type("--damper-table-positive", "nonlinear.damper_table_positive"),
+        metavar="{compression,rebound}",
+        help="the direction the --damper-table file lists positive (default compression; "
+        "rebound: the usual dyno layout, rebound velocities and forces positive)",
+    )
+
+
 def _component_flags(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("measured components (--model nonlinear)")
     g.add_argument(
         "--damper-table",
         metavar="CSV",
-        help="measured damper: CSV 'velocity_m_s, force_N', compression positive "
-        "(replaces the viscous damper, so no --gamma)",
+        help="measured damper: CSV 'velocity_m_s, force_N', compression positive, or with "
+        "units in the header (velocity_mm_s, force_kN) (replaces the viscous damper, so no "
+        "--gamma)",
     )
+    _damper_table_positive(g)
     g.add_argument(
         "--damper-scale",
         type=_field_type("--damper-scale", "nonlinear.damper_scale"),
@@ -548,6 +560,7 @@ def _add_design(sub: Any) -> None:
         help="measured damper (--model nonlinear): CSV 'velocity_m_s, force_N', compression "
         "positive; the usage file then designs damper_scale, its force factor, not c1",
     )
+    _damper_table_positive(p)
     _simulation_flags(p, jobs=False)
     _common(p)
 

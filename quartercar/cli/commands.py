@@ -127,11 +127,19 @@ def _components(args: argparse.Namespace, params: Params) -> Params:
     """``params`` with the measured tables and damper scale of the flags."""
     changes: dict[str, Any] = {}
     flags = (("damper_table", "damper"), ("spring_table", "spring"))
+    positive = getattr(args, "damper_table_positive", None)
+    if positive is not None and not getattr(args, "damper_table", None):
+        raise ParameterError(
+            "--damper-table-positive says how the --damper-table file lists its signs: add "
+            "--damper-table FILE (in a parameter file: damper_table_positive beside "
+            "damper_table)"
+        )
     for key, kind in flags:
         if getattr(args, key, None):
             from quartercar.parameters.tables import read_table
 
-            changes[key] = read_table(getattr(args, key), kind)
+            sign = positive if kind == "damper" and positive else "compression"
+            changes[key] = read_table(getattr(args, key), kind, sign)
     if getattr(args, "damper_scale", None) is not None:
         changes["damper_scale"] = args.damper_scale
     keys = ("damper_table", "spring_table", "damper_scale")

@@ -124,6 +124,8 @@ def _paper_value(path: str) -> str:
         return "(the study's roads)"
     if path == "study.roads":
         return " ".join(base.study.road_names)
+    if path == "nonlinear.damper_table_positive":  # how a file is read, not a parameter
+        return "compression"
     value = getattr(holder, key)
     if value is None:
         return "derived" if field_of(path).optional else "none"

@@ -114,10 +114,13 @@ def _checked(
 ) -> dict[str, Any]:
     """The values of one table, each checked against its field (tables read)."""
     out: dict[str, Any] = {}
+    positive = _table_positive(file, table, tab)
     for key, value in tab.items():
         path = f"{table}.{key}"
+        if key == "damper_table_positive":
+            continue  # how the file is read, not a parameter
         if key in ("damper_table", "spring_table"):
-            out[key] = _table(file, key, value, base_dir)
+            out[key] = _table(file, key, value, base_dir, positive)
             continue
         if isinstance(value, str) and value.strip().lower() in ("inf", "nan"):
             value = float(value)
@@ -172,8 +175,26 @@ def _build(values: dict[str, dict[str, Any]], data: dict[str, Any]) -> Params:
     return Params(vehicle=vehicle, study=study)
 
 
-def _table(file: TomlFile, key: str, value: Any, base_dir: str | Path | None) -> Any:
-    """The measured table that ``nonlinear.<key>`` names (a CSV file)."""
+def _table_positive(file: TomlFile, table: str, tab: dict[str, Any]) -> str:
+    """``nonlinear.damper_table_positive`` (checked; only beside a damper table)."""
+    if "damper_table_positive" not in tab:
+        return "compression"
+    where = f"{file.source}: nonlinear.damper_table_positive"
+    if "damper_table" not in tab:
+        raise ParameterError(
+            f"{where}{file.line(table, 'damper_table_positive')} says how the damper table "
+            'file lists its signs: add damper_table = "<file>"',
+            path="nonlinear.damper_table_positive",
+        )
+    try:
+        return check("nonlinear.damper_table_positive", tab["damper_table_positive"])
+    except ParameterError as exc:
+        raise file.placed(exc) from None
+
+
+def _table(file: TomlFile, key: str, value: Any, base_dir: str | Path | None, positive: str) -> Any:
+    """The measured table that ``nonlinear.<key>`` names (a CSV file); ``positive``
+    is the damper file's positive direction."""
     kind = "damper" if key == "damper_table" else "spring"
     if not isinstance(value, str) or not value.strip():
         raise ParameterError(
@@ -185,4 +206,4 @@ def _table(file: TomlFile, key: str, value: Any, base_dir: str | Path | None) ->
     path = Path(value).expanduser()
     if not path.is_absolute() and base_dir is not None:
         path = Path(base_dir) / path
-    return read_table(path, kind)
+    return read_table(path, kind, positive if kind == "damper" else "compression")

@@ -22,13 +22,14 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from quartercar.errors import InputFileError, ParameterError
 
-__all__ = ["MAX_TABLE_POINTS", "TABLE_COLUMNS", "MeasuredTable", "read_table"]
+__all__ = ["MAX_TABLE_POINTS", "TABLE_COLUMNS", "TABLE_POSITIVE", "MeasuredTable", "read_table"]
 
 #: Column names of each kind of table, in order.
 TABLE_COLUMNS: dict[str, tuple[str, str]] = {
@@ -146,12 +147,78 @@ class MeasuredTable:
         return len(self.x)
 
 
-def read_table(path: str | Path, kind: str) -> MeasuredTable:
+#: Which direction a table file lists positive: ``"compression"`` (the
+#: model's convention) or ``"rebound"`` (the usual damper dyno layout: rebound,
+#: i.e. extension, velocities and forces positive). A ``"rebound"`` table is
+#: turned into the model's by negating both columns.
+TABLE_POSITIVE: tuple[str, ...] = ("compression", "rebound")
+
+#: Column names (lower case, unit removed) of each kind's abscissa, and of the force.
+_X_NAMES: dict[str, tuple[str, ...]] = {
+    "damper": ("velocity", "v", "speed", "vel"),
+    "spring": ("deflection", "compression", "travel", "displacement", "x", "s"),
+}
+_F_NAMES = ("force", "f", "load")
+
+#: Units a header may name, and their factor to SI, per column.
+_X_UNITS: dict[str, dict[str, float]] = {
+    "damper": {"m/s": 1.0, "m_s": 1.0, "mm/s": 1e-3, "mm_s": 1e-3},
+    "spring": {"m": 1.0, "mm": 1e-3},
+}
+_F_UNITS = {"n": 1.0, "kn": 1e3}
+
+
+def _header_cell(cell: str, units: dict[str, float]) -> tuple[str, float | None, str | None]:
+    """``(name, factor, unit)`` of a header cell: ``force_kN``, ``velocity [mm/s]``, ``v (m/s)``."""
+    c = cell.strip().strip("\"'").strip().lower()
+    m = re.fullmatch(r"(.*?)\s*[\[(]\s*([a-z/_]+)\s*[\])]", c)
+    if m:
+        name, unit = m.group(1).strip(), m.group(2)
+        return name, units.get(unit), unit
+    for unit in sorted(units, key=len, reverse=True):
+        for sep in ("_", " "):
+            if c.endswith(sep + unit) and len(c) > len(unit) + 1:
+                return c[: -len(unit) - 1].strip(), units[unit], unit
+    return c, None, None
+
+
+def _header(row: list[str], kind: str, where: str) -> tuple[bool, float, float] | None:
+    """``(swapped, x factor, force factor)`` of a header row naming the columns, else None.
+
+    Raises
+    ------
+    InputFileError
+        If it names a unit this kind of table does not take.
+    """
+    cells = [_header_cell(c, {**_X_UNITS[kind], **_F_UNITS}) for c in row]
+    names = [n for n, _, _ in cells]
+    if names[0] in _X_NAMES[kind] and names[1] in _F_NAMES:
+        swapped = False
+    elif names[1] in _X_NAMES[kind] and names[0] in _F_NAMES:
+        swapped = True
+    else:
+        return None
+    (_, xf, xu), (_, ff, fu) = cells[::-1] if swapped else cells
+    for unit, factor, allowed in ((xu, xf, _X_UNITS[kind]), (fu, ff, _F_UNITS)):
+        if unit is not None and (factor is None or unit not in allowed):
+            raise InputFileError(
+                f"{where}: the header names the unit {unit!r}; expected one of "
+                f"{', '.join(allowed)} for the {kind} table's "
+                f"{'force' if allowed is _F_UNITS else TABLE_COLUMNS[kind][0]}"
+            )
+    return swapped, 1.0 if xf is None else xf, 1.0 if ff is None else ff
+
+
+def read_table(path: str | Path, kind: str, positive: str = "compression") -> MeasuredTable:
     """Read a damper or spring table from a CSV file.
 
     The file holds two columns, ``velocity_m_s, force_N`` (damper) or
-    ``deflection_m, force_N`` (spring), optionally under a header line with
-    exactly those names; blank lines and lines starting with ``#`` are skipped.
+    ``deflection_m, force_N`` (spring), comma- or semicolon-separated;
+    blank lines and lines starting with ``#`` are skipped. A header line may
+    name the columns (``velocity``/``v``/``speed``, ``deflection``/``travel``
+    /``x``, ``force``/``F``/``load``; either order) and their units
+    (``velocity_mm_s``, ``velocity [mm/s]``, ``force_kN``, ``force (kN)``;
+    m/s or mm/s, m or mm, N or kN), which are converted to SI.
 
     Parameters
     ----------
@@ -159,27 +226,42 @@ def read_table(path: str | Path, kind: str) -> MeasuredTable:
         The CSV file.
     kind : {"damper", "spring"}
         Which table it holds.
+    positive : {"compression", "rebound"}
+        Which direction the file lists positive (:data:`TABLE_POSITIVE`):
+        ``"rebound"`` is the usual dyno layout, negated into the model's
+        compression-positive convention.
 
     Raises
     ------
     InputFileError
         If the file is missing or unreadable, a row is not two numbers, or
-        the header names other columns. The message names the file and line.
+        the header names other columns or units. The message names the file
+        and line.
     ParameterError
         If the values do not form a valid table (see :class:`MeasuredTable`),
         naming the file and line.
     """
     if kind not in TABLE_COLUMNS:
         raise ParameterError(f"table kind must be one of {', '.join(TABLE_COLUMNS)}, got {kind!r}")
+    if positive not in TABLE_POSITIVE:
+        raise ParameterError(
+            f"the table's positive direction must be one of {', '.join(TABLE_POSITIVE)}, "
+            f"got {positive!r}",
+            path="nonlinear.damper_table_positive",
+        )
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise InputFileError(f"{p}: cannot read the {kind} table ({exc})") from None
+    lines_text = text.splitlines()
+    first = next((ln for ln in lines_text if ln.strip() and not ln.lstrip().startswith("#")), "")
+    delimiter = ";" if ";" in first else ","
     xs: list[float] = []
     fs: list[float] = []
     lines: list[int] = []
-    for lineno, row in enumerate(csv.reader(text.splitlines()), start=1):
+    layout = (False, 1.0, 1.0)
+    for lineno, row in enumerate(csv.reader(lines_text, delimiter=delimiter), start=1):
         if not row or all(not c.strip() for c in row) or row[0].lstrip().startswith("#"):
             continue
         if len(row) != 2:
@@ -189,15 +271,28 @@ def read_table(path: str | Path, kind: str) -> MeasuredTable:
         try:
             x, f = float(row[0]), float(row[1])
         except ValueError:
-            names = tuple(c.strip().lower() for c in row)
-            if not xs and names == tuple(c.lower() for c in TABLE_COLUMNS[kind]):
-                continue  # the header
+            header = None if xs else _header(row, kind, f"{p}:{lineno}")
+            if header is not None:
+                layout = header
+                continue
             what = "the header" if not xs else "two numbers"
             raise InputFileError(
-                f"{p}:{lineno}: expected {what} '{_expected(kind)}', got {', '.join(row)!r}"
+                f"{p}:{lineno}: expected {what} '{_expected(kind)}' (or with units, e.g. "
+                f"'{_UNIT_EXAMPLE[kind]}'), got {', '.join(row)!r}"
             ) from None
         xs.append(x)
         fs.append(f)
         lines.append(lineno)
+    swapped, xscale, fscale = layout
+    if swapped:
+        xs, fs = fs, xs
+    sign = -1.0 if positive == "rebound" else 1.0
+    xs = [sign * xscale * v + 0.0 for v in xs]  # + 0.0: no -0.0
+    fs = [sign * fscale * v + 0.0 for v in fs]
+    if positive == "rebound":  # listed in the file's order: ascending again
+        xs, fs, lines = xs[::-1], fs[::-1], lines[::-1]
     _validate(kind, xs, fs, lambda i: str(p) if i < 0 else f"{p}:{lines[i]}")
     return MeasuredTable(kind, tuple(xs), tuple(fs), str(p))
+
+
+_UNIT_EXAMPLE = {"damper": "velocity_mm_s, force_kN", "spring": "deflection_mm, force_kN"}

@@ -162,16 +162,29 @@ def profile_psd(profile: Any, nperseg: int | None = None) -> ProfilePSD:
         [m^3/rad] on ``.omega`` [rad/m].
     """
     _, h, dx = uniform_samples(profile)
-    return _welch(h, dx, nperseg)
+    return _welch(h, dx, nperseg, _source(profile))
 
 
-def _welch(h: np.ndarray, dx: float, nperseg: int | None = None) -> ProfilePSD:
+def _source(profile: Any) -> str:
+    """The profile's file (or name), for messages."""
+    return str(getattr(profile, "source", None) or getattr(profile, "name", "the profile"))
+
+
+def _welch(
+    h: np.ndarray, dx: float, nperseg: int | None = None, source: str = "the profile"
+) -> ProfilePSD:
     from scipy.signal import welch
 
+    if nperseg is None and h.size < 8:
+        raise ParameterError(
+            f"{source}: {h.size} samples ({(h.size - 1) * dx:.4g} m at a {dx:.4g} m step) are "
+            f"too few for a spectrum, which needs at least 8 ({7 * dx:.4g} m); expected a "
+            "longer profile"
+        )
     m = segment_points(h.size, dx) if nperseg is None else int(nperseg)
     if m < 8 or m > h.size:
         raise ParameterError(
-            f"a Welch segment needs 8 to {h.size} samples (the profile's), got {m}"
+            f"{source}: a Welch segment needs 8 to {h.size} samples (the profile's), got {m}"
         )
     n, g = welch(h, fs=1.0 / dx, window="hann", nperseg=m, noverlap=m // 2, detrend="linear")
     segments = 1 + (h.size - m) // (m - m // 2)
@@ -488,7 +501,7 @@ def classify(profile: Any, segment_length: float = 100.0, level: float = 0.95) -
             f"segment_length must be a positive number [m], got {segment_length!r}"
         )
     x, h, dx = uniform_samples(profile)
-    psd = _welch(h, dx)
+    psd = _welch(h, dx, source=_source(profile))
     sd0, fit = fit_psd(psd, level)
     stroke = rectified_slope(h, dx)
     k = h.size - stroke.size

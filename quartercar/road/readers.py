@@ -19,8 +19,8 @@ default). A height unit given that contradicts the header's is refused. The
 numbers are parsed by numpy in one pass over the whole text, so a file of
 10^6 rows reads in a fraction of a second; only when that pass fails does a
 slower line-by-line pass run, to name the offending line. Heights whose
-slopes in m exceed :data:`MAX_PLAUSIBLE_SLOPE` draw a warning that they look
-like mm.
+RMS slope in m exceeds :data:`MAX_PLAUSIBLE_SLOPE` draw a warning that they
+look like mm.
 
 OpenCRG
 -------
@@ -75,7 +75,7 @@ __all__ = [
     "MIN_POINTS",
     "UNIFORM_RTOL",
     "ProfileData",
-    "max_slope",
+    "rms_slope",
     "mm_hint",
     "read_crg",
     "read_csv",
@@ -239,7 +239,7 @@ def read_csv(path: str | Path, height_unit: str | None = None) -> ProfileData:
     Warns
     -----
     QuartercarWarning
-        If the heights in m are implausible for a road (slopes steeper than
+        If the heights in m are implausible for a road (an RMS slope above
         :data:`MAX_PLAUSIBLE_SLOPE`): they look like mm.
     """
     given = None if height_unit is None else _height_scale(height_unit)
@@ -263,8 +263,10 @@ def read_csv(path: str | Path, height_unit: str | None = None) -> ProfileData:
     return data
 
 
-#: Steepest slope [-] a road profile in m may have (45 degrees); a steeper one
-#: is a profile in mm read as m.
+#: Largest RMS slope [-] of a road profile in m (45 degrees on average: no
+#: road; a road's is of order 0.01, so a profile in mm read as m has about
+#: 10). The RMS, not the maximum: a pothole's or a kerb's edge is steep over
+#: a few samples.
 MAX_PLAUSIBLE_SLOPE = 1.0
 
 #: Length units a CSV header may name, and their factor to m.
@@ -287,23 +289,23 @@ class _Columns:
     height_cell: str = ""
 
 
-def max_slope(distance: np.ndarray, height: np.ndarray) -> float:
-    """Steepest slope ``|dh/dx|`` [-] between neighbouring samples."""
+def rms_slope(distance: np.ndarray, height: np.ndarray) -> float:
+    """RMS of the slope ``dh/dx`` [-] between neighbouring samples."""
     x, h = np.asarray(distance, dtype=float), np.asarray(height, dtype=float)
     if x.size < 2:
         return 0.0
-    return float(np.max(np.abs(np.diff(h) / np.diff(x))))
+    return float(np.sqrt(np.mean((np.diff(h) / np.diff(x)) ** 2)))
 
 
 def mm_hint(distance: np.ndarray, height: np.ndarray) -> str | None:
     """``"heights look like mm: ..."`` when the heights [m] are implausible, else None."""
-    steepest = max_slope(distance, height)
-    if steepest <= MAX_PLAUSIBLE_SLOPE:
+    slope = rms_slope(distance, height)
+    if slope <= MAX_PLAUSIBLE_SLOPE:
         return None
     return (
-        f'heights look like mm: pass --height-unit mm (height_unit = "mm" in a usage '
-        f"case, or name the unit in the header, e.g. height_mm); read as m they have "
-        f"slopes up to {steepest:.3g}, steeper than any road ({MAX_PLAUSIBLE_SLOPE:g})"
+        'heights look like mm: pass --height-unit mm (height_unit = "mm" in a usage '
+        "case, or name the unit in the header, e.g. height_mm); read as m their RMS "
+        f"slope is {slope:.3g}, steeper than any road ({MAX_PLAUSIBLE_SLOPE:g})"
     )
 
 

@@ -115,7 +115,7 @@ def _csv(tmp_path, text: str, name: str = "t.csv"):
         ("-1,-10\n0,0\n", ["at least 3 rows"]),
         ("-1,-10\n0,0\nnan,5\n", ["t.csv:3", "finite"]),
         ("-1,-10\n0.5,20\n0,0\n", ["t.csv:3", "velocity_m_s must increase strictly"]),
-        ("force_N,velocity_m_s\n-1,-1\n0,0\n1,1\n", ["t.csv:1", "velocity_m_s, force_N"]),
+        ("speed_kN,force_N\n-1,-1\n0,0\n1,1\n", ["t.csv:1", "unit", "m/s"]),
         ("-1,-10\n0,0\n1,10,3\n", ["t.csv:3", "2 columns"]),
         ("-1,-10\n0,5\n1,10\n", ["t.csv:2", "must be 0"]),
         ("-1,-10\n-0.5,-5\n1,10\n", ["row 0, 0"]),
@@ -277,3 +277,55 @@ def test_equivalent_damping_closed_forms() -> None:
 def _with_nonlinear(params, nonlinear):
     """``params`` whose vehicle has the non-linear characteristics ``nonlinear``."""
     return replace(params, vehicle=params.vehicle.with_nonlinear(nonlinear))
+
+
+# --- units in the header and the dyno's sign layout ---------------------------
+#: The reference: a damper in the model's convention (compression positive), SI.
+_SI = ((-1.0, -0.3, 0.0, 0.2, 0.8), (-2400.0, -900.0, 0.0, 500.0, 1300.0))
+
+
+@pytest.mark.parametrize(
+    ("text", "positive"),
+    [
+        ("velocity_m_s, force_N\n" + "".join(f"{v!r},{f!r}\n" for v, f in zip(*_SI, strict=True)),
+         "compression"),
+        ("velocity_mm_s, force_kN\n-1000,-2.4\n-300,-0.9\n0,0\n200,0.5\n800,1.3\n", "compression"),
+        ("velocity [mm/s];force [kN]\n-1000;-2.4\n-300;-0.9\n0;0\n200;0.5\n800;1.3\n",
+         "compression"),
+        ("force (N), v (m/s)\n-2400,-1\n-900,-0.3\n0,0\n500,0.2\n1300,0.8\n", "compression"),
+        # the dyno layout: rebound (extension) velocities and forces positive
+        ("velocity_mm_s, force_N\n-800,-1300\n-200,-500\n0,0\n300,900\n1000,2400\n", "rebound"),
+    ],
+)  # fmt: skip
+def test_damper_table_units_and_rebound_positive(tmp_path, text, positive) -> None:
+    table = read_table(_csv(tmp_path, text, "d.csv"), "damper", positive)
+    np.testing.assert_allclose(table.x, _SI[0], rtol=1e-15)
+    np.testing.assert_allclose(table.force, _SI[1], rtol=1e-15)
+
+
+def test_a_unit_the_table_does_not_take_is_refused(tmp_path) -> None:
+    with pytest.raises(InputFileError, match=r"d\.csv:1: .*unit 'kn'.*m/s"):
+        read_table(_csv(tmp_path, "velocity_kN, force_N\n-1,-1\n0,0\n1,1\n", "d.csv"), "damper")
+
+
+def test_rebound_positive_in_toml_and_on_the_command_line(tmp_path, capsys) -> None:
+    from quartercar.cli import main
+
+    dyno = "velocity_m_s, force_N\n-0.8,-1300\n-0.2,-500\n0,0\n0.3,900\n1,2400\n"
+    _csv(tmp_path, dyno, "dyno.csv")
+    toml = tmp_path / "p.toml"
+    toml.write_text('[nonlinear]\ndamper_table = "dyno.csv"\ndamper_table_positive = "rebound"\n')
+    assert load_params(toml).nonlinear.damper_table.force == _SI[1]
+    toml.write_text('[nonlinear]\ndamper_table_positive = "rebound"\n')
+    with pytest.raises(ParameterError, match="add damper_table"):
+        load_params(toml)
+    # the CLI: the dyno file with the flag runs as the SI file without it
+    si = _csv(tmp_path, "".join(f"{v!r},{f!r}\n" for v, f in zip(*_SI, strict=True)), "si.csv")
+    flags = ["simulate", "--road", "C", "--length", "200", "--speed", "60", "--json"]
+    assert main([*flags, "--damper-table", str(si)]) == 0
+    ref = capsys.readouterr().out
+    dyno_flags = ["--damper-table", str(tmp_path / "dyno.csv"), "--damper-table-positive"]
+    assert main([*flags, *dyno_flags, "rebound"]) == 0
+    import json
+
+    assert json.loads(capsys.readouterr().out)["sigma_a"] == json.loads(ref)["sigma_a"]

@@ -240,3 +240,14 @@ def test_semicolons_with_an_extra_column_name_the_delimiter(tmp_path):
     f.write_text("0;0\n1;0;5\n2;0\n3;0\n")
     with pytest.raises(InputFileError, match=r"semi\.csv:2: expected 2 columns.*semicolons"):
         read_csv(f)
+
+
+def test_a_five_row_profile_names_the_file_in_classify(tmp_path, capsys):
+    from quartercar.cli import main
+
+    f = tmp_path / "five_rows.csv"
+    f.write_text("distance,height\n" + "".join(f"{0.1 * i:g},0.00{i}\n" for i in range(5)))
+    assert main(["classify", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "five_rows.csv: 5 samples (0.4 m at a 0.1 m step)" in err
+    assert "at least 8" in err and "longer profile" in err
