@@ -252,6 +252,13 @@ FIELDS: dict[str, Field] = {
             kind="table",
         ),
         _f(
+            "nonlinear.damper_table_positive",
+            "-",
+            "the direction the damper table file lists positive (rebound: the dyno layout)",
+            kind="choice",
+            choices=("compression", "rebound"),  # quartercar.parameters.tables.TABLE_POSITIVE
+        ),
+        _f(
             "nonlinear.damper_scale",
             "-",
             "factor on the damper table's force",
@@ -371,6 +378,13 @@ FIELDS: dict[str, Field] = {
         _f("case.sd0", "m^3/rad", "roughness S_d(Omega0) of the case's road", positive=True),
         _f("case.extra_mass", "kg", "payload on the sprung mass", 0.0),
         _f("case.probability", "-", "share of the vehicle's use (normalised)", 0.0),
+        _f(
+            "case.height_unit",
+            "-",
+            "unit of a case profile's heights (default: its header's, else m)",
+            kind="choice",
+            choices=("m", "mm"),  # quartercar.road.readers.HEIGHT_UNITS
+        ),
     )
 }
 

@@ -33,6 +33,7 @@ FIELD_FLAGS: dict[str, tuple[str, str]] = {
     "weights": ("--weights", "study.weights"),
     "travel_limit": ("--travel-limit", "study.travel_limit"),
     "dt": ("--dt", "settings.dt"),
+    "settle": ("--settle", "settings.settle"),
     "comfort": ("--comfort", "settings.weighting"),
 }
 
@@ -134,6 +135,13 @@ def _simulation_flags(
     g.add_argument(
         "--dt", type=_flag_type("dt"), metavar="S", help="RK4 time step in s (default 0.002)"
     )
+    g.add_argument(
+        "--settle",
+        type=_flag_type("settle"),
+        metavar="S",
+        help="settling time in s simulated before the statistics (default 10): before a "
+        "random road's origin, or on a measured profile's flat lead-in (never on the profile)",
+    )
     if jobs:
         g.add_argument(
             "--jobs",
@@ -198,8 +206,9 @@ def _height_unit(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--height-unit",
         choices=["m", "mm"],
-        default="m",
-        help="unit of the heights of a CSV profile (default m)",
+        default=None,
+        help="unit of the heights of a CSV profile (default: the unit its header names, "
+        "e.g. height_mm, else m); refused when it contradicts the header",
     )
 
 
@@ -371,14 +380,26 @@ def _add_simulate(sub: Any) -> None:
     _common(sm)
 
 
+def _damper_table_positive(g: Any) -> None:
+    g.add_argument(
+        "--damper-table-positive",
+        type=_field_type("--damper-table-positive", "nonlinear.damper_table_positive"),
+        metavar="{compression,rebound}",
+        help="the direction the --damper-table file lists positive (default compression; "
+        "rebound: the usual dyno layout, rebound velocities and forces positive)",
+    )
+
+
 def _component_flags(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("measured components (--model nonlinear)")
     g.add_argument(
         "--damper-table",
         metavar="CSV",
-        help="measured damper: CSV 'velocity_m_s, force_N', compression positive "
-        "(replaces the viscous damper, so no --gamma)",
+        help="measured damper: CSV 'velocity_m_s, force_N', compression positive, or with "
+        "units in the header (velocity_mm_s, force_kN) (replaces the viscous damper, so no "
+        "--gamma)",
     )
+    _damper_table_positive(g)
     g.add_argument(
         "--damper-scale",
         type=_field_type("--damper-scale", "nonlinear.damper_scale"),
@@ -539,6 +560,7 @@ def _add_design(sub: Any) -> None:
         help="measured damper (--model nonlinear): CSV 'velocity_m_s, force_N', compression "
         "positive; the usage file then designs damper_scale, its force factor, not c1",
     )
+    _damper_table_positive(p)
     _simulation_flags(p, jobs=False)
     _common(p)
 

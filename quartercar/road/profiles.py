@@ -45,6 +45,12 @@ the profile is not periodic, so a simulation must fit within it. It is used
 as given: no tyre filter is applied (a measured profile is taken to be the
 road under the tyre).
 
+Before its first sample a measured profile has a *flat lead-in* at its first
+height ``h(x_0)`` (zero slope): :meth:`RoadProfile.samples` at negative times
+gives ``[h(x_0), 0]``. A simulation starts on it at the static equilibrium
+raised by ``h(x_0)`` and settles there, so the statistics cover the whole
+profile (docs/roads.md).
+
 Integrator samples
 ------------------
 :meth:`RoadProfile.samples` gives ``[zeta, zeta']`` at ``t0 + j dt/2``,
@@ -134,7 +140,9 @@ class RoadProfile:
         n_steps : int
             Number of steps.
         t0 : float
-            Start time [s] (negative times are allowed on periodic roads).
+            Start time [s]. Negative times are allowed: a periodic road
+            wraps, a measured profile is then on its flat lead-in at its
+            first height (zero slope).
 
         Returns
         -------
@@ -156,14 +164,19 @@ class RoadProfile:
         if isinstance(self.spline, PeriodicCubic):  # wraps by itself
             out[:, 0], slope = self.spline.value_and_slope(self.start + speed * t)
             out[:, 1] = speed * slope
-        else:
-            x = self._wrap(self.start + speed * t)
+        else:  # t < 0: the flat lead-in at the first height (see the module docstring)
+            x = self._wrap(self.start + speed * np.maximum(t, 0.0))
             out[:, 0] = self.spline(x)
-            out[:, 1] = speed * self.spline(x, 1)
+            out[:, 1] = np.where(t < 0, 0.0, speed * self.spline(x, 1))
         return out
 
+    @property
+    def first_height(self) -> float:
+        """Height [m] at the profile's start (the level of a measured profile's lead-in)."""
+        return float(self.spline(np.array([self.start]))[0])
+
     @classmethod
-    def from_csv(cls, path: str | Path, height_unit: str = "m") -> RoadProfile:
+    def from_csv(cls, path: str | Path, height_unit: str | None = None) -> RoadProfile:
         """Read a measured profile from a CSV file of ``distance [m], height`` rows.
 
         Parsing, checks and resampling are those of
@@ -173,8 +186,8 @@ class RoadProfile:
         ----------
         path : str or Path
             The file.
-        height_unit : {"m", "mm"}
-            Unit of the height column.
+        height_unit : {"m", "mm"}, optional
+            Unit of the height column (None: the unit the header names, else m).
 
         Raises
         ------
@@ -188,11 +201,12 @@ class RoadProfile:
         return cls.from_data(read_csv(path, height_unit))
 
     @classmethod
-    def from_file(cls, path: str | Path, height_unit: str = "m") -> RoadProfile:
+    def from_file(cls, path: str | Path, height_unit: str | None = None) -> RoadProfile:
         """Read a measured profile: OpenCRG for a ``.crg`` file, else CSV.
 
         See :func:`quartercar.road.readers.read_profile_data`; ``height_unit``
-        (``"m"`` or ``"mm"``) applies to CSV heights.
+        (``"m"``, ``"mm"``, or None for the header's unit, else m) applies to
+        CSV heights.
         """
         from quartercar.road.readers import read_profile_data
 
