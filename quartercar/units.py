@@ -50,6 +50,11 @@ UNITS: dict[str, str] = {
     "tyre_force": "N",
     # measured components
     "c_equivalent": "N s/m",
+    # the active bound (headroom)
+    "omega_c": "rad/s",
+    "r_F": "1/kg^2",
+    "r_u": "1/kg^2",
+    "gain_percent": "%",
     # usage-profile design
     "objective": "%",
     "own_Qz": "%",

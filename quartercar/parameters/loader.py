@@ -33,13 +33,17 @@ from quartercar.parameters.tomlfile import TomlFile, read_toml, suggest
 
 _REQUIRED_VEHICLE = ("m1", "m2", "k1", "k2", "c2")
 
+#: The keys of a parameter file that say how the file is read, not a parameter:
+#: a road is named by its ``class`` (not ``name``), a damper table's direction.
+_READING_KEYS = ("road.class", "nonlinear.damper_table_positive")
+
 #: The keys of each table of a parameter file: the field schema's, of the
-#: quarter car's dataclasses (a road is named by its ``class``, not ``name``).
+#: quarter car's dataclasses, and the reading keys.
 FILE_KEYS: dict[str, list[str]] = {
     table: [
         f.key
         for f in section_fields(table)
-        if (f.key in field_names(cls) and f.path != "road.name") or f.path == "road.class"
+        if (f.key in field_names(cls) and f.path != "road.name") or f.path in _READING_KEYS
     ]
     for table, cls in (
         ("vehicle", Vehicle),
