@@ -50,7 +50,18 @@ UNITS: dict[str, str] = {
     "tyre_force": "N",
     # measured components
     "c_equivalent": "N s/m",
+    # the half car's optimum (per axle and corner)
+    "gamma_front": "-",
+    "gamma_rear": "-",
+    "gamma_front_grid": "-",
+    "gamma_rear_grid": "-",
+    "travel_margin_front": "m",
+    "travel_margin_rear": "m",
+    "grid_step": "-",
     # the active bound (headroom)
+    "passive": "m/s^2, N, m (sigma_a, sigma_F, sigma_uz)",
+    "active": "m/s^2, N, m, N (sigma_a, sigma_F, sigma_uz, sigma_force)",
+    "gain": "N/m, N/m, N s/m, N s/m, N s/m (per state)",
     "omega_c": "rad/s",
     "r_F": "1/kg^2",
     "r_u": "1/kg^2",
