@@ -15,6 +15,7 @@ __all__ = [
     "NumericsError",
     "SimulationDivergedError",
     "SolverError",
+    "WorkerLostError",
     "QuartercarWarning",
     "NoCompilerWarning",
 ]
@@ -66,6 +67,11 @@ class SimulationDivergedError(NumericsError):
 
 class SolverError(QuartercarError):
     """An optimiser (Ipopt) did not converge; the message gives its status."""
+
+
+class WorkerLostError(QuartercarError):
+    """A worker process died (killed, out of memory) more often than the pool
+    may be rebuilt, or in an executor that quartercar cannot rebuild."""
 
 
 class QuartercarWarning(UserWarning):

@@ -6,20 +6,49 @@ Any executor that runs tasks in other *processes* works: a local
 is a pure function of its arguments (seeds included), and results are
 collected in submission order. Thread pools are refused, because CasADi's
 Functions and solvers are not safe to call from several threads at once.
+
+A worker process that dies (the OOM killer, a pre-empted node) does not end
+the run: :class:`LocalPool`, the pool of :func:`default_executor`, rebuilds
+itself and reruns the tasks that were lost, with one
+:class:`~quartercar.errors.QuartercarWarning` per rebuild, at most
+:data:`MAX_REBUILDS` times (then :class:`~quartercar.errors.WorkerLostError`).
+The results equal a clean run's, every task being a pure function. A Dask
+executor handles worker loss itself: the scheduler reruns a lost worker's
+tasks elsewhere, up to its ``distributed.scheduler.allowed-failures`` times
+(3 by default), then raises ``KilledWorker``.
 """
 
 from __future__ import annotations
 
 import functools
 import os
+import threading
+import warnings
 from collections.abc import Callable, Iterable
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import (
+    Executor,
+    Future,
+    InvalidStateError,
+    ProcessPoolExecutor,
+    ThreadPoolExecutor,
+)
+from concurrent.futures import wait as wait_for
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Generic, TypeVar
 
-from quartercar.errors import ParameterError
+from quartercar.errors import ParameterError, QuartercarWarning, WorkerLostError
 from quartercar.io import report, reporting
 
-__all__ = ["Pending", "run_all", "submit_all", "default_executor", "default_jobs"]
+__all__ = [
+    "LocalPool",
+    "MAX_REBUILDS",
+    "Pending",
+    "run_all",
+    "submit_all",
+    "default_executor",
+    "default_jobs",
+    "is_local",
+]
 
 T = TypeVar("T")
 U = TypeVar("U")
@@ -33,14 +62,203 @@ def default_jobs() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+#: How many times a :class:`LocalPool` is rebuilt after losing a worker.
+MAX_REBUILDS = 2
+
+
 def default_executor(jobs: int | None = None) -> Executor | None:
-    """A process pool of ``jobs`` workers (default: the cores); None for 1 job."""
+    """A :class:`LocalPool` of ``jobs`` workers (default: the cores); None for 1 job."""
     n = default_jobs() if jobs is None else jobs
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise ParameterError(f"jobs must be a positive integer, got {jobs!r}")
     if n == 1:
         return None
-    return ProcessPoolExecutor(max_workers=n)
+    return LocalPool(n)
+
+
+def is_local(executor: Executor | None) -> bool:
+    """Whether ``executor`` is a process pool on this machine (not, e.g., Dask)."""
+    return isinstance(executor, (LocalPool, ProcessPoolExecutor))
+
+
+class _Task:
+    """One submitted call: what to run, its current attempt and the caller's future."""
+
+    __slots__ = ("args", "attempt", "fn", "outer", "pool")
+
+    def __init__(self, fn: Callable[..., Any], args: tuple, outer: Future) -> None:
+        self.fn, self.args, self.outer = fn, args, outer
+        self.attempt: Future | None = None
+        self.pool: ProcessPoolExecutor | None = None
+
+
+def _lost(attempt: Future) -> bool:
+    """Whether ``attempt`` failed because its pool lost a worker."""
+    return (
+        attempt.done()
+        and not attempt.cancelled()
+        and isinstance(attempt.exception(), BrokenProcessPool)
+    )
+
+
+class _PoolFuture(Future):
+    """The future :meth:`LocalPool.submit` returns: it outlives the attempts.
+
+    Asking for its result (or exception) waits for the current attempt; if
+    that attempt was lost with a worker, the pool is rebuilt (once for all
+    the tasks lost with it) and the wait goes on for the rerun.
+    """
+
+    def __init__(self, pool: LocalPool) -> None:
+        super().__init__()
+        self._pool = pool
+        self._task: _Task | None = None
+
+    def _settled(self, timeout: float | None) -> None:
+        while not self.done():
+            task = self._task
+            attempt = task.attempt if task is not None else None
+            if attempt is None:
+                return
+            wait_for([attempt], timeout)
+            if not attempt.done():
+                return  # timed out: Future.result raises TimeoutError
+            if _lost(attempt):
+                self._pool._recover(task, attempt)
+            elif not self.done():
+                return  # the attempt's callback is about to settle this future
+
+    def result(self, timeout: float | None = None) -> Any:
+        self._settled(timeout)
+        return super().result(timeout)
+
+    def exception(self, timeout: float | None = None) -> BaseException | None:
+        self._settled(timeout)
+        return super().exception(timeout)
+
+    def cancel(self) -> bool:
+        task = self._task
+        if task is not None and task.attempt is not None and not task.attempt.cancel():
+            if not _lost(task.attempt):
+                return False  # running or finished
+        return super().cancel()
+
+
+class LocalPool(Executor):
+    """A process pool that survives the loss of a worker process.
+
+    A ``ProcessPoolExecutor`` whose worker dies (the OOM killer, a signal)
+    is broken for good: every task not yet finished fails with
+    ``BrokenProcessPool``. This pool then starts a new process pool and
+    reruns the lost tasks on it, with one
+    :class:`~quartercar.errors.QuartercarWarning` saying how many; after
+    ``max_rebuilds`` rebuilds a further loss raises
+    :class:`~quartercar.errors.WorkerLostError`. Tasks must be pure (every
+    task of quartercar is): a rerun gives the same result.
+
+    The rebuild happens when a lost task's result is asked for (``result()``
+    or ``exception()`` of the future :meth:`submit` returned).
+
+    Parameters
+    ----------
+    max_workers : int
+        Worker processes.
+    max_rebuilds : int
+        Rebuilds allowed (default :data:`MAX_REBUILDS`).
+    """
+
+    def __init__(self, max_workers: int, max_rebuilds: int = MAX_REBUILDS) -> None:
+        self._max_workers = int(max_workers)  # read as the worker count
+        self.max_rebuilds = int(max_rebuilds)
+        self.rebuilds = 0
+        self._pool = ProcessPoolExecutor(max_workers=self._max_workers)
+        self._tasks: list[_Task] = []
+        self._lock = threading.RLock()
+
+    def submit(self, fn: Callable[..., T], /, *args: Any) -> Future:  # type: ignore[override]
+        """Schedule ``fn(*args)``; a future that survives a lost worker.
+
+        Keyword arguments are not taken: bind them with ``functools.partial``.
+        """
+        with self._lock:
+            outer = _PoolFuture(self)
+            task = _Task(fn, args, outer)
+            outer._task = task
+            self._tasks = [t for t in self._tasks if not t.outer.done()]
+            self._tasks.append(task)
+            try:
+                self._start(task)
+            except BrokenProcessPool:  # lost a worker since the last submit
+                self._recover(task, None)
+            return outer
+
+    def _start(self, task: _Task) -> None:
+        attempt = self._pool.submit(task.fn, *task.args)
+        task.attempt, task.pool = attempt, self._pool
+        attempt.add_done_callback(functools.partial(_settle, task))
+
+    def _recover(self, task: _Task, attempt: Future | None) -> None:
+        """Rebuild the pool that lost ``attempt`` (if not done yet) and rerun
+        every task lost with it."""
+        with self._lock:
+            if attempt is not None and task.attempt is not attempt:
+                return  # rerun already
+            if attempt is None or task.pool is self._pool:
+                if self.rebuilds >= self.max_rebuilds:
+                    raise WorkerLostError(
+                        f"a worker process died again after the pool was rebuilt "
+                        f"{self.rebuilds} time(s) (killed, or out of memory?); giving up"
+                    ) from (attempt.exception() if attempt is not None else None)
+                self.rebuilds += 1
+                # joins the broken pool's manager: every lost task is marked
+                self._pool.shutdown(wait=True, cancel_futures=True)
+                self._pool = ProcessPoolExecutor(max_workers=self._max_workers)
+                lost = [
+                    t
+                    for t in self._tasks
+                    if not t.outer.done()
+                    and t.attempt is not None
+                    and (_lost(t.attempt) or t.attempt.cancelled())
+                ]
+                if attempt is None:
+                    lost.append(task)
+                warnings.warn(
+                    f"a worker process died (killed, or out of memory?): the process pool "
+                    f"was rebuilt ({self.rebuilds} of at most {self.max_rebuilds}) and "
+                    f"{len(lost)} lost task(s) rerun",
+                    QuartercarWarning,
+                    stacklevel=2,
+                )
+            else:  # lost with an older pool, after the rebuild
+                lost = [task]
+            for t in lost:
+                self._start(t)
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        """Shut the current process pool down (see ``Executor.shutdown``)."""
+        with self._lock:
+            pool = self._pool
+            if cancel_futures:
+                for t in self._tasks:
+                    t.outer.cancel()
+        pool.shutdown(wait=wait, cancel_futures=cancel_futures)
+
+
+def _settle(task: _Task, attempt: Future) -> None:
+    """Copy a finished attempt into the caller's future (not a lost one: it is rerun)."""
+    if attempt is not task.attempt or task.outer.done():
+        return
+    try:
+        if attempt.cancelled():
+            Future.cancel(task.outer)
+        elif isinstance(attempt.exception(), BrokenProcessPool):
+            return
+        elif attempt.exception() is not None:
+            task.outer.set_exception(attempt.exception())
+        else:
+            task.outer.set_result(attempt.result())
+    except InvalidStateError:  # cancelled by the caller meanwhile
+        pass
 
 
 def _unreported(fn: Callable[[Any], T], task: Any) -> T:
@@ -88,7 +306,13 @@ class Pending(Generic[T]):
             if self._futures:
                 report(0, len(self._futures))
             for future in self._futures:
-                results.append(future.result())
+                try:
+                    results.append(future.result())
+                except BrokenProcessPool as exc:  # a pool quartercar cannot rebuild
+                    raise WorkerLostError(
+                        "a worker process of the executor died (killed, or out of memory?); "
+                        "quartercar.parallel.default_executor's pool reruns lost tasks"
+                    ) from exc
                 report(len(results), len(self._futures))
             self._value = self._finish(results)
         return self._value

@@ -8,7 +8,7 @@ from __future__ import annotations
 import csv
 import io
 from collections.abc import Sequence
-from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from concurrent.futures import Executor, Future
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +18,7 @@ from quartercar.errors import ParameterError
 from quartercar.io import Progress, signal_policy, to_jsonable, write_files
 from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_name, comparison
 from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
+from quartercar.parallel import is_local
 from quartercar.parameters.assumed import ASSUMED, assumed_in_use
 from quartercar.parameters.core import Params
 from quartercar.parameters.provenance import provenance
@@ -523,7 +524,7 @@ def run(
     """
     keys, with_optima = _needs(outputs)
     # a local process pool also draws the figures, each as soon as it can
-    local = isinstance(executor, ProcessPoolExecutor)
+    local = is_local(executor)
     pool = PoolFigures(executor, outputs) if local else None
     try:
         with signal_policy():

@@ -1,0 +1,140 @@
+"""Faults a long run survives: a worker process killed mid-run (the OOM killer,
+a pre-empted node). Each test runs the real command in a subprocess and
+kills a real worker process of its pool."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+#: A non-linear sweep that keeps two workers busy for a few seconds.
+SWEEP = [
+    "sweep", "--model", "nonlinear", "--road", "B", "--road", "D", "--speed", "60",
+    "--speed", "90", "--length", "6000", "--gamma-step", "0.05", "--json", "--quiet",
+]  # fmt: skip
+
+
+def _env() -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+
+
+def _cli(*argv: str) -> list[str]:
+    return [sys.executable, "-m", "quartercar.cli", *argv]
+
+
+def _cmdline(pid: int) -> bytes:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return b""
+
+
+def _stat(pid: int) -> list[str]:
+    """Fields of /proc/PID/stat after the command name (field 3 on)."""
+    return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+
+
+def _busy_workers(pid: int) -> list[int]:
+    """The pool workers of ``pid`` that have started computing: its children
+    forked from it (the same command line: not a compiler it runs) with CPU
+    time of their own."""
+    me = _cmdline(pid)
+    found = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            fields = _stat(int(d.name))
+        except OSError:
+            continue
+        if int(fields[1]) == pid and _cmdline(int(d.name)) == me:
+            utime, stime = int(fields[11]), int(fields[12])
+            if utime + stime > 0:
+                found.append(int(d.name))
+    return found
+
+
+def kill_a_worker(proc: subprocess.Popen, timeout: float = 120.0) -> int:
+    """SIGKILL one pool worker of ``proc`` once it computes; its pid."""
+    t_end = time.monotonic() + timeout
+    while time.monotonic() < t_end:
+        assert proc.poll() is None, "the run ended before a worker was seen"
+        workers = _busy_workers(proc.pid)
+        if workers:
+            os.kill(workers[0], signal.SIGKILL)
+            return workers[0]
+        time.sleep(0.01)
+    raise AssertionError("no pool worker started")
+
+
+def _sigma(stdout: str) -> np.ndarray:
+    return np.asarray(json.loads(stdout)["sigma"], dtype=float)
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
+def test_a_killed_worker_is_replaced_and_its_tasks_rerun() -> None:
+    clean = subprocess.run(
+        _cli(*SWEEP, "--jobs", "2"), env=_env(), capture_output=True, text=True, timeout=300
+    )
+    assert clean.returncode == 0, clean.stderr
+    proc = subprocess.Popen(
+        _cli(*SWEEP, "--jobs", "2"),
+        env=_env(),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        kill_a_worker(proc)
+        out, err = proc.communicate(timeout=300)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, err
+    assert "BrokenProcessPool" not in err
+    warned = [line for line in err.splitlines() if "worker process died" in line]
+    assert len(warned) == 1, err
+    assert "rebuilt (1 of at most 2)" in warned[0] and "lost task(s) rerun" in warned[0]
+    np.testing.assert_array_equal(_sigma(out), _sigma(clean.stdout))
+
+
+def _nap(x: float) -> float:
+    time.sleep(x)
+    return x
+
+
+def _kill_one(pids) -> None:
+    os.kill(next(iter(pids)), signal.SIGKILL)
+
+
+def test_the_rebuilds_are_bounded_then_a_clear_error() -> None:
+    from quartercar.errors import WorkerLostError
+    from quartercar.parallel import LocalPool
+
+    with LocalPool(2, max_rebuilds=0) as pool:
+        futures = [pool.submit(_nap, 2.0) for _ in range(3)]
+        _kill_one(pool._pool._processes)  # workers exist once a task is submitted
+        with pytest.raises(WorkerLostError, match="worker process died"):
+            futures[0].result(timeout=60)
+
+
+def test_a_foreign_process_pool_that_breaks_gives_a_clear_error() -> None:
+    from concurrent.futures import ProcessPoolExecutor
+
+    from quartercar.errors import WorkerLostError
+    from quartercar.parallel import submit_all
+
+    with ProcessPoolExecutor(2) as pool:
+        pending = submit_all(_nap, [2.0, 2.0, 2.0], pool)
+        _kill_one(pool._processes)
+        with pytest.raises(WorkerLostError, match="default_executor"):
+            pending.result()
