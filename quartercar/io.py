@@ -76,6 +76,75 @@ def check_output_dir(path: str | Path) -> Path:
     return out
 
 
+#: The lock file a run holds in its output folder (:func:`output_folder`).
+LOCK_NAME = ".quartercar.lock"
+
+
+@contextlib.contextmanager
+def output_folder(path: str | Path, flag: str = "--out") -> Iterator[Path]:
+    """The output folder ``path`` of one run, locked against other runs.
+
+    The folder is created if needed (:func:`check_output_dir`) and a lock
+    (``fcntl.flock`` on :data:`LOCK_NAME` inside it) is held until the block
+    ends, so that two runs cannot replace each other's files: a second run
+    on the same folder fails at once. On leaving, the lock file is removed,
+    and so is every folder this run created and left empty
+    (e.g. it was interrupted before writing anything).
+
+    Parameters
+    ----------
+    path : str or Path
+        The output folder.
+    flag : str
+        How the user named it, for the messages.
+
+    Raises
+    ------
+    OutputPathError
+        If the folder is unusable, or another run holds its lock.
+    """
+    import fcntl
+
+    out = Path(path)
+    created = [d for d in (out, *out.parents) if not d.exists()]  # deepest first
+    try:
+        check_output_dir(out)
+    except OutputPathError as exc:
+        raise OutputPathError(f"{flag} {exc}") from None
+    lock = out / LOCK_NAME
+    while True:
+        try:
+            fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+        except OSError as exc:
+            raise OutputPathError(f"{flag} {out}: cannot write ({exc.strerror})") from None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise OutputPathError(
+                f"{flag} {out}: another quartercar run is writing into this folder "
+                f"(it holds {lock}); wait for it to end, or choose another {flag}"
+            ) from None
+        try:  # the holder before us may have removed the file: lock the one in place
+            same = os.stat(lock).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    try:
+        yield out
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(lock)
+        os.close(fd)
+        for d in created:
+            try:
+                d.rmdir()  # only if empty
+            except OSError:
+                break
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
@@ -120,6 +189,7 @@ def write_files(out_dir: str | Path, files: Mapping[str, bytes]) -> list[Path]:
     during the writing is held until every file is written, so a run leaves
     either all its files or none of them. Returns the paths written.
     """
+    raise_pending_interrupt()  # one that a solver or callback swallowed: write nothing
     out = Path(out_dir)
     written = []
     with _interrupts(hold=True):

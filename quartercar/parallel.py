@@ -37,7 +37,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Generic, TypeVar
 
 from quartercar.errors import ParameterError, QuartercarWarning, WorkerLostError
-from quartercar.io import report, reporting
+from quartercar.io import raise_pending_interrupt, report, reporting
 
 __all__ = [
     "LocalPool",
@@ -337,6 +337,7 @@ def submit_all(
         report(0, len(tasks))
         for t in tasks:
             out.append(_unreported(fn, t))
+            raise_pending_interrupt()  # one a compiled callback swallowed
             report(len(out), len(tasks))
         return Pending.ready(out)
     if isinstance(executor, ThreadPoolExecutor):

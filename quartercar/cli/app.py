@@ -4,6 +4,7 @@ the signal policy.
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import warnings
 from collections.abc import Sequence
@@ -20,7 +21,7 @@ from quartercar.cli.study_commands import (
 )
 from quartercar.cli.usage_command import cmd_design
 from quartercar.errors import OutputPathError, QuartercarWarning
-from quartercar.io import exit_status
+from quartercar.io import exit_status, output_folder
 
 _COMMANDS = {
     "sweep": cmd_sweep,
@@ -46,14 +47,10 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
 
 
 def _check_outputs(args) -> None:
-    """Refuse an unusable ``--out`` or ``--plot`` before any work is done."""
+    """Refuse an unusable ``--plot`` before any work is done (``--out`` is
+    checked and locked by :func:`quartercar.io.output_folder`)."""
     from quartercar.io import check_output_dir
 
-    if getattr(args, "out", None):
-        try:
-            check_output_dir(args.out)
-        except OutputPathError as exc:
-            raise OutputPathError(f"--out {exc}") from None
     plot = getattr(args, "plot", None)
     if plot:
         from pathlib import Path
@@ -93,6 +90,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             warnings.simplefilter("default", QuartercarWarning)
             warnings.showwarning = _show_warning
             _check_outputs(args)
-            return _COMMANDS[args.command](args)
+            with contextlib.ExitStack() as stack:
+                if getattr(args, "out", None):
+                    stack.enter_context(output_folder(args.out))
+                return _COMMANDS[args.command](args)
 
     return exit_status("quartercar", body, getattr(args, "debug", False))

@@ -7,7 +7,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from quartercar.design.asymmetric import asymmetric_grid, optimize_asymmetric
-from quartercar.io import Progress, exit_status, reporting
+from quartercar.io import Progress, exit_status, output_folder, reporting
 from quartercar.paper.report import run
 from quartercar.parameters.assumed import paper_case
 from quartercar.parameters.core import Params
@@ -44,7 +44,8 @@ def study_driver(
         else:
             params = paper_case()
         progress = Progress(enabled=False if args.quiet else None)
-        note, files = job(args.out, params, args.quick, progress)
+        with output_folder(args.out):
+            note, files = job(args.out, params, args.quick, progress)
         if note:
             print(note)
         for f in files:

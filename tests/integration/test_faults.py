@@ -138,3 +138,56 @@ def test_a_foreign_process_pool_that_breaks_gives_a_clear_error() -> None:
         _kill_one(pool._processes)
         with pytest.raises(WorkerLostError, match="default_executor"):
             pending.result()
+
+
+def _wait_for(path: Path, proc: subprocess.Popen, timeout: float = 120.0) -> None:
+    t_end = time.monotonic() + timeout
+    while not path.exists():
+        assert proc.poll() is None, proc.communicate()[1]
+        assert time.monotonic() < t_end, f"{path} did not appear"
+        time.sleep(0.01)
+
+
+#: A run of a few seconds that writes into --out at its end.
+LONG = [*SWEEP[:-2], "--length", "4000", "--jobs", "1", "--quiet"]
+
+
+def test_a_second_run_on_the_same_out_refuses_at_once(tmp_path) -> None:
+    out = tmp_path / "out"
+    first = subprocess.Popen(
+        _cli(*LONG, "--out", str(out)), env=_env(), stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        _wait_for(out / ".quartercar.lock", first)
+        t0 = time.monotonic()
+        second = subprocess.run(
+            _cli(*LONG, "--out", str(out)), env=_env(), capture_output=True, text=True,
+            timeout=120,
+        )  # fmt: skip
+        assert first.poll() is None, "the first run ended before the second one asked"
+        _, err = first.communicate(timeout=300)
+    finally:
+        first.kill()
+    assert second.returncode == 2, second.stderr
+    assert f"--out {out}: another quartercar run is writing into this folder" in second.stderr
+    assert time.monotonic() - t0 < 60
+    assert first.returncode == 0, err
+    assert (out / "sweep.json").exists()
+    assert not (out / ".quartercar.lock").exists()  # released and removed
+
+
+def test_an_interrupted_run_leaves_no_folder_it_created(tmp_path) -> None:
+    out = tmp_path / "new" / "out"
+    proc = subprocess.Popen(
+        _cli(*LONG, "--out", str(out)), env=_env(), stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        _wait_for(out / ".quartercar.lock", proc)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 143, err
+    assert not (tmp_path / "new").exists()
