@@ -413,3 +413,75 @@ def report(done: int, total: int, label: str = "") -> None:
     if active is not None:
         progress, what = active
         progress(done, total, f"{what}: {label}" if label else what)
+
+
+#: The folder, inside a run's output folder, of the pieces it has finished.
+CHECKPOINT_DIR = ".quartercar-checkpoint"
+
+
+class Checkpoint:
+    """The finished pieces of a long run, kept so that a rerun continues from them.
+
+    Each piece (e.g. one sweep) is a ``name -> arrays`` record saved as
+    ``OUT/.quartercar-checkpoint/KEY/NAME.npz`` as soon as it is finished
+    (atomically: a piece is there whole or not at all). ``KEY`` is a hash of
+    the run's ``inputs`` (everything that changes its numbers), so a rerun
+    with other inputs starts afresh and never mixes pieces. Float arrays
+    round-trip exactly: a resumed run's numbers equal a clean run's.
+    :meth:`clear` removes the pieces once the run's files are written.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The run's output folder.
+    inputs : mapping
+        The inputs that change the numbers (JSON-able after
+        :func:`to_jsonable`; other objects are keyed by their ``repr``).
+    fresh : bool
+        Ignore the pieces kept (and replace them).
+    """
+
+    def __init__(self, out_dir: str | Path, inputs: Mapping[str, Any], fresh: bool = False) -> None:
+        import hashlib
+        import json
+
+        text = json.dumps(to_jsonable(dict(inputs)), sort_keys=True, default=repr)
+        self.key = hashlib.sha256(text.encode()).hexdigest()[:16]
+        self.root = Path(out_dir) / CHECKPOINT_DIR
+        self.folder = self.root / self.key
+        self.fresh = fresh
+        self.asked = 0
+        self.resumed = 0
+
+    def load(self, name: str) -> dict[str, np.ndarray] | None:
+        """The arrays of piece ``name``, or None if it is not kept (or ``fresh``)."""
+        self.asked += 1
+        path = self.folder / f"{name}.npz"
+        if self.fresh or not path.is_file():
+            return None
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                arrays = {k: data[k] for k in data.files}
+        except (OSError, ValueError):  # unreadable: computed again
+            return None
+        self.resumed += 1
+        return arrays
+
+    def save(self, name: str, arrays: Mapping[str, np.ndarray]) -> None:
+        """Keep piece ``name`` (written atomically, SIGINT/SIGTERM held meanwhile)."""
+        with _interrupts(hold=True), atomic_open(self.folder / f"{name}.npz", "wb") as fh:
+            np.savez(fh, **{k: np.asarray(v) for k, v in arrays.items()})
+
+    def note(self, what: str = "sweeps") -> str:
+        """``resumed N of M sweeps from FOLDER`` (empty when nothing was resumed)."""
+        if not self.resumed:
+            return ""
+        return f"resumed {self.resumed} of {self.asked} {what} from {self.folder}"
+
+    def clear(self) -> None:
+        """Remove the pieces kept (the run is complete), and the empty folders."""
+        import shutil
+
+        shutil.rmtree(self.folder, ignore_errors=True)
+        with contextlib.suppress(OSError):
+            self.root.rmdir()

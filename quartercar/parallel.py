@@ -317,6 +317,10 @@ class Pending(Generic[T]):
             self._value = self._finish(results)
         return self._value
 
+    def succeeded(self) -> bool:
+        """Whether every task has finished without an error (``result()`` does not wait)."""
+        return all(f.done() and not f.cancelled() and f.exception() is None for f in self._futures)
+
     def cancel(self) -> None:
         """Cancel the tasks that have not started (their results are dropped)."""
         for future in self._futures:

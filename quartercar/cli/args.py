@@ -577,7 +577,18 @@ def _add_paper(sub: Any) -> None:
         metavar="N",
         help="parallel processes for the simulations (default: the cores; 1 runs serially)",
     )
+    _fresh_flag(pp)
     _common(pp)
+
+
+def _fresh_flag(p: argparse.ArgumentParser) -> None:
+    """``--fresh``, of the long studies that resume from a checkpoint in --out."""
+    p.add_argument(
+        "--fresh",
+        action="store_true",
+        help="ignore the sweeps an interrupted run kept in --out/.quartercar-checkpoint "
+        "(by default a rerun of the same inputs resumes from them)",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:

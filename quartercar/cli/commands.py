@@ -61,15 +61,34 @@ def _assumed(params: Params) -> dict[str, Any]:
 def cmd_paper(args: argparse.Namespace) -> int:
     """``quartercar paper``: the paper's study (see :mod:`quartercar.paper`)."""
     from quartercar.cli.drivers import Progress
+    from quartercar.io import Checkpoint
     from quartercar.paper.report import run, summary_json, summary_text
+    from quartercar.paper.study import checkpoint_inputs
 
     params = _load(args)
     progress = Progress(enabled=False if args.quiet else None)  # on a terminal only
     args.model = "nonlinear"  # the study simulates: --jobs applies
+    kept = Checkpoint(args.out, checkpoint_inputs(params, args.quick), fresh=args.fresh)
     with _executor(args) as executor:
-        study, files = run(args.out, params, quick=args.quick, progress=progress, executor=executor)
+        study, files = run(
+            args.out,
+            params,
+            quick=args.quick,
+            progress=progress,
+            executor=executor,
+            checkpoint=kept,
+        )
+    _resumed(kept)
     _emit(args, summary_json(study, files), summary_text(study, files))
     return 0
+
+
+def _resumed(checkpoint: Any) -> None:
+    """Say on stderr how much of the run came from its checkpoint (if any)."""
+    import sys
+
+    if checkpoint.note():
+        sys.stderr.write(f"quartercar: {checkpoint.note()}\n")
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:

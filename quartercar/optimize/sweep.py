@@ -289,35 +289,80 @@ def submit_sweep(
     workers while the caller goes on. Without an executor the sweep is
     computed before this returns.
     """
+    roads, speeds, g = _grid_of(model, roads, speeds_kmh)
+    return model.submit_grid(roads, speeds, g).then(
+        lambda grid: _sweep_result(model, roads, speeds, g, grid)
+    )
+
+
+def restored_sweep(
+    model: ResponseModel,
+    sigma: np.ndarray,
+    roads: Sequence[Road] | None = None,
+    speeds_kmh: Sequence[float] | None = None,
+) -> SweepResult:
+    """The :func:`sweep` whose sigma's were computed before (e.g. kept in a
+    :class:`~quartercar.io.Checkpoint`): the same result, from the same model.
+
+    A model that keeps its sweeps (the simulated model keeps them for the
+    NLP's Hessian) is given ``sigma`` as if it had just computed it, so the
+    optima found afterwards equal those of an uninterrupted run.
+
+    Raises
+    ------
+    ParameterError
+        If ``sigma`` does not have the shape of the grid.
+    """
+    roads, speeds, g = _grid_of(model, roads, speeds_kmh)
+    sigma = np.asarray(sigma, dtype=float)
+    shape = (len(roads), len(speeds), len(g), 3)
+    if sigma.shape != shape:
+        raise ParameterError(f"restored sigma has shape {sigma.shape}, expected {shape}")
+    keep = getattr(model, "remember_grid", None)
+    if keep is not None:
+        keep(roads, speeds, g, sigma)
+    return _sweep_result(model, roads, speeds, g, sigma)
+
+
+def _grid_of(
+    model: ResponseModel, roads: Sequence[Road] | None, speeds_kmh: Sequence[float] | None
+) -> tuple[tuple[Road, ...], tuple[float, ...], np.ndarray]:
+    """The roads, speeds and gamma grid of a sweep of ``model`` (checked)."""
     if isinstance(roads, Params):
         raise ParameterError(
             "sweep(model, ...) takes the parameters from the model: drop the params argument"
         )
-    params = model.params
-    study = params.study
+    study = model.params.study
     roads = tuple(study.roads if roads is None else roads)
     speeds = study.speeds_kmh if speeds_kmh is None else check("study.speeds_kmh", speeds_kmh)
-    g = _gammas(study)
-    veh = params.vehicle
+    return roads, tuple(speeds), _gammas(study)
 
-    def finish(grid: np.ndarray) -> SweepResult:
-        sigma = np.asarray(grid, dtype=float)
-        if not np.all(np.isfinite(sigma)):
-            from quartercar.errors import NumericsError
 
-            raise NumericsError(f"the {model.name} model gave non-finite statistics on the sweep")
-        return SweepResult(
-            model=model.name,
-            roads=roads,
-            speeds_kmh=speeds,
-            gammas=g,
-            c1kr=float(critical_damping(veh.m1, veh.m2, veh.k1, veh.k2)),
-            omega01=float(natural_frequencies(veh.m1, veh.m2, veh.k1, veh.k2)[0]),
-            sigma=sigma,
-            friction=model.friction,
-            weighting=model.weighting,
-            weights=tuple((float(w[0]), float(w[1])) for w in study.weights),
-            travel_limit=float(study.travel_limit),
-        )
+def _sweep_result(
+    model: ResponseModel,
+    roads: tuple[Road, ...],
+    speeds: tuple[float, ...],
+    g: np.ndarray,
+    grid: np.ndarray,
+) -> SweepResult:
+    """The :class:`SweepResult` of ``model``'s sigma's ``grid``."""
+    sigma = np.asarray(grid, dtype=float)
+    if not np.all(np.isfinite(sigma)):
+        from quartercar.errors import NumericsError
 
-    return model.submit_grid(roads, speeds, g).then(finish)
+        raise NumericsError(f"the {model.name} model gave non-finite statistics on the sweep")
+    study = model.params.study
+    veh = model.params.vehicle
+    return SweepResult(
+        model=model.name,
+        roads=roads,
+        speeds_kmh=speeds,
+        gammas=g,
+        c1kr=float(critical_damping(veh.m1, veh.m2, veh.k1, veh.k2)),
+        omega01=float(natural_frequencies(veh.m1, veh.m2, veh.k1, veh.k2)[0]),
+        sigma=sigma,
+        friction=model.friction,
+        weighting=model.weighting,
+        weights=tuple((float(w[0]), float(w[1])) for w in study.weights),
+        travel_limit=float(study.travel_limit),
+    )

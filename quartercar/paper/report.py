@@ -15,7 +15,7 @@ from typing import Any
 from quartercar import __version__
 from quartercar.criteria import feasibility_pattern
 from quartercar.errors import ParameterError
-from quartercar.io import Progress, signal_policy, to_jsonable, write_files
+from quartercar.io import Checkpoint, Progress, signal_policy, to_jsonable, write_files
 from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_name, comparison
 from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
 from quartercar.parallel import is_local
@@ -501,6 +501,7 @@ def run(
     outputs: Sequence[str] = OUTPUTS,
     progress: Progress | None = None,
     executor: Executor | None = None,
+    checkpoint: Checkpoint | None = None,
 ) -> tuple[PaperStudy, list[Path]]:
     """Run the study for ``outputs`` and write them into ``out_dir``.
 
@@ -521,6 +522,10 @@ def run(
         Progress line on stderr.
     executor : concurrent.futures.Executor, optional
         Runs the simulations in parallel.
+    checkpoint : quartercar.io.Checkpoint, optional
+        Keeps the finished sweeps (and resumes from those it holds: see
+        :func:`~quartercar.paper.study.run_study`); cleared once the files
+        are written.
     """
     keys, with_optima = _needs(outputs)
     # a local process pool also draws the figures, each as soon as it can
@@ -536,10 +541,14 @@ def run(
                 progress=progress,
                 executor=executor,
                 on_variant=None if pool is None else pool.variant_done,
+                checkpoint=checkpoint,
             )
             if progress is not None:
                 progress.close()
-            return ps, write_outputs(ps, out_dir, outputs, pool)
+            files = write_outputs(ps, out_dir, outputs, pool)
+            if checkpoint is not None:
+                checkpoint.clear()
+            return ps, files
     finally:
         if pool is not None:
             pool.cancel()

@@ -38,9 +38,10 @@ from typing import Any
 import numpy as np
 
 from quartercar.errors import ParameterError
+from quartercar.io import Checkpoint
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.optimize.optimum import Optimum, optimize
-from quartercar.optimize.sweep import SweepResult, submit_sweep
+from quartercar.optimize.sweep import SweepResult, restored_sweep, submit_sweep
 from quartercar.parallel import Pending
 from quartercar.parameters.assumed import case_name, is_paper_case, paper_case
 from quartercar.parameters.core import Params, Study
@@ -240,6 +241,7 @@ def run_study(
     progress: Callable[[int, int, str], None] | None = None,
     executor: Executor | None = None,
     on_variant: Callable[[PaperStudy], None] | None = None,
+    checkpoint: Checkpoint | None = None,
 ) -> PaperStudy:
     """Sweep (and optimise) every road, speed and gamma for each model variant.
 
@@ -261,6 +263,11 @@ def run_study(
     on_variant : callable, optional
         Called with the study so far (the variants finished, complete with
         their optima) after each variant, e.g. to draw its figures early.
+    checkpoint : quartercar.io.Checkpoint, optional
+        Keeps each sweep (one variant, one road) as soon as it is finished,
+        and takes those it already holds instead of computing them again
+        (the numbers are the same: see :func:`~quartercar.optimize.sweep.restored_sweep`).
+        Its inputs must be those of this run (:func:`checkpoint_inputs`).
 
     Raises
     ------
@@ -299,13 +306,20 @@ def run_study(
     # workers while this process finds the optima of the sweeps already in
     pending: dict[tuple[str, int], Pending[SweepResult]] = {}
     built: dict[str, tuple[ResponseModel, float]] = {}
+    done_before: set[tuple[str, int]] = set()  # resumed, or kept already
     try:
         for var in sorted(chosen, key=lambda v: v.model == "linear"):
             step(f"{var.label}: building the model")
             t0 = time.perf_counter()
             model = _variant_model(params, var, settings, executor)
             for i, road in enumerate(roads):
-                pending[(var.key, i)] = submit_sweep(model, roads=[road])
+                kept = None if checkpoint is None else checkpoint.load(_piece(var, i))
+                if kept is None:
+                    pending[(var.key, i)] = submit_sweep(model, roads=[road])
+                else:
+                    done_before.add((var.key, i))
+                    part = restored_sweep(model, kept["sigma"], roads=[road])
+                    pending[(var.key, i)] = Pending.ready(part)
             built[var.key] = (model, time.perf_counter() - t0)
         for var in chosen:
             model, t_sweep = built[var.key]
@@ -316,6 +330,7 @@ def run_study(
                 step(f"{var.label}, road {road.name}: sweep")
                 t0 = time.perf_counter()
                 part = pending[(var.key, i)].result()
+                _keep(checkpoint, var, i, part, done_before)
                 part = replace(part, model=var.model, friction=var.friction)
                 t_sweep += time.perf_counter() - t0
                 done += 1
@@ -335,8 +350,56 @@ def run_study(
             timings[var.key] = {"sweep": t_sweep, "optimize": t_opt}
             if on_variant is not None:
                 on_variant(so_far())
+    except KeyboardInterrupt:  # keep the sweeps finished meanwhile, in the background
+        for (key, i), p in pending.items():
+            if checkpoint is not None and p.succeeded():
+                _keep(checkpoint, next(v for v in chosen if v.key == key), i, p.result(),
+                      done_before)  # fmt: skip
+        raise
     finally:
         for p in pending.values():  # on an error: drop the sweeps not started
             p.cancel()
     step("done")
     return so_far()
+
+
+def _piece(var: Variant, road_index: int) -> str:
+    """The name of one sweep in a checkpoint."""
+    return f"sweep-{var.key}-road{road_index}"
+
+
+def _keep(
+    checkpoint: Checkpoint | None,
+    var: Variant,
+    road_index: int,
+    part: SweepResult,
+    done_before: set[tuple[str, int]],
+) -> None:
+    """Save a finished sweep into the checkpoint (once)."""
+    if checkpoint is None or (var.key, road_index) in done_before:
+        return
+    checkpoint.save(_piece(var, road_index), {"sigma": part.sigma})
+    done_before.add((var.key, road_index))
+
+
+def checkpoint_inputs(params: Params, quick: bool) -> dict[str, Any]:
+    """What the study's numbers depend on: the key of its checkpoint.
+
+    The parameters (the vehicle, the study with its roads, seeds and grid),
+    the numerical settings, the quick flag and the package version; not the
+    executor or the number of jobs (the results do not depend on them).
+    """
+    from dataclasses import asdict
+
+    from quartercar import __version__
+
+    record = asdict(study_params(params, quick))
+    for key in ("source", "source_sha256"):
+        record.pop(key, None)
+    return {
+        "command": "paper",
+        "quick": bool(quick),
+        "params": record,
+        "settings": Settings().to_dict(),
+        "version": __version__,
+    }

@@ -191,3 +191,55 @@ def test_an_interrupted_run_leaves_no_folder_it_created(tmp_path) -> None:
         proc.kill()
     assert proc.returncode == 143, err
     assert not (tmp_path / "new").exists()
+
+
+#: The paper's quick study on two roads and two speeds (a few sweeps).
+SMALL_STUDY = '[study]\nroads = ["B", "C"]\nspeeds_kmh = [60, 90]\n'
+
+
+def _paper(tmp_path: Path, out: Path, *flags: str) -> list[str]:
+    params = tmp_path / "small.toml"
+    params.write_text(SMALL_STUDY)
+    return _cli("paper", "--quick", "--jobs", "2", "--params", str(params), "--out", str(out),
+                "--quiet", "--json", *flags)  # fmt: skip
+
+
+def _numbers(out: Path) -> tuple:
+    data = json.loads((out / "results.json").read_text())
+    return data["sigma"], data["optima"]
+
+
+@pytest.mark.slow
+def test_a_terminated_paper_run_resumes_from_its_checkpoint(tmp_path) -> None:
+    clean_out, out = tmp_path / "clean", tmp_path / "out"
+    t0 = time.monotonic()
+    clean = subprocess.run(_paper(tmp_path, clean_out), env=_env(), capture_output=True,
+                           text=True, timeout=600)  # fmt: skip
+    t_clean = time.monotonic() - t0
+    assert clean.returncode == 0, clean.stderr
+    proc = subprocess.Popen(_paper(tmp_path, out), env=_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        kept = out / ".quartercar-checkpoint"
+        t_end = time.monotonic() + 300
+        while not list(kept.rglob("sweep-nonlinear-road0.npz")):
+            assert proc.poll() is None, proc.communicate()[1]
+            assert time.monotonic() < t_end
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    assert proc.returncode == 143, err
+    assert not (out / "results.json").exists()
+    n_kept = len(list(kept.rglob("*.npz")))
+    assert n_kept >= 3  # the linear sweeps, and the non-linear one seen
+    t0 = time.monotonic()
+    again = subprocess.run(_paper(tmp_path, out), env=_env(), capture_output=True, text=True,
+                           timeout=600)  # fmt: skip
+    t_resumed = time.monotonic() - t0
+    assert again.returncode == 0, again.stderr
+    assert f"resumed {n_kept} of 6 sweeps from {kept}" in again.stderr
+    assert _numbers(out) == _numbers(clean_out)
+    assert not kept.exists()  # cleared once the files are written
+    print(f"clean run {t_clean:.1f} s, resumed run {t_resumed:.1f} s ({n_kept} of 6 kept)")

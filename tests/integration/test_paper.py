@@ -309,7 +309,8 @@ def test_interrupt_while_rendering_leaves_no_file(tmp_path, monkeypatch, capsys)
     monkeypatch.setitem(plotting.FIGURES, "fig3", boom)
     code = main(["paper", "--quick", "--out", str(tmp_path)])
     assert code == 130
-    assert list(tmp_path.iterdir()) == []
+    # no output file; only the sweeps kept for a rerun (quartercar.io.Checkpoint)
+    assert [p.name for p in tmp_path.iterdir()] == [qio.CHECKPOINT_DIR]
 
 
 def test_sigterm_stops_cleanly(tmp_path, monkeypatch, capsys) -> None:
@@ -318,7 +319,7 @@ def test_sigterm_stops_cleanly(tmp_path, monkeypatch, capsys) -> None:
     code = main(["paper", "--quick", "--out", str(tmp_path)])
     _, err = capsys.readouterr()
     assert code == 143 and "Traceback" not in err
-    assert list(tmp_path.iterdir()) == []
+    assert {p.name for p in tmp_path.iterdir()} <= {qio.CHECKPOINT_DIR}  # no output file
     assert signal.getsignal(signal.SIGTERM) is before  # handler restored
 
 

@@ -81,7 +81,8 @@ def test_sigterm_during_paper_leaves_no_partial_results(tmp_path: Path) -> None:
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 143, err  # the signal policy: SIGTERM exits 143
     assert "Traceback" not in err
-    assert not out.exists() or list(out.iterdir()) == []
+    # no output file: at most the sweeps kept for a rerun (quartercar.io.Checkpoint)
+    assert not out.exists() or {p.name for p in out.iterdir()} <= {".quartercar-checkpoint"}
 
 
 def _flipped(profile: RoadProfile) -> RoadProfile:

@@ -217,11 +217,18 @@ class SimulatedModel:
     ) -> np.ndarray:
         """The grid's array from the tasks' results, kept for the NLP's Hessian."""
         sigma = np.concatenate(out).reshape(len(roads), len(speeds_kmh), len(g), 3)
+        self.remember_grid(roads, speeds_kmh, g, sigma)
+        return sigma
+
+    def remember_grid(
+        self, roads: Sequence[Road], speeds_kmh: Sequence[float], g: np.ndarray, sigma: np.ndarray
+    ) -> None:
+        """Keep a sweep's sigma's (shape ``(n_roads, n_speeds, n_gamma, 3)``) for the
+        NLP's Hessian, as :meth:`submit_grid` does (e.g. a sweep resumed from a checkpoint)."""
         if g.size >= 4 and np.all(np.diff(g) > 0):  # for the NLP's Hessian (case_jet_function)
             for i, j in np.ndindex(sigma.shape[:2]):
                 self._grids[(roads[i], float(speeds_kmh[j]))] = (g.copy(), sigma[i, j].copy())
                 self._jets.pop((roads[i], float(speeds_kmh[j])), None)
-        return sigma
 
     def function(self, road: Road, speed_kmh: float) -> tuple[ca.Function, np.ndarray, str]:
         """``(gamma, p) -> sigma's`` with the road bound (``p`` is empty)."""

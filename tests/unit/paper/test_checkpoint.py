@@ -1,0 +1,55 @@
+"""The study's checkpoint: the sweeps kept by one run are taken, not computed
+again, by the next run of the same inputs, with the same numbers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from quartercar.io import CHECKPOINT_DIR, Checkpoint
+from quartercar.paper.study import checkpoint_inputs, run_study
+from quartercar.parameters.assumed import paper_case
+
+
+def _small():
+    return paper_case().updated({"study.roads": ("C",), "study.speeds_kmh": (60.0,)})
+
+
+def _optima(ps):
+    return [
+        (o.road, o.speed_kmh, o.weights, o.gamma, o.gamma_grid, o.Qz, o.sigma_a, o.sigma_uz)
+        for opts in ps.optima.values()
+        for o in opts
+    ]
+
+
+@pytest.mark.parametrize("keys", [("linear",), ("nonlinear",)])
+def test_a_rerun_takes_the_kept_sweeps_and_finds_the_same_numbers(tmp_path, keys) -> None:
+    params = _small()
+    clean = run_study(params, quick=True, variant_keys=keys)
+    first = Checkpoint(tmp_path, checkpoint_inputs(params, True))
+    run_study(params, quick=True, variant_keys=keys, checkpoint=first)
+    assert first.resumed == 0 and first.asked == 1
+    assert len(list((tmp_path / CHECKPOINT_DIR).rglob("*.npz"))) == 1
+    again = Checkpoint(tmp_path, checkpoint_inputs(params, True))
+    resumed = run_study(params, quick=True, variant_keys=keys, checkpoint=again)
+    assert again.resumed == 1
+    assert again.note().startswith("resumed 1 of 1 sweeps from ")
+    for k in keys:
+        np.testing.assert_array_equal(resumed.sweeps[k].sigma, clean.sweeps[k].sigma)
+    assert _optima(resumed) == _optima(clean)
+
+
+def test_other_inputs_or_fresh_do_not_resume(tmp_path) -> None:
+    params = _small()
+    kept = Checkpoint(tmp_path, checkpoint_inputs(params, True))
+    run_study(params, quick=True, variant_keys=("linear",), checkpoint=kept)
+    other = params.updated({"vehicle.m1": params.vehicle.m1 * 1.1})
+    for ck in (
+        Checkpoint(tmp_path, checkpoint_inputs(other, True)),
+        Checkpoint(tmp_path, checkpoint_inputs(params, False)),
+        Checkpoint(tmp_path, checkpoint_inputs(params, True), fresh=True),
+    ):
+        assert ck.load("sweep-linear-road0") is None
+    kept.clear()
+    assert not (tmp_path / CHECKPOINT_DIR).exists()
