@@ -37,13 +37,14 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Generic, TypeVar
 
 from quartercar.errors import ParameterError, QuartercarWarning, WorkerLostError
-from quartercar.io import raise_pending_interrupt, report, reporting
+from quartercar.io import Checkpoint, raise_pending_interrupt, report, reporting
 
 __all__ = [
     "LocalPool",
     "MAX_REBUILDS",
     "Pending",
     "run_all",
+    "run_kept",
     "submit_all",
     "default_executor",
     "default_jobs",
@@ -269,6 +270,17 @@ def _unreported(fn: Callable[[Any], T], task: Any) -> T:
 _UNSET = object()
 
 
+def _collect(future: Future) -> Any:
+    """``future.result()``; a clear error if a pool quartercar cannot rebuild broke."""
+    try:
+        return future.result()
+    except BrokenProcessPool as exc:
+        raise WorkerLostError(
+            "a worker process of the executor died (killed, or out of memory?); "
+            "quartercar.parallel.default_executor's pool reruns lost tasks"
+        ) from exc
+
+
 class Pending(Generic[T]):
     """Work handed to an executor, collected when its result is needed.
 
@@ -306,13 +318,7 @@ class Pending(Generic[T]):
             if self._futures:
                 report(0, len(self._futures))
             for future in self._futures:
-                try:
-                    results.append(future.result())
-                except BrokenProcessPool as exc:  # a pool quartercar cannot rebuild
-                    raise WorkerLostError(
-                        "a worker process of the executor died (killed, or out of memory?); "
-                        "quartercar.parallel.default_executor's pool reruns lost tasks"
-                    ) from exc
+                results.append(_collect(future))
                 report(len(results), len(self._futures))
             self._value = self._finish(results)
         return self._value
@@ -361,3 +367,64 @@ def run_all(fn: Callable[[Any], T], tasks: Iterable[Any], executor: Executor | N
     own reports are silenced, so that nested runs do not garble the count.
     """
     return submit_all(fn, tasks, executor).result()
+
+
+def run_kept(
+    fn: Callable[[Any], T],
+    tasks: Iterable[Any],
+    executor: Executor | None,
+    checkpoint: Checkpoint | None,
+    codec: tuple[Callable[[T], dict[str, Any]], Callable[[dict[str, Any]], T]],
+) -> list[T]:
+    """:func:`run_all` that keeps each task's result in ``checkpoint`` as it is
+    collected, and takes those it already holds instead of running them.
+
+    On an interrupt the results finished meanwhile are kept too, so that a
+    rerun of the same inputs (the checkpoint's key) runs only what is left.
+
+    Parameters
+    ----------
+    fn, tasks, executor
+        As for :func:`run_all`; task ``i`` is the checkpoint's piece ``task-i``.
+    checkpoint : quartercar.io.Checkpoint or None
+        None: :func:`run_all`.
+    codec : (encode, decode)
+        ``encode(result) -> {name: array}`` and its inverse (exact).
+    """
+    tasks = list(tasks)
+    if checkpoint is None:
+        return run_all(fn, tasks, executor)
+    encode, decode = codec
+    out: dict[int, T] = {}
+    for i in range(len(tasks)):
+        kept = checkpoint.load(f"task-{i}")
+        if kept is not None:
+            out[i] = decode(kept)
+    todo = [i for i in range(len(tasks)) if i not in out]
+
+    def keep(i: int, result: T) -> None:
+        checkpoint.save(f"task-{i}", encode(result))
+        out[i] = result
+        report(len(out), len(tasks))
+
+    report(len(out), len(tasks))
+    if executor is None or len(todo) <= 1:
+        for i in todo:
+            result = _unreported(fn, tasks[i])
+            raise_pending_interrupt()
+            keep(i, result)
+        return [out[i] for i in range(len(tasks))]
+    pending = submit_all(fn, [tasks[i] for i in todo], executor)
+    futures = dict(zip(todo, pending._futures, strict=True))
+    try:
+        for i, future in futures.items():
+            keep(i, _collect(future))
+    except KeyboardInterrupt:  # keep what finished meanwhile
+        for i, future in futures.items():
+            if i not in out and future.done() and not future.cancelled():
+                if future.exception() is None:
+                    keep(i, future.result())
+        raise
+    finally:
+        pending.cancel()
+    return [out[i] for i in range(len(tasks))]

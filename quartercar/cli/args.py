@@ -435,6 +435,7 @@ def _add_friction(sub: Any) -> None:
     )
     _simulation_flags(fr, friction=False)
     _study_output(fr)
+    _fresh_flag(fr)
     _common(fr)
 
 
@@ -481,6 +482,7 @@ def _add_confidence(sub: Any) -> None:
     )
     _simulation_flags(ci, length=False)
     _study_output(ci)
+    _fresh_flag(ci)
     _common(ci)
 
 

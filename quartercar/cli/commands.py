@@ -15,7 +15,7 @@ from quartercar.cli.inputs import (
     _settings,
     _study,
 )
-from quartercar.cli.output import _context, _emit, _publish
+from quartercar.cli.output import _context, _emit, _publish, _resumed
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
@@ -78,17 +78,9 @@ def cmd_paper(args: argparse.Namespace) -> int:
             executor=executor,
             checkpoint=kept,
         )
-    _resumed(kept)
+    _resumed(kept, "sweeps and optima")
     _emit(args, summary_json(study, files), summary_text(study, files))
     return 0
-
-
-def _resumed(checkpoint: Any) -> None:
-    """Say on stderr how much of the run came from its checkpoint (if any)."""
-    import sys
-
-    if checkpoint.note():
-        sys.stderr.write(f"quartercar: {checkpoint.note()}\n")
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:

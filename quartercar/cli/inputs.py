@@ -186,3 +186,33 @@ def _single_case(study: Study, what: str) -> tuple[Road, float]:
     if len(study.roads) != 1 or len(study.speeds_kmh) != 1:
         raise ParameterError(f"{what} needs exactly one --road and one --speed")
     return study.roads[0], study.speeds_kmh[0]
+
+
+#: Flags that do not change a run's numbers (left out of its checkpoint's key).
+_NO_NUMBERS = ("out", "json", "quiet", "debug", "jobs", "fresh", "params", "plot")
+
+
+def _checkpoint(args: argparse.Namespace, params: Params) -> Any:
+    """The checkpoint of a long study in ``--out`` (None without ``--out``).
+
+    Keyed by what changes the numbers: the command, the parameters (not the
+    file's name: its content), the other flags, and a profile's content.
+    """
+    if not getattr(args, "out", None):
+        return None
+    import hashlib
+    from dataclasses import asdict
+
+    from quartercar import __version__
+    from quartercar.io import Checkpoint
+
+    record = asdict(params)
+    for key in ("source", "source_sha256"):
+        record.pop(key, None)
+    flags = {k: v for k, v in sorted(vars(args).items()) if k not in _NO_NUMBERS}
+    profile = getattr(args, "profile", None)
+    if profile:
+        with open(profile, "rb") as fh:
+            flags["profile_sha256"] = hashlib.sha256(fh.read()).hexdigest()
+    inputs = {"params": record, "flags": flags, "version": __version__}
+    return Checkpoint(args.out, inputs, fresh=getattr(args, "fresh", False))

@@ -79,3 +79,9 @@ def _emit(args: argparse.Namespace, data: dict[str, Any], text: str) -> None:
         sys.stdout.write(json.dumps(to_jsonable(data)) + "\n")
     else:
         sys.stdout.write(text + "\n")
+
+
+def _resumed(checkpoint: Any, what: str = "sweeps") -> None:
+    """Say on stderr how much of the run came from its checkpoint (if any)."""
+    if checkpoint is not None and checkpoint.note(what):
+        sys.stderr.write(f"quartercar: {checkpoint.note(what)}\n")

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 
 from quartercar.cli.inputs import (
+    _checkpoint,
     _executor,
     _load,
     _model,
@@ -18,7 +19,7 @@ from quartercar.cli.inputs import (
     _study,
     _weight_pair,
 )
-from quartercar.cli.output import _publish
+from quartercar.cli.output import _publish, _resumed
 from quartercar.errors import ParameterError
 from quartercar.io import Progress, reporting
 from quartercar.parameters.assumed import assumed_in_use
@@ -76,6 +77,7 @@ def cmd_friction(args: argparse.Namespace) -> int:
     frictions = np.arange(0.0, args.friction_max + 1e-9, args.friction_step)
     factory = _nonlinear_factory(args, sweeps_friction=True)
     profile = _profile(args)
+    kept = _checkpoint(args, params)
     with _executor(args) as executor, reporting(_progress(args), "friction sweep"):
         fs = friction_sweep(
             factory,
@@ -84,11 +86,16 @@ def cmd_friction(args: argparse.Namespace) -> int:
             weights,
             roads=None if profile is None else [profile],
             executor=executor,
+            checkpoint=kept,
         )
     context = [f"roads of {study.roads[0].length:g} m"]
     prov = _provenance(params, settings=_settings(args))
     extra = {"assumed": assumed_in_use(params)}
-    return _publish(args, fs, "friction_sweep", prov, extra=extra, context=context)
+    status = _publish(args, fs, "friction_sweep", prov, extra=extra, context=context)
+    _resumed(kept, "friction values")
+    if kept is not None:
+        kept.clear()
+    return status
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
@@ -124,6 +131,7 @@ def cmd_confidence(args: argparse.Namespace) -> int:
     road, speed = _single_case(study, "confidence")
     weights = _weight_pair(args, study)
     factory = _nonlinear_factory(args)
+    kept = _checkpoint(args, params)
     with _executor(args) as executor, reporting(_progress(args), "realisations"):
         spread = optimum_spread(
             factory,
@@ -135,9 +143,15 @@ def cmd_confidence(args: argparse.Namespace) -> int:
             weights,
             executor,
             first_seed=road.seed,
+            checkpoint=kept,
         )
     prov = _provenance(params, settings=_settings(args))
-    return _publish(args, spread, "confidence", prov, extra={"assumed": assumed_in_use(params)})
+    extra = {"assumed": assumed_in_use(params)}
+    status = _publish(args, spread, "confidence", prov, extra=extra)
+    _resumed(kept, "realisations")
+    if kept is not None:
+        kept.clear()
+    return status
 
 
 def cmd_asymmetric(args: argparse.Namespace) -> int:

@@ -13,9 +13,10 @@ import numpy as np
 
 from quartercar.errors import ParameterError
 from quartercar.fields import check
-from quartercar.optimize.optimum import Optimum, optimize
+from quartercar.io import Checkpoint
+from quartercar.optimize.optimum import Optimum, optima_from_json, optima_json, optimize
 from quartercar.optimize.sweep import sweep
-from quartercar.parallel import run_all
+from quartercar.parallel import run_kept
 from quartercar.parameters.core import Params, Road
 from quartercar.response.base import ResponseModel
 from quartercar.results import Result, text_table
@@ -126,6 +127,18 @@ def run_optimum_task(task: OptimumTask) -> tuple[list[Optimum], float]:
     return list(optimize(model, res, [task.weights], task.params.study.travel_limit)), res.c1kr
 
 
+def _encode(out: tuple[list[Optimum], float]) -> dict[str, np.ndarray]:
+    return {"optima": np.array(optima_json(out[0])), "c1kr": np.array(out[1])}
+
+
+def _decode(record: dict[str, np.ndarray]) -> tuple[list[Optimum], float]:
+    return optima_from_json(str(record["optima"])), float(record["c1kr"])
+
+
+#: How a :func:`run_optimum_task` result is kept in a checkpoint (exactly).
+OPTIMUM_TASK_CODEC = (_encode, _decode)
+
+
 def friction_sweep(
     factory: ModelFactory,
     params: Params,
@@ -134,6 +147,7 @@ def friction_sweep(
     roads: Sequence[Road] | None = None,
     speeds_kmh: Sequence[float] | None = None,
     executor: Executor | None = None,
+    checkpoint: Checkpoint | None = None,
 ) -> FrictionSweep:
     """Optimum gamma for each friction force F_T [N], road and speed.
 
@@ -152,6 +166,10 @@ def friction_sweep(
         Defaults from ``params.study``.
     executor : concurrent.futures.Executor, optional
         Runs the friction values in parallel (results do not depend on it).
+    checkpoint : quartercar.io.Checkpoint, optional
+        Keeps each friction value's optima as they are found, and takes
+        those it holds (:func:`quartercar.parallel.run_kept`); its inputs
+        must be this call's.
     """
     f = np.asarray(frictions, dtype=float)
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0):
@@ -165,7 +183,7 @@ def friction_sweep(
         OptimumTask(factory, params.updated({"nonlinear.friction": float(x)}), roads, speeds, pair)
         for x in f
     ]
-    outs = run_all(run_optimum_task, tasks, executor)
+    outs = run_kept(run_optimum_task, tasks, executor, checkpoint, OPTIMUM_TASK_CODEC)
     shape = (f.size, len(roads), len(speeds))
     gamma = np.empty(shape)
     gamma_grid = np.empty(shape)

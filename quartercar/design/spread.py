@@ -12,10 +12,16 @@ from typing import Any
 
 import numpy as np
 
-from quartercar.design.friction import ModelFactory, OptimumTask, run_optimum_task
+from quartercar.design.friction import (
+    OPTIMUM_TASK_CODEC,
+    ModelFactory,
+    OptimumTask,
+    run_optimum_task,
+)
 from quartercar.errors import ParameterError
 from quartercar.fields import check
-from quartercar.parallel import run_all
+from quartercar.io import Checkpoint
+from quartercar.parallel import run_kept
 from quartercar.parameters.core import Params, Road
 from quartercar.results import Result, text_table
 
@@ -99,6 +105,7 @@ def optimum_spread(
     weights: tuple[float, float] = (0.5, 0.5),
     executor: Executor | None = None,
     first_seed: int = 1,
+    checkpoint: Checkpoint | None = None,
 ) -> OptimumSpread:
     """Mean and 95 % intervals of gamma* over independent road realisations.
 
@@ -124,6 +131,10 @@ def optimum_spread(
         Runs the realisations in parallel (results do not depend on it).
     first_seed : int
         Seed of the first realisation.
+    checkpoint : quartercar.io.Checkpoint, optional
+        Keeps each realisation's optimum as it is found, and takes those it
+        holds (:func:`quartercar.parallel.run_kept`); its inputs must be this
+        call's.
     """
     from scipy.stats import t as student_t
 
@@ -149,7 +160,7 @@ def optimum_spread(
         for length in ls
         for k in range(n_realisations)
     ]
-    outs = run_all(run_optimum_task, tasks, executor)
+    outs = run_kept(run_optimum_task, tasks, executor, checkpoint, OPTIMUM_TASK_CODEC)
     g = np.array([o[0][0].gamma for o in outs]).reshape(ls.size, n_realisations)
     mean = g.mean(axis=1)
     std = g.std(axis=1, ddof=1)

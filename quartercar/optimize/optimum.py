@@ -117,6 +117,25 @@ class Optimum(Result):
         return plot_optimum(self, ax, sweep)
 
 
+def optima_json(optima: Sequence[Optimum]) -> str:
+    """``optima`` as JSON text, every field exactly (:func:`optima_from_json`
+    is its inverse), e.g. for a :class:`~quartercar.io.Checkpoint`."""
+    import json
+    from dataclasses import fields
+
+    from quartercar.io import to_jsonable
+
+    names = [f.name for f in fields(Optimum)]
+    return json.dumps([to_jsonable({n: getattr(o, n) for n in names}) for o in optima])
+
+
+def optima_from_json(text: str) -> list[Optimum]:
+    """The optima of :func:`optima_json`'s ``text``."""
+    import json
+
+    return [Optimum(**{**d, "weights": tuple(d["weights"])}) for d in json.loads(text)]
+
+
 class _Problem(NamedTuple):
     """The Ipopt problem of one case (the arguments of :func:`solve_nlp` before ``x0``)."""
 

@@ -40,7 +40,7 @@ import numpy as np
 from quartercar.errors import ParameterError
 from quartercar.io import Checkpoint
 from quartercar.models.linear import critical_damping, natural_frequencies
-from quartercar.optimize.optimum import Optimum, optimize
+from quartercar.optimize.optimum import Optimum, optima_from_json, optima_json, optimize
 from quartercar.optimize.sweep import SweepResult, restored_sweep, submit_sweep
 from quartercar.parallel import Pending
 from quartercar.parameters.assumed import case_name, is_paper_case, paper_case
@@ -265,7 +265,8 @@ def run_study(
         their optima) after each variant, e.g. to draw its figures early.
     checkpoint : quartercar.io.Checkpoint, optional
         Keeps each sweep (one variant, one road) as soon as it is finished,
-        and takes those it already holds instead of computing them again
+        and its optima once found, and takes those it already holds instead
+        of computing them again
         (the numbers are the same: see :func:`~quartercar.optimize.sweep.restored_sweep`).
         Its inputs must be those of this run (:func:`checkpoint_inputs`).
 
@@ -338,7 +339,7 @@ def run_study(
                 if with_optima:
                     step(f"{var.label}, road {road.name}: optimum")
                     t0 = time.perf_counter()
-                    found += optimize(model, part, params.study.weights, params.study.travel_limit)
+                    found += _optima(checkpoint, var, i, model, part, params.study)
                     t_opt += time.perf_counter() - t0
                     done += 1
             sweeps[var.key] = replace(
@@ -363,9 +364,28 @@ def run_study(
     return so_far()
 
 
-def _piece(var: Variant, road_index: int) -> str:
-    """The name of one sweep in a checkpoint."""
-    return f"sweep-{var.key}-road{road_index}"
+def _piece(var: Variant, road_index: int, what: str = "sweep") -> str:
+    """The name of one sweep (or its optima) in a checkpoint."""
+    return f"{what}-{var.key}-road{road_index}"
+
+
+def _optima(
+    checkpoint: Checkpoint | None,
+    var: Variant,
+    road_index: int,
+    model: ResponseModel,
+    part: SweepResult,
+    study: Study,
+) -> list[Optimum]:
+    """The optima of one sweep: found, and kept; or taken from the checkpoint."""
+    name = _piece(var, road_index, "optima")
+    kept = None if checkpoint is None else checkpoint.load(name)
+    if kept is not None:
+        return optima_from_json(str(kept["optima"]))
+    found = list(optimize(model, part, study.weights, study.travel_limit))
+    if checkpoint is not None:
+        checkpoint.save(name, {"optima": np.array(optima_json(found))})
+    return found
 
 
 def _keep(

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -239,7 +240,45 @@ def test_a_terminated_paper_run_resumes_from_its_checkpoint(tmp_path) -> None:
                            timeout=600)  # fmt: skip
     t_resumed = time.monotonic() - t0
     assert again.returncode == 0, again.stderr
-    assert f"resumed {n_kept} of 6 sweeps from {kept}" in again.stderr
+    assert f"resumed {n_kept} of 12 sweeps and optima from {kept}" in again.stderr
     assert _numbers(out) == _numbers(clean_out)
     assert not kept.exists()  # cleared once the files are written
-    print(f"clean run {t_clean:.1f} s, resumed run {t_resumed:.1f} s ({n_kept} of 6 kept)")
+    print(f"clean run {t_clean:.1f} s, resumed run {t_resumed:.1f} s ({n_kept} of 12 kept)")
+
+
+CONFIDENCE = [
+    "confidence", "--road", "C", "--speed", "60", "--lengths", "400", "--realisations", "4",
+    "--gamma-step", "0.1", "--jobs", "1", "--quiet", "--json",
+]  # fmt: skip
+
+
+def test_a_terminated_confidence_run_resumes(tmp_path) -> None:
+    out = tmp_path / "out"
+    proc = subprocess.Popen(_cli(*CONFIDENCE, "--out", str(out)), env=_env(),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        kept = out / ".quartercar-checkpoint"
+        t_end = time.monotonic() + 120
+        while not list(kept.rglob("task-1.npz")):
+            assert proc.poll() is None, proc.communicate()[1]
+            assert time.monotonic() < t_end
+            time.sleep(0.01)
+        proc.send_signal(signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 143, err
+    n_kept = len(list(kept.rglob("*.npz")))
+    assert 2 <= n_kept < 4
+    shutil.copytree(kept, tmp_path / "kept")
+    again = subprocess.run(_cli(*CONFIDENCE, "--out", str(out)), env=_env(),
+                           capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert again.returncode == 0, again.stderr
+    assert f"resumed {n_kept} of 4 realisations from" in again.stderr
+    assert not kept.exists()
+    shutil.copytree(tmp_path / "kept", kept)  # as the interrupted run left it
+    fresh = subprocess.run(_cli(*CONFIDENCE, "--out", str(out), "--fresh"), env=_env(),
+                           capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert fresh.returncode == 0 and "resumed" not in fresh.stderr, fresh.stderr
+    assert json.loads(again.stdout)["gammas"] == json.loads(fresh.stdout)["gammas"]
+    assert not kept.exists()

@@ -23,18 +23,26 @@ def _optima(ps):
     ]
 
 
-@pytest.mark.parametrize("keys", [("linear",), ("nonlinear",)])
-def test_a_rerun_takes_the_kept_sweeps_and_finds_the_same_numbers(tmp_path, keys) -> None:
+@pytest.mark.parametrize(
+    ("keys", "drop_optima"),
+    [(("linear",), False), (("nonlinear",), False), (("nonlinear",), True)],
+)
+def test_a_rerun_takes_the_kept_pieces_and_finds_the_same_numbers(
+    tmp_path, keys, drop_optima
+) -> None:
     params = _small()
     clean = run_study(params, quick=True, variant_keys=keys)
     first = Checkpoint(tmp_path, checkpoint_inputs(params, True))
     run_study(params, quick=True, variant_keys=keys, checkpoint=first)
-    assert first.resumed == 0 and first.asked == 1
-    assert len(list((tmp_path / CHECKPOINT_DIR).rglob("*.npz"))) == 1
+    assert first.resumed == 0 and first.asked == 2  # the sweep and its optima
+    kept = sorted(p.name for p in (tmp_path / CHECKPOINT_DIR).rglob("*.npz"))
+    assert kept == [f"optima-{keys[0]}-road0.npz", f"sweep-{keys[0]}-road0.npz"]
+    if drop_optima:  # interrupted while optimising: the NLP runs on the kept sweep
+        next((tmp_path / CHECKPOINT_DIR).rglob("optima-*.npz")).unlink()
     again = Checkpoint(tmp_path, checkpoint_inputs(params, True))
     resumed = run_study(params, quick=True, variant_keys=keys, checkpoint=again)
-    assert again.resumed == 1
-    assert again.note().startswith("resumed 1 of 1 sweeps from ")
+    n = 1 if drop_optima else 2
+    assert again.note("pieces").startswith(f"resumed {n} of 2 pieces from ")
     for k in keys:
         np.testing.assert_array_equal(resumed.sweeps[k].sigma, clean.sweeps[k].sigma)
     assert _optima(resumed) == _optima(clean)
