@@ -44,7 +44,7 @@ from quartercar.optimize.optimum import Optimum, optima_from_json, optima_json, 
 from quartercar.optimize.sweep import SweepResult, restored_sweep, submit_sweep
 from quartercar.parallel import Pending
 from quartercar.parameters.assumed import case_name, is_paper_case, paper_case
-from quartercar.parameters.core import Params, Study
+from quartercar.parameters.core import Params, Road, Study
 from quartercar.parameters.settings import Settings
 from quartercar.response.base import ResponseModel
 from quartercar.response.factory import make_model
@@ -264,11 +264,10 @@ def run_study(
         Called with the study so far (the variants finished, complete with
         their optima) after each variant, e.g. to draw its figures early.
     checkpoint : quartercar.io.Checkpoint, optional
-        Keeps each sweep (one variant, one road) as soon as it is finished,
-        and its optima once found, and takes those it already holds instead
-        of computing them again
-        (the numbers are the same: see :func:`~quartercar.optimize.sweep.restored_sweep`).
-        Its inputs must be those of this run (:func:`checkpoint_inputs`).
+        Keeps each sweep (one variant, one road) once finished, and its optima,
+        and takes those it holds instead of computing them again (the same
+        numbers: :func:`~quartercar.optimize.sweep.restored_sweep`); its inputs
+        must be this run's (:func:`checkpoint_inputs`).
 
     Raises
     ------
@@ -314,13 +313,7 @@ def run_study(
             t0 = time.perf_counter()
             model = _variant_model(params, var, settings, executor)
             for i, road in enumerate(roads):
-                kept = None if checkpoint is None else checkpoint.load(_piece(var, i))
-                if kept is None:
-                    pending[(var.key, i)] = submit_sweep(model, roads=[road])
-                else:
-                    done_before.add((var.key, i))
-                    part = restored_sweep(model, kept["sigma"], roads=[road])
-                    pending[(var.key, i)] = Pending.ready(part)
+                pending[(var.key, i)] = _start_sweep(checkpoint, var, i, model, road, done_before)
             built[var.key] = (model, time.perf_counter() - t0)
         for var in chosen:
             model, t_sweep = built[var.key]
@@ -352,16 +345,41 @@ def run_study(
             if on_variant is not None:
                 on_variant(so_far())
     except KeyboardInterrupt:  # keep the sweeps finished meanwhile, in the background
-        for (key, i), p in pending.items():
-            if checkpoint is not None and p.succeeded():
-                _keep(checkpoint, next(v for v in chosen if v.key == key), i, p.result(),
-                      done_before)  # fmt: skip
+        _keep_finished(checkpoint, chosen, pending, done_before)
         raise
     finally:
         for p in pending.values():  # on an error: drop the sweeps not started
             p.cancel()
     step("done")
     return so_far()
+
+
+def _start_sweep(
+    checkpoint: Checkpoint | None,
+    var: Variant,
+    road_index: int,
+    model: ResponseModel,
+    road: Road,
+    done_before: set[tuple[str, int]],
+) -> Pending[SweepResult]:
+    """One road's sweep, started (or taken from the checkpoint: noted in ``done_before``)."""
+    kept = None if checkpoint is None else checkpoint.load(_piece(var, road_index))
+    if kept is None:
+        return submit_sweep(model, roads=[road])
+    done_before.add((var.key, road_index))
+    return Pending.ready(restored_sweep(model, kept["sigma"], roads=[road]))
+
+
+def _keep_finished(
+    checkpoint: Checkpoint | None,
+    chosen: Sequence[Variant],
+    pending: dict[tuple[str, int], Pending[SweepResult]],
+    done_before: set[tuple[str, int]],
+) -> None:
+    """On an interrupt: keep the sweeps that finished in the background."""
+    for (key, i), p in pending.items():
+        if checkpoint is not None and p.succeeded():
+            _keep(checkpoint, next(v for v in chosen if v.key == key), i, p.result(), done_before)
 
 
 def _piece(var: Variant, road_index: int, what: str = "sweep") -> str:
