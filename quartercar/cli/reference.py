@@ -25,7 +25,11 @@ Generated from the code by `python -m quartercar.cli.reference`; do not edit
 by hand. Speeds are in km/h, everything else in SI units. Every command exits
 0 on success, 2 for bad input (one line on stderr naming the flag or key and
 what it expects), 1 for an internal error (`--debug` shows the traceback),
-130 on Ctrl-C and 143 on SIGTERM; files are written all or nothing.
+130 on Ctrl-C and 143 on SIGTERM; files are written all or nothing. A run
+holds a lock on its `--out` folder (a second run on it exits 2 at once);
+`paper`, `friction` and `confidence` resume an interrupted run from the
+checkpoint in `--out` (`--fresh` starts afresh); a lost worker process is
+replaced and its tasks rerun (docs/outputs.md, "Faults a run survives").
 """
 
 
