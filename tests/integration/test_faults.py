@@ -282,3 +282,22 @@ def test_a_terminated_confidence_run_resumes(tmp_path) -> None:
     assert fresh.returncode == 0 and "resumed" not in fresh.stderr, fresh.stderr
     assert json.loads(again.stdout)["gammas"] == json.loads(fresh.stdout)["gammas"]
     assert not kept.exists()
+
+
+@pytest.mark.slow
+def test_a_worker_killed_during_the_paper_study_is_replaced(tmp_path) -> None:
+    clean_out, out = tmp_path / "clean", tmp_path / "out"
+    clean = subprocess.run(_paper(tmp_path, clean_out), env=_env(), capture_output=True,
+                           text=True, timeout=600)  # fmt: skip
+    assert clean.returncode == 0, clean.stderr
+    proc = subprocess.Popen(_paper(tmp_path, out), env=_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        kill_a_worker(proc)
+        _, err = proc.communicate(timeout=600)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, err
+    assert len([ln for ln in err.splitlines() if "worker process died" in ln]) == 1, err
+    assert _numbers(out) == _numbers(clean_out)
+    assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in clean_out.iterdir())
