@@ -519,6 +519,7 @@ def _add_asymmetric(sub: Any) -> None:
     )
     _simulation_flags(asy, jobs=False)
     _study_output(asy)
+    _fresh_flag(asy)
     _common(asy)
 
 

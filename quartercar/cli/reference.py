@@ -27,7 +27,7 @@ by hand. Speeds are in km/h, everything else in SI units. Every command exits
 what it expects), 1 for an internal error (`--debug` shows the traceback),
 130 on Ctrl-C and 143 on SIGTERM; files are written all or nothing. A run
 holds a lock on its `--out` folder (a second run on it exits 2 at once);
-`paper`, `friction` and `confidence` resume an interrupted run from the
+`paper`, `friction`, `confidence` and `asymmetric` resume an interrupted run from the
 checkpoint in `--out` (`--fresh` starts afresh); a lost worker process is
 replaced and its tasks rerun (docs/outputs.md, "Faults a run survives").
 """

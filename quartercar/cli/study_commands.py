@@ -156,7 +156,7 @@ def cmd_confidence(args: argparse.Namespace) -> int:
 
 def cmd_asymmetric(args: argparse.Namespace) -> int:
     """``quartercar asymmetric``: two-variable NLP over gamma and r (non-linear)."""
-    from quartercar.design.asymmetric import optimize_asymmetric
+    from quartercar.design.asymmetric import asymmetric_grid, optimize_asymmetric
 
     params = _load(args)
     study = _study(args, params)
@@ -165,17 +165,23 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
     lo, hi = args.ratio_bounds
     if not lo < hi:
         raise ParameterError(f"--ratio-bounds expects LO < HI, got {lo:g} {hi:g}")
+    kept = _checkpoint(args, params)
+    settings = _settings(args)
     with reporting(_progress(args), "asymmetric grid"):
+        grid = asymmetric_grid(
+            params, road, speed, weights, (lo, hi), args.n_ratio,
+            travel_limit=study.travel_limit, normalisation_mode=args.normalisation,
+            settings=settings, checkpoint=kept,
+        )  # fmt: skip
         opt, _ = optimize_asymmetric(
-            params,
-            road,
-            speed,
-            weights,
-            (lo, hi),
-            args.n_ratio,
-            travel_limit=study.travel_limit,
-            normalisation_mode=args.normalisation,
-            settings=_settings(args),
-        )
+            params, road, speed, weights, (lo, hi), args.n_ratio,
+            travel_limit=study.travel_limit, normalisation_mode=args.normalisation,
+            settings=settings, grid=grid,
+        )  # fmt: skip
     prov = _provenance(params, settings=_settings(args))
-    return _publish(args, opt, "asymmetric", prov, extra={"assumed": assumed_in_use(params)})
+    extra = {"assumed": assumed_in_use(params)}
+    status = _publish(args, opt, "asymmetric", prov, extra=extra)
+    _resumed(kept, "r columns of the grid")
+    if kept is not None:
+        kept.clear()
+    return status

@@ -53,7 +53,7 @@ import numpy as np
 from quartercar.criteria import TRAVEL_FACTOR, Normalisation, normalisation, qz
 from quartercar.errors import ParameterError, SolverError
 from quartercar.fields import check
-from quartercar.io import report
+from quartercar.io import Checkpoint, raise_pending_interrupt, report
 from quartercar.models.nonlinear import NONLINEAR_PARAMS
 from quartercar.optimize.nlp import (
     IpoptSettings,
@@ -299,6 +299,7 @@ def asymmetric_grid(
     travel_limit: float | None = None,
     normalisation_mode: str = "symmetric",
     settings: Settings | None = None,
+    checkpoint: Checkpoint | None = None,
 ) -> AsymmetricGrid:
     """Sigma's and Qz of the non-linear model on the ``(gamma, r)`` grid.
 
@@ -306,7 +307,9 @@ def asymmetric_grid(
     geometric points over ``ratio_bounds`` (holding 1). One road
     realisation shared by every point (common random numbers). The
     numerical ``settings`` are those of :func:`quartercar.simulate`; the
-    dry friction is the vehicle's.
+    dry friction is the vehicle's. A ``checkpoint``
+    (:class:`quartercar.io.Checkpoint`, whose inputs must be this call's)
+    keeps each ``r`` column once simulated and takes those it holds.
     """
     study, r_zg = _resolve(params, travel_limit)
     if normalisation_mode not in ("symmetric", "domain"):
@@ -320,6 +323,10 @@ def asymmetric_grid(
     sigma = np.empty((gammas.size, ratios.size, 3))
     for j, r in enumerate(ratios):
         report(j, ratios.size, f"r = {r:.3g}")
+        kept = None if checkpoint is None else checkpoint.load(f"ratio-{j}")
+        if kept is not None:
+            sigma[:, j] = kept["sigma"]
+            continue
         sigma[:, j] = simulate_sweep(
             _with_ratio(params, float(r)),
             road,
@@ -328,6 +335,9 @@ def asymmetric_grid(
             model="nonlinear",
             settings=settings,
         )
+        raise_pending_interrupt()  # one the compiled simulation swallowed
+        if checkpoint is not None:
+            checkpoint.save(f"ratio-{j}", {"sigma": sigma[:, j]})
     report(ratios.size, ratios.size, "grid done")
     k = int(np.flatnonzero(ratios == 1.0)[0])
     norm = _normalisation(

@@ -78,3 +78,19 @@ def test_an_interrupt_keeps_the_tasks_finished_before_it(tmp_path) -> None:
         9.0,
     ]
     assert again.resumed == 2  # tasks 0 and 1; 2 and 3 run now
+
+
+def test_asymmetric_grid_resumes_with_the_same_numbers(tmp_path) -> None:
+    from quartercar.design.asymmetric import asymmetric_grid
+
+    params = _params()
+    road = params.study.roads[0]
+    args = (params, road, 60.0, (0.5, 0.5), (0.5, 2.0), 3)
+    clean = asymmetric_grid(*args)
+    asymmetric_grid(*args, checkpoint=Checkpoint(tmp_path, INPUTS))
+    next(tmp_path.rglob("ratio-1.npz")).unlink()  # as if interrupted there
+    again = Checkpoint(tmp_path, INPUTS)
+    resumed = asymmetric_grid(*args, checkpoint=again)
+    assert (again.asked, again.resumed) == (3, 2)
+    np.testing.assert_array_equal(resumed.sigma, clean.sigma)
+    np.testing.assert_array_equal(resumed.qz, clean.qz)
