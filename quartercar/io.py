@@ -103,7 +103,10 @@ def output_folder(path: str | Path, flag: str = "--out") -> Iterator[Path]:
     OutputPathError
         If the folder is unusable, or another run holds its lock.
     """
-    import fcntl
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not on POSIX: no lock
+        fcntl = None
 
     out = Path(path)
     created = [d for d in (out, *out.parents) if not d.exists()]  # deepest first
@@ -118,7 +121,8 @@ def output_folder(path: str | Path, flag: str = "--out") -> Iterator[Path]:
         except OSError as exc:
             raise OutputPathError(f"{flag} {out}: cannot write ({exc.strerror})") from None
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            if fcntl is not None:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             os.close(fd)
             raise OutputPathError(

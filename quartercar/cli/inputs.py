@@ -212,7 +212,12 @@ def _checkpoint(args: argparse.Namespace, params: Params) -> Any:
     flags = {k: v for k, v in sorted(vars(args).items()) if k not in _NO_NUMBERS}
     profile = getattr(args, "profile", None)
     if profile:
-        with open(profile, "rb") as fh:
-            flags["profile_sha256"] = hashlib.sha256(fh.read()).hexdigest()
+        try:
+            with open(profile, "rb") as fh:
+                flags["profile_sha256"] = hashlib.sha256(fh.read()).hexdigest()
+        except OSError as exc:
+            from quartercar.errors import InputFileError
+
+            raise InputFileError(f"--profile {profile}: cannot read ({exc.strerror})") from None
     inputs = {"params": record, "flags": flags, "version": __version__}
     return Checkpoint(args.out, inputs, fresh=getattr(args, "fresh", False))
