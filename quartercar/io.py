@@ -76,6 +76,79 @@ def check_output_dir(path: str | Path) -> Path:
     return out
 
 
+#: The lock file a run holds in its output folder (:func:`output_folder`).
+LOCK_NAME = ".quartercar.lock"
+
+
+@contextlib.contextmanager
+def output_folder(path: str | Path, flag: str = "--out") -> Iterator[Path]:
+    """The output folder ``path`` of one run, locked against other runs.
+
+    The folder is created if needed (:func:`check_output_dir`) and a lock
+    (``fcntl.flock`` on :data:`LOCK_NAME` inside it) is held until the block
+    ends, so that two runs cannot replace each other's files: a second run
+    on the same folder fails at once. On leaving, the lock file is removed,
+    and so is every folder this run created and left empty
+    (e.g. it was interrupted before writing anything).
+
+    Parameters
+    ----------
+    path : str or Path
+        The output folder.
+    flag : str
+        How the user named it, for the messages.
+
+    Raises
+    ------
+    OutputPathError
+        If the folder is unusable, or another run holds its lock.
+    """
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not on POSIX: no lock
+        fcntl = None
+
+    out = Path(path)
+    created = [d for d in (out, *out.parents) if not d.exists()]  # deepest first
+    try:
+        check_output_dir(out)
+    except OutputPathError as exc:
+        raise OutputPathError(f"{flag} {exc}") from None
+    lock = out / LOCK_NAME
+    while True:
+        try:
+            fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+        except OSError as exc:
+            raise OutputPathError(f"{flag} {out}: cannot write ({exc.strerror})") from None
+        try:
+            if fcntl is not None:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise OutputPathError(
+                f"{flag} {out}: another quartercar run is writing into this folder "
+                f"(it holds {lock}); wait for it to end, or choose another {flag}"
+            ) from None
+        try:  # the holder before us may have removed the file: lock the one in place
+            same = os.stat(lock).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    try:
+        yield out
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(lock)
+        os.close(fd)
+        for d in created:
+            try:
+                d.rmdir()  # only if empty
+            except OSError:
+                break
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
@@ -120,6 +193,7 @@ def write_files(out_dir: str | Path, files: Mapping[str, bytes]) -> list[Path]:
     during the writing is held until every file is written, so a run leaves
     either all its files or none of them. Returns the paths written.
     """
+    raise_pending_interrupt()  # one that a solver or callback swallowed: write nothing
     out = Path(out_dir)
     written = []
     with _interrupts(hold=True):
@@ -343,3 +417,75 @@ def report(done: int, total: int, label: str = "") -> None:
     if active is not None:
         progress, what = active
         progress(done, total, f"{what}: {label}" if label else what)
+
+
+#: The folder, inside a run's output folder, of the pieces it has finished.
+CHECKPOINT_DIR = ".quartercar-checkpoint"
+
+
+class Checkpoint:
+    """The finished pieces of a long run, kept so that a rerun continues from them.
+
+    Each piece (e.g. one sweep) is a ``name -> arrays`` record saved as
+    ``OUT/.quartercar-checkpoint/KEY/NAME.npz`` as soon as it is finished
+    (atomically: a piece is there whole or not at all). ``KEY`` is a hash of
+    the run's ``inputs`` (everything that changes its numbers), so a rerun
+    with other inputs starts afresh and never mixes pieces. Float arrays
+    round-trip exactly: a resumed run's numbers equal a clean run's.
+    :meth:`clear` removes the pieces once the run's files are written.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        The run's output folder.
+    inputs : mapping
+        The inputs that change the numbers (JSON-able after
+        :func:`to_jsonable`; other objects are keyed by their ``repr``).
+    fresh : bool
+        Ignore the pieces kept (and replace them).
+    """
+
+    def __init__(self, out_dir: str | Path, inputs: Mapping[str, Any], fresh: bool = False) -> None:
+        import hashlib
+        import json
+
+        text = json.dumps(to_jsonable(dict(inputs)), sort_keys=True, default=repr)
+        self.key = hashlib.sha256(text.encode()).hexdigest()[:16]
+        self.root = Path(out_dir) / CHECKPOINT_DIR
+        self.folder = self.root / self.key
+        self.fresh = fresh
+        self.asked = 0
+        self.resumed = 0
+
+    def load(self, name: str) -> dict[str, np.ndarray] | None:
+        """The arrays of piece ``name``, or None if it is not kept (or ``fresh``)."""
+        self.asked += 1
+        path = self.folder / f"{name}.npz"
+        if self.fresh or not path.is_file():
+            return None
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                arrays = {k: data[k] for k in data.files}
+        except (OSError, ValueError):  # unreadable: computed again
+            return None
+        self.resumed += 1
+        return arrays
+
+    def save(self, name: str, arrays: Mapping[str, np.ndarray]) -> None:
+        """Keep piece ``name`` (written atomically, SIGINT/SIGTERM held meanwhile)."""
+        with _interrupts(hold=True), atomic_open(self.folder / f"{name}.npz", "wb") as fh:
+            np.savez(fh, **{k: np.asarray(v) for k, v in arrays.items()})
+
+    def note(self, what: str = "sweeps") -> str:
+        """``resumed N of M sweeps from FOLDER`` (empty when nothing was resumed)."""
+        if not self.resumed:
+            return ""
+        return f"resumed {self.resumed} of {self.asked} {what} from {self.folder}"
+
+    def clear(self) -> None:
+        """Remove the pieces kept (the run is complete), and the empty folders."""
+        import shutil
+
+        shutil.rmtree(self.folder, ignore_errors=True)
+        with contextlib.suppress(OSError):
+            self.root.rmdir()

@@ -456,6 +456,7 @@ def _add_friction(sub: Any) -> None:
     )
     _simulation_flags(fr, friction=False)
     _study_output(fr)
+    _fresh_flag(fr)
     _common(fr)
 
 
@@ -502,6 +503,7 @@ def _add_confidence(sub: Any) -> None:
     )
     _simulation_flags(ci, length=False)
     _study_output(ci)
+    _fresh_flag(ci)
     _common(ci)
 
 
@@ -538,6 +540,7 @@ def _add_asymmetric(sub: Any) -> None:
     )
     _simulation_flags(asy, jobs=False)
     _study_output(asy)
+    _fresh_flag(asy)
     _common(asy)
 
 
@@ -599,7 +602,18 @@ def _add_paper(sub: Any) -> None:
         metavar="N",
         help="parallel processes for the simulations (default: the cores; 1 runs serially)",
     )
+    _fresh_flag(pp)
     _common(pp)
+
+
+def _fresh_flag(p: argparse.ArgumentParser) -> None:
+    """``--fresh``, of the long studies that resume from a checkpoint in --out."""
+    p.add_argument(
+        "--fresh",
+        action="store_true",
+        help="ignore the sweeps an interrupted run kept in --out/.quartercar-checkpoint "
+        "(by default a rerun of the same inputs resumes from them)",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -15,7 +15,7 @@ from quartercar.cli.inputs import (
     _settings,
     _study,
 )
-from quartercar.cli.output import _context, _emit, _publish
+from quartercar.cli.output import _context, _emit, _publish, _resumed
 from quartercar.errors import ParameterError
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
@@ -61,13 +61,24 @@ def _assumed(params: Params) -> dict[str, Any]:
 def cmd_paper(args: argparse.Namespace) -> int:
     """``quartercar paper``: the paper's study (see :mod:`quartercar.paper`)."""
     from quartercar.cli.drivers import Progress
+    from quartercar.io import Checkpoint
     from quartercar.paper.report import run, summary_json, summary_text
+    from quartercar.paper.study import checkpoint_inputs
 
     params = _load(args)
     progress = Progress(enabled=False if args.quiet else None)  # on a terminal only
     args.model = "nonlinear"  # the study simulates: --jobs applies
+    kept = Checkpoint(args.out, checkpoint_inputs(params, args.quick), fresh=args.fresh)
     with _executor(args) as executor:
-        study, files = run(args.out, params, quick=args.quick, progress=progress, executor=executor)
+        study, files = run(
+            args.out,
+            params,
+            quick=args.quick,
+            progress=progress,
+            executor=executor,
+            checkpoint=kept,
+        )
+    _resumed(kept, "sweeps and optima")
     _emit(args, summary_json(study, files), summary_text(study, files))
     return 0
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 
 from quartercar.cli.inputs import (
+    _checkpoint,
     _executor,
     _load,
     _model,
@@ -18,7 +19,7 @@ from quartercar.cli.inputs import (
     _study,
     _weight_pair,
 )
-from quartercar.cli.output import _publish
+from quartercar.cli.output import _publish, _resumed
 from quartercar.errors import ParameterError
 from quartercar.io import Progress, reporting
 from quartercar.parameters.assumed import assumed_in_use
@@ -76,6 +77,7 @@ def cmd_friction(args: argparse.Namespace) -> int:
     frictions = np.arange(0.0, args.friction_max + 1e-9, args.friction_step)
     factory = _nonlinear_factory(args, sweeps_friction=True)
     profile = _profile(args)
+    kept = _checkpoint(args, params)
     with _executor(args) as executor, reporting(_progress(args), "friction sweep"):
         fs = friction_sweep(
             factory,
@@ -84,11 +86,16 @@ def cmd_friction(args: argparse.Namespace) -> int:
             weights,
             roads=None if profile is None else [profile],
             executor=executor,
+            checkpoint=kept,
         )
     context = [f"roads of {study.roads[0].length:g} m"]
     prov = _provenance(params, settings=_settings(args))
     extra = {"assumed": assumed_in_use(params)}
-    return _publish(args, fs, "friction_sweep", prov, extra=extra, context=context)
+    status = _publish(args, fs, "friction_sweep", prov, extra=extra, context=context)
+    _resumed(kept, "friction values")
+    if kept is not None:
+        kept.clear()
+    return status
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
@@ -124,6 +131,7 @@ def cmd_confidence(args: argparse.Namespace) -> int:
     road, speed = _single_case(study, "confidence")
     weights = _weight_pair(args, study)
     factory = _nonlinear_factory(args)
+    kept = _checkpoint(args, params)
     with _executor(args) as executor, reporting(_progress(args), "realisations"):
         spread = optimum_spread(
             factory,
@@ -135,14 +143,20 @@ def cmd_confidence(args: argparse.Namespace) -> int:
             weights,
             executor,
             first_seed=road.seed,
+            checkpoint=kept,
         )
     prov = _provenance(params, settings=_settings(args))
-    return _publish(args, spread, "confidence", prov, extra={"assumed": assumed_in_use(params)})
+    extra = {"assumed": assumed_in_use(params)}
+    status = _publish(args, spread, "confidence", prov, extra=extra)
+    _resumed(kept, "realisations")
+    if kept is not None:
+        kept.clear()
+    return status
 
 
 def cmd_asymmetric(args: argparse.Namespace) -> int:
     """``quartercar asymmetric``: two-variable NLP over gamma and r (non-linear)."""
-    from quartercar.design.asymmetric import optimize_asymmetric
+    from quartercar.design.asymmetric import asymmetric_grid, optimize_asymmetric
 
     params = _load(args)
     study = _study(args, params)
@@ -151,17 +165,23 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
     lo, hi = args.ratio_bounds
     if not lo < hi:
         raise ParameterError(f"--ratio-bounds expects LO < HI, got {lo:g} {hi:g}")
+    kept = _checkpoint(args, params)
+    settings = _settings(args)
     with reporting(_progress(args), "asymmetric grid"):
+        grid = asymmetric_grid(
+            params, road, speed, weights, (lo, hi), args.n_ratio,
+            travel_limit=study.travel_limit, normalisation_mode=args.normalisation,
+            settings=settings, checkpoint=kept,
+        )  # fmt: skip
         opt, _ = optimize_asymmetric(
-            params,
-            road,
-            speed,
-            weights,
-            (lo, hi),
-            args.n_ratio,
-            travel_limit=study.travel_limit,
-            normalisation_mode=args.normalisation,
-            settings=_settings(args),
-        )
+            params, road, speed, weights, (lo, hi), args.n_ratio,
+            travel_limit=study.travel_limit, normalisation_mode=args.normalisation,
+            settings=settings, grid=grid,
+        )  # fmt: skip
     prov = _provenance(params, settings=_settings(args))
-    return _publish(args, opt, "asymmetric", prov, extra={"assumed": assumed_in_use(params)})
+    extra = {"assumed": assumed_in_use(params)}
+    status = _publish(args, opt, "asymmetric", prov, extra=extra)
+    _resumed(kept, "r columns of the grid")
+    if kept is not None:
+        kept.clear()
+    return status

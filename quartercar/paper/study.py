@@ -39,12 +39,13 @@ from typing import Any
 import numpy as np
 
 from quartercar.errors import ParameterError
+from quartercar.io import Checkpoint
 from quartercar.models.linear import critical_damping, natural_frequencies
-from quartercar.optimize.optimum import Optimum, optimize
-from quartercar.optimize.sweep import SweepResult, submit_sweep
+from quartercar.optimize.optimum import Optimum, optima_from_json, optima_json, optimize
+from quartercar.optimize.sweep import SweepResult, restored_sweep, submit_sweep
 from quartercar.parallel import Pending
 from quartercar.parameters.assumed import case_name, is_paper_case, paper_case
-from quartercar.parameters.core import Params, Study
+from quartercar.parameters.core import Params, Road, Study
 from quartercar.parameters.settings import Settings
 from quartercar.response.base import ResponseModel
 from quartercar.response.factory import make_model
@@ -241,6 +242,7 @@ def run_study(
     progress: Callable[[int, int, str], None] | None = None,
     executor: Executor | None = None,
     on_variant: Callable[[PaperStudy], None] | None = None,
+    checkpoint: Checkpoint | None = None,
 ) -> PaperStudy:
     """Sweep (and optimise) every road, speed and gamma for each model variant.
 
@@ -262,6 +264,11 @@ def run_study(
     on_variant : callable, optional
         Called with the study so far (the variants finished, complete with
         their optima) after each variant, e.g. to draw its figures early.
+    checkpoint : quartercar.io.Checkpoint, optional
+        Keeps each sweep (one variant, one road) once finished, and its optima,
+        and takes those it holds instead of computing them again (the same
+        numbers: :func:`~quartercar.optimize.sweep.restored_sweep`); its inputs
+        must be this run's (:func:`checkpoint_inputs`).
 
     Raises
     ------
@@ -300,13 +307,14 @@ def run_study(
     # workers while this process finds the optima of the sweeps already in
     pending: dict[tuple[str, int], Pending[SweepResult]] = {}
     built: dict[str, tuple[ResponseModel, float]] = {}
+    done_before: set[tuple[str, int]] = set()  # resumed, or kept already
     try:
         for var in sorted(chosen, key=lambda v: v.model == "linear"):
             step(f"{var.label}: building the model")
             t0 = time.perf_counter()
             model = _variant_model(params, var, settings, executor)
             for i, road in enumerate(roads):
-                pending[(var.key, i)] = submit_sweep(model, roads=[road])
+                pending[(var.key, i)] = _start_sweep(checkpoint, var, i, model, road, done_before)
             built[var.key] = (model, time.perf_counter() - t0)
         for var in chosen:
             model, t_sweep = built[var.key]
@@ -317,6 +325,7 @@ def run_study(
                 step(f"{var.label}, road {road.name}: sweep")
                 t0 = time.perf_counter()
                 part = pending[(var.key, i)].result()
+                _keep(checkpoint, var, i, part, done_before)
                 part = replace(part, model=var.model, friction=var.friction)
                 t_sweep += time.perf_counter() - t0
                 done += 1
@@ -324,7 +333,7 @@ def run_study(
                 if with_optima:
                     step(f"{var.label}, road {road.name}: optimum")
                     t0 = time.perf_counter()
-                    found += optimize(model, part, params.study.weights, params.study.travel_limit)
+                    found += _optima(checkpoint, var, i, model, part, params.study)
                     t_opt += time.perf_counter() - t0
                     done += 1
             sweeps[var.key] = replace(
@@ -336,8 +345,100 @@ def run_study(
             timings[var.key] = {"sweep": t_sweep, "optimize": t_opt}
             if on_variant is not None:
                 on_variant(so_far())
+    except KeyboardInterrupt:  # keep the sweeps finished meanwhile, in the background
+        _keep_finished(checkpoint, chosen, pending, done_before)
+        raise
     finally:
         for p in pending.values():  # on an error: drop the sweeps not started
             p.cancel()
     step("done")
     return so_far()
+
+
+def _start_sweep(
+    checkpoint: Checkpoint | None,
+    var: Variant,
+    road_index: int,
+    model: ResponseModel,
+    road: Road,
+    done_before: set[tuple[str, int]],
+) -> Pending[SweepResult]:
+    """One road's sweep, started (or taken from the checkpoint: noted in ``done_before``)."""
+    kept = None if checkpoint is None else checkpoint.load(_piece(var, road_index))
+    if kept is None:
+        return submit_sweep(model, roads=[road])
+    done_before.add((var.key, road_index))
+    return Pending.ready(restored_sweep(model, kept["sigma"], roads=[road]))
+
+
+def _keep_finished(
+    checkpoint: Checkpoint | None,
+    chosen: Sequence[Variant],
+    pending: dict[tuple[str, int], Pending[SweepResult]],
+    done_before: set[tuple[str, int]],
+) -> None:
+    """On an interrupt: keep the sweeps that finished in the background."""
+    for (key, i), p in pending.items():
+        if checkpoint is not None and p.succeeded():
+            _keep(checkpoint, next(v for v in chosen if v.key == key), i, p.result(), done_before)
+
+
+def _piece(var: Variant, road_index: int, what: str = "sweep") -> str:
+    """The name of one sweep (or its optima) in a checkpoint."""
+    return f"{what}-{var.key}-road{road_index}"
+
+
+def _optima(
+    checkpoint: Checkpoint | None,
+    var: Variant,
+    road_index: int,
+    model: ResponseModel,
+    part: SweepResult,
+    study: Study,
+) -> list[Optimum]:
+    """The optima of one sweep: found, and kept; or taken from the checkpoint."""
+    name = _piece(var, road_index, "optima")
+    kept = None if checkpoint is None else checkpoint.load(name)
+    if kept is not None:
+        return optima_from_json(str(kept["optima"]))
+    found = list(optimize(model, part, study.weights, study.travel_limit))
+    if checkpoint is not None:
+        checkpoint.save(name, {"optima": np.array(optima_json(found))})
+    return found
+
+
+def _keep(
+    checkpoint: Checkpoint | None,
+    var: Variant,
+    road_index: int,
+    part: SweepResult,
+    done_before: set[tuple[str, int]],
+) -> None:
+    """Save a finished sweep into the checkpoint (once)."""
+    if checkpoint is None or (var.key, road_index) in done_before:
+        return
+    checkpoint.save(_piece(var, road_index), {"sigma": part.sigma})
+    done_before.add((var.key, road_index))
+
+
+def checkpoint_inputs(params: Params, quick: bool) -> dict[str, Any]:
+    """What the study's numbers depend on: the key of its checkpoint.
+
+    The parameters (the vehicle, the study with its roads, seeds and grid),
+    the numerical settings, the quick flag and the package version; not the
+    executor or the number of jobs (the results do not depend on them).
+    """
+    from dataclasses import asdict
+
+    from quartercar import __version__
+
+    record = asdict(study_params(params, quick))
+    for key in ("source", "source_sha256"):
+        record.pop(key, None)
+    return {
+        "command": "paper",
+        "quick": bool(quick),
+        "params": record,
+        "settings": Settings().to_dict(),
+        "version": __version__,
+    }
