@@ -1,10 +1,11 @@
 """Parameter files (TOML, docs/cli.md).
 
 A file may hold the tables ``[vehicle]``, ``[nonlinear]``, ``[road]`` and
-``[study]``. A table that is absent keeps the paper case. Within
-``[vehicle]``, ``m1``, ``m2``, ``k1``, ``k2`` and ``c2`` are required; within
-``[road]``, exactly one of ``class`` and ``sd0``. Every other key is optional
-and defaults to the paper case. ``road.class`` also sets the study's roads
+``[study]``. A table or key that is absent keeps the paper case's value;
+within ``[road]``, exactly one of ``class`` and ``sd0`` is required. On a
+vehicle that is not the paper's, an absent
+``nonlinear.tyre_static_deflection`` is derived, ``(m1 + m2) g / k2``
+(the paper's 0.035 m belongs to the paper's car). ``road.class`` also sets the study's roads
 (``study.roads = [class]``), and ``road.sd0`` makes the study's road a
 custom one, unless ``[study] roads`` names ISO classes (which then take the
 ``[road]`` table's band and realisation settings); a ``road.class`` that is
@@ -30,8 +31,6 @@ from quartercar.parameters.assumed import paper_case
 from quartercar.parameters.core import Params, Road
 from quartercar.parameters.tables import read_table
 from quartercar.parameters.tomlfile import TomlFile, read_toml, suggest
-
-_REQUIRED_VEHICLE = ("m1", "m2", "k1", "k2", "c2")
 
 #: The keys of each table of a parameter file (from the field schema).
 _TABLES: dict[str, list[str]] = {
@@ -131,17 +130,13 @@ def _checked(
 def _build(values: dict[str, dict[str, Any]], data: dict[str, Any]) -> Params:
     base = paper_case()
     vehicle = base.vehicle
-    if "vehicle" in values:
-        tab = values["vehicle"]
-        missing = [k for k in _REQUIRED_VEHICLE if k not in tab]
-        if missing:
-            raise ParameterError(
-                f"missing required key vehicle.{missing[0]} "
-                f"(the [vehicle] table needs {', '.join(_REQUIRED_VEHICLE)})",
-                path=f"vehicle.{missing[0]}",
-            )
     nonlinear = replace(vehicle.nonlinear, **values.get("nonlinear", {}))
-    vehicle = replace(vehicle, **values.get("vehicle", {}), nonlinear=nonlinear)
+    own = replace(vehicle, **values.get("vehicle", {}), nonlinear=nonlinear)
+    if "tyre_static_deflection" not in values.get("nonlinear", {}) and any(
+        getattr(own, k) != getattr(vehicle, k) for k in ("m1", "m2", "k2", "g")
+    ):  # the paper's delta0 belongs to the paper's car: derive it on another one
+        own = own.with_nonlinear(replace(nonlinear, tyre_static_deflection=None))
+    vehicle = own
 
     template = base.study.roads[0]
     road_tab = dict(values.get("road", {}))

@@ -10,6 +10,7 @@ import pytest
 
 from quartercar.errors import InputFileError, ParameterError
 from quartercar.parameters import ISO_CLASSES, NonlinearParams, Road, Study, Vehicle, load_params
+from quartercar.parameters.assumed import paper_case
 
 
 def test_paper_case_tyre_coefficients(paper) -> None:
@@ -115,7 +116,6 @@ friction = 80
 @pytest.mark.parametrize(
     ("text", "error", "match"),
     [
-        ("[vehicle]\nm1 = 1\n", ParameterError, "missing required key vehicle.m2"),
         ("[vehicel]\n", ParameterError, r"unknown table \[vehicel\].*did you mean 'vehicle'"),
         (
             "[road]\nclass = 'C'\nlenght = 3\n",
@@ -140,3 +140,31 @@ def test_bad_toml(tmp_path: Path, text: str, error: type, match: str) -> None:
 def test_missing_file(tmp_path: Path) -> None:
     with pytest.raises(InputFileError, match="not found"):
         load_params(tmp_path / "nope.toml")
+
+
+def test_vehicle_table_keeps_absent_keys(tmp_path: Path) -> None:
+    """A [vehicle] table with only m1 keeps the paper case's other values (docs/cli.md)."""
+    p = tmp_path / "m1.toml"
+    p.write_text("[vehicle]\nm1 = 450\n")
+    vehicle, base = load_params(p).vehicle, paper_case().vehicle
+    assert vehicle.m1 == 450.0
+    assert (vehicle.m2, vehicle.k1, vehicle.k2, vehicle.c2) == (
+        base.m2,
+        base.k1,
+        base.k2,
+        base.c2,
+    )
+
+
+def test_static_deflection_derived_on_another_car(tmp_path: Path) -> None:
+    """The paper's delta0 = 0.035 m stays with the paper's car; another car's is
+    (m1 + m2) g / k2 unless the file gives it."""
+    p = tmp_path / "car.toml"
+    p.write_text("[vehicle]\nm1 = 400\nm2 = 40\nk2 = 250000\n")
+    vehicle = load_params(p).vehicle
+    assert vehicle.nonlinear.tyre_static_deflection is None
+    assert vehicle.nonlinear.static_deflection(vehicle) == pytest.approx(440 * 9.81 / 250000)
+    p.write_text("[vehicle]\nm1 = 400\n[nonlinear]\ntyre_static_deflection = 0.02\n")
+    assert load_params(p).vehicle.nonlinear.tyre_static_deflection == 0.02
+    p.write_text("[nonlinear]\nfriction = 80\n")
+    assert load_params(p).vehicle.nonlinear.tyre_static_deflection == 0.035
