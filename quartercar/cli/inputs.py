@@ -40,7 +40,9 @@ def _case_changes(args: argparse.Namespace) -> dict[str, Any]:
 
 def _load(args: argparse.Namespace) -> Params:
     """The parameters of the run: the paper case or ``--params``, with the flags'
-    values in place (each checked once, by the field schema)."""
+    values in place (each checked once, by the field schema); a ``--params``
+    vehicle that is unlikely to be a car is warned about
+    (:func:`quartercar.models.plausibility.check_vehicle`)."""
     if args.params:
         from quartercar.parameters.loader import load_params
 
@@ -60,6 +62,10 @@ def _load(args: argparse.Namespace) -> Params:
         params = params.updated(changes)
     except ParameterError as exc:
         raise _flag_error(exc, args) from None
+    if args.params:  # a user's car: is it one? (quartercar.models.plausibility)
+        from quartercar.models.plausibility import check_vehicle
+
+        check_vehicle(params, nonlinear=getattr(args, "model", "nonlinear") != "linear")
     return params
 
 

@@ -145,7 +145,11 @@ def _toml_section() -> list[str]:
         "missing required key, a wrong type or a value outside its range is an",
         "error naming the key and its line. The same field schema checks the",
         "flags that set these values (`--friction` is `nonlinear.friction`,",
-        "`--length` `road.length`, ...).",
+        "`--length` `road.length`, ...). A file's vehicle whose body bounce f01 lies",
+        "outside about 0.5-3 Hz or whose wheel hop lies outside about 6-20 Hz is",
+        "warned about, naming the likely unit slip (a stiffness typed in N/mm), and",
+        "so is the paper car's spring and tyre polynomial on another car",
+        "(`quartercar.models.plausibility`).",
         "",
     ]
     for table in ("vehicle", "nonlinear", "road", "study"):
