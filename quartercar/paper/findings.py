@@ -186,13 +186,8 @@ def _linear_findings(c: _Context) -> list[Finding]:
                 "gamma = 0.31 (set 1) and 0.32 (set 2)",
                 run_txt,
                 ok_all,
-                (
-                    "k1 and k2 are assumed (docs/model.md), chosen to give this optimum; "
-                    if ps.is_paper_case
-                    else f"a custom case (k1 = {ps.params.vehicle.k1:g} N/m, k2 = "
-                    f"{ps.params.vehicle.k2:g} N/m): the paper's optimum need not apply; "
-                )
-                + f"agreement means within {AGREE_TOL} (half the paper's grid step)."
+                "k1 and k2 are assumed (docs/model.md), chosen to give this optimum; "
+                f"agreement means within {AGREE_TOL} (half the paper's grid step)."
                 + ("" if ok_all else " The difference points at k1, k2 or the assumed WP reading."),
             )
         )
@@ -474,16 +469,28 @@ _RULES = (
 )
 
 
+#: What the report and the summaries say instead of the comparison on a custom case.
+NOT_APPLICABLE = (
+    "not made: this is a custom case, and the paper's findings are about the paper's "
+    "car (the Isuzu D-Max front suspension, docs/model.md)"
+)
+
+
 def comparison(ps: PaperStudy) -> list[Finding]:
     """The paper's findings, point by point, with verdicts computed from the run.
 
     Computed once per study (the report, results.json and the summaries share it).
+    Empty for a custom case (:func:`~quartercar.parameters.assumed.is_paper_case`
+    false): the paper's findings are about the paper's car, so they are not
+    compared with another one (:data:`NOT_APPLICABLE` says so).
 
     Parameters
     ----------
     ps : PaperStudy
         The study run.
     """
+    if not ps.is_paper_case:
+        return []
     cached = ps.__dict__.get("_findings")
     if cached is not None:
         return list(cached)

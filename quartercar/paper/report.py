@@ -16,7 +16,14 @@ from quartercar import __version__
 from quartercar.criteria import feasibility_pattern
 from quartercar.errors import ParameterError
 from quartercar.io import Progress, signal_policy, to_jsonable, write_files
-from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_name, comparison
+from quartercar.paper.findings import (
+    NOT_APPLICABLE,
+    _c1_equations,
+    _entries,
+    _fmt_range,
+    _set_name,
+    comparison,
+)
 from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
 from quartercar.parameters.assumed import ASSUMED, assumed_in_use
 from quartercar.parameters.core import Params
@@ -262,6 +269,8 @@ def _md_comparison(ps: PaperStudy) -> list[str]:
     """Lines of one section of ``report.md``."""
     lines: list[str] = []
     lines += ["## Comparison with the paper", ""]
+    if not ps.is_paper_case:
+        return lines + [f"The comparison with the paper is {NOT_APPLICABLE}.", ""]
     lines += [
         "Each point sets a finding the paper reports (docs/model.md) beside this "
         "run's numbers; the verdict is computed from them.",
@@ -589,6 +598,8 @@ def summary_text(ps: PaperStudy, files: Sequence[Path]) -> str:
         )
     for f in comparison(ps):
         lines.append(f"{f.verdict:>11}: {f.topic}")
+    if not ps.is_paper_case:
+        lines.append(f"comparison with the paper: {NOT_APPLICABLE}")
     t = sum(v["sweep"] + v["optimize"] for v in ps.timings.values())
     lines.append(f"computed in {t:.1f} s; wrote {len(files)} files:")
     lines += [f"  {f}" for f in files]

@@ -39,9 +39,19 @@ def test_results_json_holds_the_custom_parameters(custom_study) -> None:
 def test_report_and_findings_do_not_call_it_the_paper_case(custom_study) -> None:
     md = report.report_markdown(custom_study)
     assert "Paper case" not in md and "Custom case" in md
-    first = findings.comparison(custom_study)[0]
-    assert first.topic == "Linear optimum"
-    assert "chosen to give this optimum" not in first.why
+
+
+def test_custom_case_is_not_compared_with_the_paper(custom_study) -> None:
+    """The paper's findings are about the paper's car: on another car the
+    report, results.json and the printed summary say the comparison does not apply."""
+    assert findings.comparison(custom_study) == []
+    assert report.results_json(custom_study)["comparison"] == []
+    md = report.report_markdown(custom_study)
+    section = md.split("## Comparison with the paper", 1)[1].split("\n## ", 1)[0]
+    assert "custom case" in section and "agrees" not in section and "differs" not in section
+    text = report.summary_text(custom_study, [])
+    assert "comparison with the paper: not made: this is a custom case" in text
+    assert "agrees:" not in text and "differs:" not in text
 
 
 def test_figure_footer_names_the_case(custom_study) -> None:
