@@ -49,6 +49,9 @@ class SweepResult(Result):
         The study's weight sets ``(w_k, w_b)``: :meth:`table` gives Qz of each.
     travel_limit : float or None
         The study's ``r_zg`` [m]: :meth:`table` gives ``travel_ok`` with it.
+    vehicle : str
+        The case and its masses and stiffnesses in words (the figure's title;
+        not in :meth:`to_dict`, whose provenance holds every value).
 
     Examples
     --------
@@ -69,6 +72,8 @@ class SweepResult(Result):
     weighting: str = "none"
     weights: tuple[tuple[float, float], ...] = ()
     travel_limit: float | None = None
+    vehicle: str = ""
+    _hidden: ClassVar[tuple[str, ...]] = ("vehicle",)
 
     @property
     def c1(self) -> np.ndarray:
@@ -258,6 +263,18 @@ def _gammas(study: Study) -> np.ndarray:
     return np.asarray(study.gammas, dtype=float)
 
 
+def vehicle_label(params: Params) -> str:
+    """``"paper case: m1 = 578 kg, m2 = 69.5 kg, k1 = 40000 N/m, k2 = 200000 N/m"``:
+    the vehicle of ``params`` in words (what figures' titles name)."""
+    from quartercar.parameters.assumed import case_name
+
+    v = params.vehicle
+    return (
+        f"{case_name(params)}: m1 = {v.m1:g} kg, m2 = {v.m2:g} kg, "
+        f"k1 = {v.k1:g} N/m, k2 = {v.k2:g} N/m"
+    )
+
+
 def sweep(
     model: ResponseModel,
     roads: Sequence[Road] | None = None,
@@ -318,6 +335,7 @@ def submit_sweep(
             weighting=model.weighting,
             weights=tuple((float(w[0]), float(w[1])) for w in study.weights),
             travel_limit=float(study.travel_limit),
+            vehicle=vehicle_label(params),
         )
 
     return model.submit_grid(roads, speeds, g).then(finish)

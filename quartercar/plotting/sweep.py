@@ -77,6 +77,15 @@ SET_LINESTYLES = ("-", "--", "-.", (0, (5, 1, 1, 1, 1, 1)))
 SET_MARKERS = ("o", "s", "^", "D")
 
 
+#: The travel limit ``r_zg / 6`` drawn on the sigma_uz panels (in mm).
+TRAVEL_LINE = {
+    "color": "0.35",
+    "linestyle": (0, (6, 3)),
+    "linewidth": 1.0,
+    "label": r"$r_{zg}/6$ (limit of $\sigma_{uz}$)",
+}
+
+
 #: How a stretch with ``6 sigma_uz > r_zg`` is drawn: thin, dotted, pale.
 INFEASIBLE_STYLE = {"linestyle": ":", "linewidth": 0.9, "alpha": 0.65}
 
@@ -216,7 +225,7 @@ def plot_sweep(result: SweepResult, road: str | None = None, axes: Any = None) -
     names = [r.name for r in result.roads]
     i = names.index(road) if road is not None else 0
     if axes is None:
-        fig, axes = new_figure(figsize=(12.0, 3.6), ncols=3)
+        fig, axes = new_figure(figsize=(12.0, 3.6), ncols=3, layout="constrained")
     else:
         fig = axes[0].figure
     for column, ax in enumerate(axes):
@@ -246,7 +255,7 @@ def plot_optimum(optimum: Optimum, ax: Any = None, sweep: SweepResult | None = N
     from quartercar.plotting.base import new_figure
 
     if ax is None:
-        fig, ax = new_figure(figsize=(6.0, 4.0))
+        fig, ax = new_figure(figsize=(6.0, 4.0), layout="constrained")
     else:
         fig = ax.figure
     label = f"{optimum.road}, {optimum.speed_kmh:g} km/h, w = {optimum.weights[0]:g}/"
@@ -285,17 +294,22 @@ def plot_sweep_qz(result: SweepResult, study: Any = None, optima: Sequence[Optim
     study = result if study is None else study
 
     n = len(result.roads)
-    fig, axes = new_figure(figsize=(15.0, 3.4 * n), nrows=n, ncols=4, squeeze=False)
-    for i, road in enumerate(result.roads):
-        for column in range(3):
-            plot_sigma(axes[i][column], result, i, column)
-        mine = [o for o in optima if o.road == road.name]
-        plot_qz(axes[i][3], result, i, study.weights, study.travel_limit, mine)
-        axes[i][0].set_title(f"road {road.name}, {result.model} model", loc="left", fontsize=9)
+    fig, axes = new_figure(
+        figsize=(15.0, 3.4 * n + 0.8), nrows=n, ncols=4, squeeze=False, layout="constrained"
+    )
     from matplotlib.lines import Line2D
 
     from quartercar.plotting.base import SPEED_COLOURS
 
+    limit = study.travel_limit
+    for i, road in enumerate(result.roads):
+        for column in range(3):
+            plot_sigma(axes[i][column], result, i, column)
+        if limit is not None:  # the travel limit on sigma_uz: 6 sigma_uz <= r_zg
+            axes[i][2].axhline(1000.0 * limit / TRAVEL_FACTOR, **TRAVEL_LINE)
+        mine = [o for o in optima if o.road == road.name]
+        plot_qz(axes[i][3], result, i, study.weights, limit, mine)
+        axes[i][0].set_title(f"road {road.name}, {result.model} model", loc="left", fontsize=9)
     handles = [
         Line2D([], [], color=SPEED_COLOURS[j % len(SPEED_COLOURS)], label=f"{v:g} km/h")
         for j, v in enumerate(result.speeds_kmh)
@@ -303,5 +317,10 @@ def plot_sweep_qz(result: SweepResult, study: Any = None, optima: Sequence[Optim
         Line2D([], [], color="k", linestyle=style, label=f"Qz, w = {w[0]:g}/{w[1]:g}")
         for style, w in zip(SET_LINESTYLES, study.weights, strict=False)
     ]
-    axes[0][3].legend(handles=handles, fontsize=7, loc="lower right")
+    if limit is not None:
+        handles.append(Line2D([], [], **TRAVEL_LINE))
+    # one legend below the panels, outside every axes: it covers no curve
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8)
+    title = f"{result.model} model" + (f"; {result.vehicle}" if result.vehicle else "")
+    fig.suptitle(title, fontsize=10)
     return fig
