@@ -158,6 +158,11 @@ def _f(
     return Field(path, kind, unit, doc, low, high, positive, allow_inf, choices, length, optional)
 
 
+#: The defaults of a run's quantities that no dataclass holds, the one place each lives:
+#: ``quartercar.simulate`` and ``quartercar simulate`` take them from here.
+RUN_DEFAULTS: dict[str, float] = {"run.speed_kmh": 60.0, "run.gamma": 0.3}
+
+
 #: Every input field, by path.
 FIELDS: dict[str, Field] = {
     f.path: f
@@ -340,6 +345,15 @@ FIELDS: dict[str, Field] = {
         # one run (simulate)
         _f("run.speed_kmh", "km/h", "vehicle speed of a run", 0.0, 500.0, positive=True),
         _f("run.gamma", "-", "relative damping c1 / c1kr of a run", 0.0, 10.0, positive=True),
+        _f(
+            "run.window",
+            "s",
+            "time span [start, end] of a trace's figure",
+            0.0,
+            None,
+            kind="numbers",
+            length=2,
+        ),
         # a usage profile's design and cases
         _f("design.weights", "-", "the weight set (w_k, w_b) of the design", kind="pair"),
         _f("design.travel_limit", "m", "travel limit r_zg of the design", 1e-3, 1.0, positive=True),

@@ -17,7 +17,7 @@ from typing import Any, NoReturn
 
 from quartercar import __version__
 from quartercar.errors import ParameterError
-from quartercar.fields import check, entry_expected, field_of
+from quartercar.fields import RUN_DEFAULTS, check, entry_expected, field_of
 
 #: The flags that set a field, by their argparse destination: the field's path.
 #: The one place where a path (in an error, in the provenance) maps to a flag.
@@ -337,15 +337,16 @@ def _add_simulate(sub: Any) -> None:
         "--speed",
         type=_flag_type("speed"),
         metavar="KMH",
-        default=60.0,
-        help="vehicle speed in km/h (default 60)",
+        default=RUN_DEFAULTS["run.speed_kmh"],
+        help=f"vehicle speed in km/h (default {RUN_DEFAULTS['run.speed_kmh']:g})",
     )
     sm.add_argument(
         "--gamma",
         type=_field_type("--gamma", "run.gamma"),
         metavar="G",
         default=None,
-        help="relative damping c1/c1kr (default 0.3; not with a damper table)",
+        help=f"relative damping c1/c1kr (default {RUN_DEFAULTS['run.gamma']:g}; "
+        "not with a damper table)",
     )
     _profile_flags(sm, "--road and --seed")
     sm.add_argument(
@@ -358,7 +359,17 @@ def _add_simulate(sub: Any) -> None:
     sm.add_argument(
         "--out",
         metavar="DIR",
-        help="also write trace.csv, simulate.json and trace.png (the first seconds) into DIR",
+        help="also write trace.csv, simulate.json and trace.png (the first 5 s, or --window) "
+        "into DIR",
+    )
+    sm.add_argument(
+        "--window",
+        type=float,
+        nargs=2,
+        metavar=("START", "END"),
+        default=None,
+        help="time span in s that trace.png shows, e.g. around an event (default: the first "
+        "5 s; needs --out)",
     )
     sm.add_argument(
         "--decimate",

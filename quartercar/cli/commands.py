@@ -17,6 +17,7 @@ from quartercar.cli.inputs import (
 )
 from quartercar.cli.output import _context, _emit, _publish
 from quartercar.errors import ParameterError
+from quartercar.fields import RUN_DEFAULTS
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
 from quartercar.units import units_of
@@ -82,6 +83,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     settings = _settings(args)
     if args.decimate is not None and not args.out:
         raise ParameterError("--decimate thins the trace that --out writes: add --out DIR")
+    if args.window is not None and not args.out:
+        raise ParameterError(
+            "--window sets the span of the trace.png that --out writes: add --out DIR"
+        )
     gamma = _simulate_gamma(args, params)
     road: Any = _profile(args)
     if road is not None:
@@ -147,7 +152,8 @@ def _components(args: argparse.Namespace, params: Params) -> Params:
 
 
 def _simulate_gamma(args: argparse.Namespace, params: Params) -> float | None:
-    """gamma of the run: --gamma (default 0.3), or None with a damper table."""
+    """gamma of the run: --gamma (default ``RUN_DEFAULTS["run.gamma"]``), or None
+    with a damper table."""
     if args.model != "linear" and params.nonlinear.damper_table is not None:
         if args.gamma is not None:
             where = "--damper-table" if args.damper_table else "nonlinear.damper_table"
@@ -156,7 +162,15 @@ def _simulate_gamma(args: argparse.Namespace, params: Params) -> float | None:
                 "damper); scale it with --damper-scale instead"
             )
         return None
-    return 0.3 if args.gamma is None else args.gamma
+    return RUN_DEFAULTS["run.gamma"] if args.gamma is None else args.gamma
+
+
+def _trace_figure(res: Any, window: Any) -> Any:
+    """trace.png's figure over ``--window`` (its errors name the flag)."""
+    try:
+        return res.plot(window=window)
+    except ParameterError as exc:
+        raise ParameterError(str(exc).replace("window", "--window", 1), path=exc.path) from None
 
 
 def _simulate_files(args: argparse.Namespace, res: Any, data: dict[str, Any]) -> list[str]:
@@ -174,6 +188,6 @@ def _simulate_files(args: argparse.Namespace, res: Any, data: dict[str, Any]) ->
     files = {
         names[0]: trace_csv(res.trace),
         names[1]: (json.dumps(to_jsonable(record), indent=2) + "\n").encode(),
-        names[2]: figure_bytes(res.plot(), "png"),
+        names[2]: figure_bytes(_trace_figure(res, args.window), "png"),
     }
     return [str(p) for p in write_files(args.out, files)]

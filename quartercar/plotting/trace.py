@@ -1,4 +1,5 @@
-"""Figure of a simulation's time histories: the first seconds of a trace."""
+"""Figure of a simulation's time histories: a window of a trace (the first seconds
+by default)."""
 
 from __future__ import annotations
 
@@ -6,11 +7,43 @@ from typing import Any
 
 import numpy as np
 
+from quartercar.errors import ParameterError
 from quartercar.plotting.base import SPEED_COLOURS, new_figure
 
+#: The span [s] shown without a window: the trace's first seconds.
+DEFAULT_SPAN_S = 5.0
 
-def plot_trace(trace: Any, seconds: float = 5.0, axes: Any = None) -> Any:
-    """The first ``seconds`` [s] of a trace, four panels sharing the time axis.
+
+def trace_window(trace: Any, window: Any = None) -> tuple[float, float]:
+    """``(start, end)`` [s] of the span of ``trace`` to show: ``window``, checked
+    against the trace's times, or its first :data:`DEFAULT_SPAN_S` seconds.
+
+    Raises
+    ------
+    ParameterError
+        If ``window`` is not ``(start, end)`` with ``start < end`` overlapping
+        the trace (naming the trace's span).
+    """
+    t = np.asarray(trace.t)
+    if t.size == 0:
+        raise ValueError("the trace is empty")
+    if window is None:
+        return float(t[0]), float(t[0]) + DEFAULT_SPAN_S
+    from quartercar.fields import check
+
+    start, end = check("run.window", list(window))
+    if not (start < end and start <= t[-1] and end >= t[0]):
+        raise ParameterError(
+            f"window = ({start:g}, {end:g}) s must be (start, end) with start < end within "
+            f"the trace's {t[0]:.6g} to {t[-1]:.6g} s",
+            path="run.window",
+        )
+    return start, end
+
+
+def plot_trace(trace: Any, window: Any = None, axes: Any = None) -> Any:
+    """A window of a trace (default: its first :data:`DEFAULT_SPAN_S` s), four panels
+    sharing the time axis.
 
     Panels: road height, wheel and body displacement [mm]; suspension travel
     ``u1 = z1 - z2`` [mm]; body acceleration [m/s^2] (W_k-weighted if the
@@ -20,8 +53,10 @@ def plot_trace(trace: Any, seconds: float = 5.0, axes: Any = None) -> Any:
     ----------
     trace : quartercar.response.timedomain.trace.Trace
         The time histories (``simulate(..., trace=True).trace``).
-    seconds : float
-        Length of the time span shown [s], from the trace's first row.
+    window : (float, float), optional
+        ``(start, end)`` [s] of the span shown, on the trace's time axis
+        (``trace.t``), e.g. around an event; default: the first
+        :data:`DEFAULT_SPAN_S` s.
     axes : sequence of four matplotlib.axes.Axes, optional
         Where to draw (default: a new figure).
 
@@ -29,10 +64,9 @@ def plot_trace(trace: Any, seconds: float = 5.0, axes: Any = None) -> Any:
     -------
     matplotlib.figure.Figure
     """
+    start, end = trace_window(trace, window)
     t = np.asarray(trace.t)
-    if t.size == 0:
-        raise ValueError("the trace is empty")
-    keep = t <= t[0] + seconds
+    keep = (t >= start) & (t <= end)
     tt = t[keep]
     if axes is None:
         fig, axes = new_figure(nrows=4, sharex=True, figsize=(7.0, 7.5), layout="constrained")
@@ -59,5 +93,7 @@ def plot_trace(trace: Any, seconds: float = 5.0, axes: Any = None) -> Any:
         a.grid(True, lw=0.3, alpha=0.5)
     fig.align_ylabels(axes)
     step = "" if trace.decimate == 1 else f" (decimated by {trace.decimate})"
-    axes[0].set_title(f"first {tt[-1] - tt[0]:.3g} s{step}", loc="left", fontsize="medium")
+    span = f"first {tt[-1] - tt[0]:.3g} s" if window is None else f"{start:g} to {end:g} s"
+    axes[0].set_title(f"{span}{step}", loc="left", fontsize="medium")
+    axes[-1].set_xlim(start, end)
     return fig

@@ -9,6 +9,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from quartercar.fields import RUN_DEFAULTS
 from quartercar.errors import guarded
 from quartercar.parameters.core import Params, Road
 from quartercar.parameters.settings import Settings
@@ -123,7 +124,7 @@ class _SigmaCallback(MemoisedSigma):
 def simulated_sigma_function(
     params: Params,
     road: Road | RoadProfile | None = None,
-    speed_kmh: float = 30.0,
+    speed_kmh: float = RUN_DEFAULTS["run.speed_kmh"],
     *,
     model: str = "nonlinear",
     settings: Settings | None = None,

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from quartercar.errors import ParameterError
-from quartercar.fields import check
+from quartercar.fields import RUN_DEFAULTS, check
 from quartercar.models.nonlinear import general_structure
 from quartercar.parameters.core import Params, Road
 from quartercar.parameters.settings import Settings
@@ -134,7 +134,7 @@ class SigmaJet:
         self,
         params: Params,
         road: Road | RoadProfile | None = None,
-        speed_kmh: float = 30.0,
+        speed_kmh: float = RUN_DEFAULTS["run.speed_kmh"],
         *,
         model: str = "nonlinear",
         settings: Settings | None = None,

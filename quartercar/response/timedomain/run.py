@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from quartercar.errors import ParameterError, QuartercarWarning, SimulationDivergedError
-from quartercar.fields import check
+from quartercar.fields import RUN_DEFAULTS, check
 from quartercar.models.linear import critical_damping, natural_frequencies
 from quartercar.models.nonlinear import DAMPER_SCALE_INDEX, NonlinearQuarterCar, structure_key
 from quartercar.parameters.core import Params, Road
@@ -103,8 +103,9 @@ class SimulationResult(Result):
 
     _hidden: ClassVar[tuple[str, ...]] = ("gradient", "trace")
 
-    def plot(self, ax: Any = None) -> Any:
-        """The first seconds of the trace (run with ``trace=True``) on four axes ``ax``.
+    def plot(self, ax: Any = None, window: tuple[float, float] | None = None) -> Any:
+        """The trace (run with ``trace=True``) over ``window`` = ``(start, end)`` [s]
+        (default: its first seconds) on four axes ``ax`` (:meth:`Trace.plot`).
 
         Raises
         ------
@@ -113,7 +114,7 @@ class SimulationResult(Result):
         """
         if self.trace is None:
             raise NoFigureError("this SimulationResult has no trace: simulate(trace=True)")
-        return self.trace.plot(ax)
+        return self.trace.plot(ax, window)
 
     @property
     def sigmas(self) -> np.ndarray:
@@ -388,7 +389,7 @@ def _sigma_derivative(setup: _Setup, acc: np.ndarray, dacc: np.ndarray) -> np.nd
 def simulate(
     params: Params,
     road: Road | RoadProfile | None = None,
-    speed_kmh: float = 30.0,
+    speed_kmh: float = RUN_DEFAULTS["run.speed_kmh"],
     gamma: float | None = None,
     *,
     model: str = "nonlinear",
@@ -445,7 +446,7 @@ def simulate(
     if _has_damper_table(params, model):
         c1 = _table_c1(gamma, gradient)
     else:
-        c1 = _c1(setup, 0.3 if gamma is None else gamma)
+        c1 = _c1(setup, RUN_DEFAULTS["run.gamma"] if gamma is None else gamma)
     _check_dt(setup, c1)
     keep = trace or decimate is not None
     step = 1 if decimate is None else decimate

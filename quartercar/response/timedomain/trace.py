@@ -121,14 +121,15 @@ class Trace(Result):
     def _summary_body(self) -> str:
         return repr(self)
 
-    def plot(self, ax: Any = None, seconds: float = 5.0) -> Any:
-        """The first ``seconds`` of the trace on four axes ``ax`` (default: a new figure).
+    def plot(self, ax: Any = None, window: tuple[float, float] | None = None) -> Any:
+        """The trace over ``window`` = ``(start, end)`` [s] (default: its first 5 s)
+        on four axes ``ax`` (default: a new figure).
 
         See :func:`quartercar.plotting.trace.plot_trace`.
         """
         from quartercar.plotting.trace import plot_trace
 
-        return plot_trace(self, seconds, ax)
+        return plot_trace(self, window, ax)
 
 
 def trace_csv(trace: Trace) -> bytes:
