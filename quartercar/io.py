@@ -343,3 +343,39 @@ def report(done: int, total: int, label: str = "") -> None:
     if active is not None:
         progress, what = active
         progress(done, total, f"{what}: {label}" if label else what)
+
+
+#: Where :func:`notice` writes: ``[stream]``, or ``[None]`` for nowhere (the default).
+#: A process-wide setting (not a :func:`reporting` block): forked worker processes
+#: inherit it, so a library compiled in a worker is announced too.
+_NOTICES: list[Any] = [None]
+
+
+def notices_to(stream: Any) -> None:
+    """Send :func:`notice` lines to ``stream`` (None: silence them).
+
+    The command line sends them to stderr when it is a terminal, unless
+    ``--quiet``.
+
+    Parameters
+    ----------
+    stream : file or None
+        Where the lines go.
+    """
+    _NOTICES[0] = stream
+
+
+def notice(text: str) -> None:
+    """One line on what is happening (e.g. ``compiling ...``), where
+    :func:`notices_to` sends it; it clears a progress line drawn there.
+
+    Parameters
+    ----------
+    text : str
+        The line, without ``quartercar:`` or a newline.
+    """
+    stream = _NOTICES[0]
+    if stream is None:
+        return
+    stream.write(f"\r\x1b[Kquartercar: {text}\n")
+    stream.flush()

@@ -89,10 +89,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
 
     def body() -> int:
-        with warnings.catch_warnings():
-            warnings.simplefilter("default", QuartercarWarning)
-            warnings.showwarning = _show_warning
-            _check_outputs(args)
-            return _COMMANDS[args.command](args)
+        from quartercar.io import notices_to
+
+        tty = getattr(sys.stderr, "isatty", None)
+        shown = bool(tty and tty()) and not getattr(args, "quiet", False)
+        notices_to(sys.stderr if shown else None)  # "compiling ..." on a terminal
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("default", QuartercarWarning)
+                warnings.showwarning = _show_warning
+                _check_outputs(args)
+                return _COMMANDS[args.command](args)
+        finally:
+            notices_to(None)
 
     return exit_status("quartercar", body, getattr(args, "debug", False))

@@ -212,7 +212,9 @@ def _output_flags(p: argparse.ArgumentParser) -> None:
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
     _output_flags(p)
-    p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    p.add_argument(
+        "--quiet", action="store_true", help='no progress or "compiling ..." line on stderr'
+    )
 
 
 def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:

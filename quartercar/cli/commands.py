@@ -11,6 +11,7 @@ from quartercar.cli.inputs import (
     _load,
     _model,
     _profile,
+    _progress,
     _provenance,
     _settings,
     _study,
@@ -18,6 +19,7 @@ from quartercar.cli.inputs import (
 from quartercar.cli.output import _context, _emit, _publish
 from quartercar.errors import ParameterError
 from quartercar.fields import RUN_DEFAULTS
+from quartercar.io import reporting
 from quartercar.parameters.assumed import assumed_in_use
 from quartercar.parameters.core import Params
 from quartercar.units import units_of
@@ -29,7 +31,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     params = _load(args)
     profile = _profile(args)
-    with _executor(args) as executor:
+    with _executor(args) as executor, reporting(_progress(args), "sweep"):
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile])
     context = _context(params, result.model, result.friction)
@@ -47,8 +49,10 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     profile = _profile(args)
     with _executor(args) as executor:
         model = _model(args, params, executor, profile)
-        result = sweep(model, roads=None if profile is None else [profile])
-        optima = optimize(model, result, study.weights, study.travel_limit)
+        with reporting(_progress(args), "sweep"):
+            result = sweep(model, roads=None if profile is None else [profile])
+        with reporting(_progress(args), "optima"):
+            optima = optimize(model, result, study.weights, study.travel_limit)
     context = _context(params, result.model, result.friction)
     prov = _provenance(params, model)
     return _publish(args, optima, "optimize", prov, extra=_assumed(params), context=context)

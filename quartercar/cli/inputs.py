@@ -179,6 +179,14 @@ def _executor(args: argparse.Namespace) -> Iterator[Any]:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
+def _progress(args: argparse.Namespace) -> Any:
+    """The progress line on stderr (:class:`quartercar.io.Progress`): on a terminal,
+    unless ``--quiet``."""
+    from quartercar.io import Progress
+
+    return Progress(enabled=False if getattr(args, "quiet", False) else None)
+
+
 def _weight_pair(args: argparse.Namespace, study: Study) -> tuple[float, float]:
     """The one ``(w_k, w_b)`` of the single-pair commands: ``--weights``, else 0.5 0.5.
 

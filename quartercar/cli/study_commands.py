@@ -12,6 +12,7 @@ from quartercar.cli.inputs import (
     _model,
     _nonlinear_factory,
     _profile,
+    _progress,
     _provenance,
     _settings,
     _single_case,
@@ -20,13 +21,8 @@ from quartercar.cli.inputs import (
 )
 from quartercar.cli.output import _publish
 from quartercar.errors import ParameterError
-from quartercar.io import Progress, reporting
+from quartercar.io import reporting
 from quartercar.parameters.assumed import assumed_in_use
-
-
-def _progress(args: argparse.Namespace) -> Progress:
-    """The progress line on stderr: on a terminal, unless ``--quiet``."""
-    return Progress(enabled=False if args.quiet else None)
 
 
 def _random_road_only(args: argparse.Namespace, why: str) -> None:

@@ -10,7 +10,13 @@ def cmd_design(args: argparse.Namespace) -> int:
     import functools
 
     from quartercar.cli.commands import _components
-    from quartercar.cli.inputs import _load, _provenance, _refuse_time_domain_flags, _settings
+    from quartercar.cli.inputs import (
+        _load,
+        _progress,
+        _provenance,
+        _refuse_time_domain_flags,
+        _settings,
+    )
     from quartercar.cli.output import _publish
     from quartercar.design.usage import design
     from quartercar.parameters.usage import load_usage
@@ -23,4 +29,8 @@ def cmd_design(args: argparse.Namespace) -> int:
     settings = _settings(args)
     factory = functools.partial(make_model, args.model, settings=settings)
     prov = _provenance(params, settings=settings, name=args.model)
-    return _publish(args, design(factory, params, usage), "design", prov)
+    from quartercar.io import reporting
+
+    with reporting(_progress(args), "design"):
+        result = design(factory, params, usage)
+    return _publish(args, result, "design", prov)

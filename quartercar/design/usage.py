@@ -28,6 +28,7 @@ import numpy as np
 from quartercar.criteria import TRAVEL_FACTOR, qz
 from quartercar.design.usage_problem import ModelSpec, UsageProblem, lift_off_probability
 from quartercar.errors import ParameterError, SolverError
+from quartercar.io import report
 from quartercar.optimize.nlp import IpoptSettings, run_ipopt
 from quartercar.parameters.core import Params
 from quartercar.parameters.usage import UsageProfile
@@ -384,8 +385,10 @@ def design(
         params, usage = model.params, params
     elif usage is None:
         raise ParameterError("design(name, params, usage) needs the usage profile")
+    report(0, 3, "the model of each case and the cross-check grid")
     problem = UsageProblem(model, params, usage)
     kind, points, j, q, g = _cross_check(problem, grid_points, seed)
+    report(1, 3, "Ipopt from the best grid points")
     ok = problem.feasible(g)
     viol = np.max(g / problem.bounds_g(problem.probabilities)[:, None], axis=0)
     k = _best(j, ok, viol)
@@ -410,7 +413,9 @@ def design(
     assert best is not None
     jx, x, sol, status = best
     ev = problem.evaluate(x)
+    report(2, 3, "each case's own optimum")
     cases = _cases(problem, ev, points, q, g, settings)
+    report(3, 3, "done")
     grid = {
         "kind": kind,
         "points": int(points.shape[0]),

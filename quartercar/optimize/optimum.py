@@ -12,6 +12,7 @@ import numpy as np
 
 from quartercar.criteria import BOUND_TOL, TRAVEL_FACTOR, qz, travel_active
 from quartercar.errors import SolverError
+from quartercar.io import report
 from quartercar.optimize.nlp import (
     IpoptSettings,
     agrees_with_grid,
@@ -301,7 +302,11 @@ def optimize(
         tasks = [_CaseTask(worker, result, i, j, weights, r_zg, settings) for i, j in cases]
         parts = run_all(_case_task, tasks, executor)
     else:
-        parts = [_case_optima(model, result, i, j, weights, r_zg, settings) for i, j in cases]
+        parts = []
+        for n, (i, j) in enumerate(cases):
+            report(n, len(cases), f"road {result.roads[i].name}, {result.speeds_kmh[j]:g} km/h")
+            parts.append(_case_optima(model, result, i, j, weights, r_zg, settings))
+        report(len(cases), len(cases))
     g = result.gammas
     return Optima(
         results=tuple(o for part in parts for o in part),

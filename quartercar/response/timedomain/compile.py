@@ -47,6 +47,7 @@ from pathlib import Path
 import casadi as ca
 
 from quartercar.errors import NoCompilerWarning, QuartercarWarning
+from quartercar.io import notice
 
 #: Environment variable that overrides the cache directory.
 CACHE_ENV = "QUARTERCAR_CACHE_DIR"
@@ -177,6 +178,10 @@ def compiled(fn: ca.Function, derivatives: bool = False) -> ca.Function:
         )
         lib.unlink(missing_ok=True)
     if not lib.exists():
+        notice(
+            f"compiling {name}{' and its derivatives' if derivatives else ''} to C "
+            f"(once: cached in {lib.parent}) ..."
+        )
         try:
             _build(fn, cc, lib, derivatives)
         except (OSError, subprocess.CalledProcessError) as exc:
