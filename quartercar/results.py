@@ -175,9 +175,10 @@ class Result:
         return [self.title or type(self).__name__]
 
     def _summary_body(self) -> str:
-        """The summary's table (override): each scalar of :meth:`to_dict`."""
-        rows = [[k, v] for k, v in self.to_dict().items() if _scalar(v)]
-        return text_table(["quantity", "value"], rows)
+        """The summary's table (override): each scalar of :meth:`to_dict`, with its unit."""
+        units = self.units()
+        rows = [[k, v, units.get(k, "")] for k, v in self.to_dict().items() if _scalar(v)]
+        return text_table(["quantity", "value", "unit"], rows)
 
     def _summary_notes(self) -> list[str]:
         """Remarks printed under the table (override)."""

@@ -190,7 +190,12 @@ class DesignResult(Result):
         return [{k: v for k, v in c.to_dict().items() if k != "own_design"} for c in self.cases]
 
     def _summary_head(self) -> list[str]:
-        design = ", ".join(f"{k} = {v:.6g}" for k, v in self.design.items())
+        units = self.units()
+
+        def named(values: dict[str, float]) -> str:  # "c1 = 2822.6 N s/m"
+            return ", ".join(f"{k} = {v:.6g}{_unit_text(units.get(k))}" for k, v in values.items())
+
+        design = named(self.design)
         crit = f"c1kr = {self.c1kr:.1f} N s/m of the empty vehicle"
         if self.c_equivalent is None:
             gamma = f"gamma = {self.gamma:.4f} ({crit})"
@@ -202,8 +207,7 @@ class DesignResult(Result):
         head = [
             f"{self.model} model: {design}; {gamma}",
             f"J = {self.objective:.4f} % ({self.solver_status}); {self.grid['kind']} best "
-            f"J = {self.grid['objective']:.4f} % at "
-            + ", ".join(f"{k} = {v:.6g}" for k, v in self.grid["design"].items()),
+            f"J = {self.grid['objective']:.4f} % at " + named(self.grid["design"]),
         ]
         m = self.multipliers
         if m["travel"]:
@@ -217,12 +221,13 @@ class DesignResult(Result):
     def _summary_body(self) -> str:
         rows = [
             [c.road, c.speed_kmh, c.extra_mass, round(c.probability, 4), c.sigma_a, c.sigma_F,
-             c.sigma_uz, c.Qz, c.travel_ok, c.lift_off_probability,
+             c.sigma_uz, c.Qz, c.travel_ok, probability_text(c.lift_off_probability),
              "-" if c.own_gamma is None else round(c.own_gamma, 4),
              "-" if c.own_Qz is None else c.own_Qz]
             for c in self.cases
         ]  # fmt: skip
-        heads = ["road", "km/h", "+kg", "p", "sigma_a", "sigma_F", "sigma_uz", "Qz %", "travel"]
+        heads = ["road", "km/h", "+kg", "p", "sigma_a m/s^2", "sigma_F N", "sigma_uz m", "Qz %"]
+        heads.append("travel")
         return text_table([*heads, "P lift-off", "own gamma", "own Qz %"], rows)
 
     def plot(self, ax: Any = None) -> Any:
@@ -233,6 +238,24 @@ class DesignResult(Result):
         from quartercar.plotting.usage import plot_design
 
         return plot_design(self, ax)
+
+
+#: Probabilities below this are printed as ``< 1e-9``: a Gaussian tail's digits
+#: there say nothing (the model's own error is far larger).
+PROBABILITY_FLOOR = 1e-9
+
+
+def probability_text(p: float | None) -> str:
+    """A probability for the text summary: ``< 1e-9`` below :data:`PROBABILITY_FLOOR`,
+    else three significant digits (``-`` for None)."""
+    if p is None:
+        return "-"
+    return "< 1e-9" if p < PROBABILITY_FLOOR else f"{p:.3g}"
+
+
+def _unit_text(unit: str | None) -> str:
+    """`` N s/m`` after a value, nothing for a dimensionless one."""
+    return "" if unit in (None, "", "-") else f" {unit}"
 
 
 def _options(settings: IpoptSettings, hessian: str) -> dict[str, Any]:

@@ -146,7 +146,7 @@ class UsageProfile:
         cases = tuple(self.cases) if isinstance(self.cases, Sequence) else None
         if not cases or not all(isinstance(c, UsageCase) for c in cases):
             raise ParameterError("a usage profile needs at least one case (UsageCase)")
-        total = sum(c.probability for c in cases)
+        total = math.fsum(c.probability for c in cases)  # 0.4 + 0.3 + 0.2 + 0.1 is 1
         if not total > 0:
             raise ParameterError("case.probability: the probabilities must not all be zero")
         cases = tuple(
