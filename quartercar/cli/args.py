@@ -188,7 +188,8 @@ def _profile_flags(p: argparse.ArgumentParser, replaces: str = "--road") -> None
         "--profile",
         metavar="FILE",
         help=f"measured road profile (CSV of distance [m], height; or OpenCRG .crg) "
-        f"instead of {replaces}; the linear model is then simulated",
+        f"instead of {replaces}; the --model runs in the time domain (with --model linear, "
+        "the linear model is simulated: a profile has no spectrum to use)",
     )
     _height_unit(p)
 

@@ -34,7 +34,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     with _executor(args) as executor, reporting(_progress(args), "sweep"):
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile])
-    context = _context(params, result.model, result.friction)
+    context = _context(params, result.model, result.friction, profile)
     prov = _provenance(params, model)
     return _publish(args, result, "sweep", prov, extra=_assumed(params), context=context)
 
@@ -53,7 +53,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
             result = sweep(model, roads=None if profile is None else [profile])
         with reporting(_progress(args), "optima"):
             optima = optimize(model, result, study.weights, study.travel_limit)
-    context = _context(params, result.model, result.friction)
+    context = _context(params, result.model, result.friction, profile)
     prov = _provenance(params, model)
     return _publish(args, optima, "optimize", prov, extra=_assumed(params), context=context)
 

@@ -15,18 +15,23 @@ from quartercar.parameters.core import Params
 from quartercar.results import Result, write_result
 
 
-def _context(params: Params, model: str, friction: float) -> list[str]:
+def _context(params: Params, model: str, friction: float, profile: Any = None) -> list[str]:
     """The summary's lines on the inputs: the tyre and friction of the non-linear
-    model, the assumed values in use and the parameters' source."""
+    model, the road simulated (the random roads' length and seed, or the measured
+    ``profile``'s name and length), the assumed values in use and the parameters'
+    source."""
     lines = []
+    if profile is not None:
+        road = f"measured profile {profile.name}, {profile.length:g} m"
+    else:
+        first = params.study.roads[0]
+        road = f"road realisations of {first.length:g} m, seed {first.seed}"
     if model == "nonlinear":
-        road = params.study.roads[0]
         b1, b2, _ = params.nonlinear.tyre_coeffs(params.vehicle)
         lines.append(f"tyre b1 = {b1:.0f} N/m, b2 = {b2:.0f} N/m^2")
-        lines.append(
-            f"dry friction F_T = {friction:g} N; road realisations of {road.length:g} m, "
-            f"seed {road.seed}"
-        )
+        lines.append(f"dry friction F_T = {friction:g} N; {road}")
+    elif profile is not None:
+        lines.append(f"the linear model simulated on the {road}")
     assumed = assumed_in_use(params)
     if assumed:
         lines.append("assumed values in use (docs/model.md): " + ", ".join(assumed))

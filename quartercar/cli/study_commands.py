@@ -81,7 +81,8 @@ def cmd_friction(args: argparse.Namespace) -> int:
             roads=None if profile is None else [profile],
             executor=executor,
         )
-    context = [f"roads of {study.roads[0].length:g} m"]
+    road = study.roads[0] if profile is None else profile
+    context = [f"{'measured profile ' + road.name if profile else 'roads'} of {road.length:g} m"]
     prov = _provenance(params, settings=_settings(args))
     extra = {"assumed": assumed_in_use(params)}
     return _publish(args, fs, "friction_sweep", prov, extra=extra, context=context)

@@ -60,6 +60,9 @@ class FrictionSweep(Result):
         [N s/m], to convert gamma to c1.
     gamma_min, gamma_max : float or None
         The study's gamma domain [-] (its bounds are drawn in the figure).
+    on_bound : numpy.ndarray or None
+        Same shape as ``gamma``, bool: the optimum lies on a bound of the
+        gamma domain (:attr:`Optimum.on_bound`; the true one may lie beyond).
     """
 
     friction: np.ndarray
@@ -72,13 +75,17 @@ class FrictionSweep(Result):
     c1kr: float
     gamma_min: float | None = None
     gamma_max: float | None = None
+    on_bound: np.ndarray | None = None
+
+    def _bound(self, i: int, r: int, k: int) -> bool:
+        return bool(self.on_bound is not None and self.on_bound[i, r, k])
 
     def table(self) -> list[dict[str, Any]]:
         """One row per friction, road and speed: the NLP and grid optimum, feasibility."""
         return [
             {"friction": float(f), "road": road, "speed_kmh": float(v),
              "gamma": float(self.gamma[i, r, k]), "gamma_grid": float(self.gamma_grid[i, r, k]),
-             "feasible": bool(self.feasible[i, r, k])}
+             "feasible": bool(self.feasible[i, r, k]), "on_bound": self._bound(i, r, k)}
             for i, f in enumerate(self.friction)
             for r, road in enumerate(self.roads)
             for k, v in enumerate(self.speeds_kmh)
@@ -92,16 +99,25 @@ class FrictionSweep(Result):
         rows = []
         for i, f in enumerate(self.friction):
             for r, road in enumerate(self.roads):
-                rows.append(
-                    [f, road]
-                    + [
-                        round(float(self.gamma[i, r, v]), 4)
-                        if self.feasible[i, r, v]
-                        else f"{self.gamma[i, r, v]:.3f} (infeasible)"
-                        for v in range(len(self.speeds_kmh))
-                    ]
-                )
+                rows.append([f, road] + [self._cell(i, r, v) for v in range(len(self.speeds_kmh))])
         return text_table(["F_T N", "road", *[f"{v:g} km/h" for v in self.speeds_kmh]], rows)
+
+    def _cell(self, i: int, r: int, v: int) -> Any:
+        """One optimum of the table: gamma*, flagged when infeasible or on a bound."""
+        g = float(self.gamma[i, r, v])
+        if not self.feasible[i, r, v]:
+            return f"{g:.3f} (infeasible)"
+        return f"{g:.4f} (ON THE BOUND)" if self._bound(i, r, v) else round(g, 4)
+
+    def _summary_notes(self) -> list[str]:
+        if self.on_bound is None or not self.on_bound.any():
+            return []
+        lo, hi = self.gamma_min, self.gamma_max
+        domain = "" if lo is None else f" [{lo:g}, {hi:g}]"
+        return [
+            f"{int(self.on_bound.sum())} optima lie ON THE BOUND of the gamma domain{domain}: "
+            "the true optimum may lie beyond (widen --gamma-min/--gamma-max)"
+        ]
 
     def plot(self, ax: Any = None) -> Any:
         """The figure of this result on one axes per road ``ax``
@@ -170,15 +186,13 @@ def friction_sweep(
     gamma = np.empty(shape)
     gamma_grid = np.empty(shape)
     feasible = np.empty(shape, dtype=bool)
+    on_bound = np.empty(shape, dtype=bool)
     for i, (optima, _) in enumerate(outs):
         for o in optima:
             r = [x.name for x in roads].index(o.road)
             v = speeds.index(o.speed_kmh)
-            gamma[i, r, v], gamma_grid[i, r, v], feasible[i, r, v] = (
-                o.gamma,
-                o.gamma_grid,
-                o.feasible,
-            )
+            gamma[i, r, v], gamma_grid[i, r, v] = o.gamma, o.gamma_grid
+            feasible[i, r, v], on_bound[i, r, v] = o.feasible, o.on_bound
     return FrictionSweep(
         f,
         tuple(r.name for r in roads),
@@ -190,4 +204,5 @@ def friction_sweep(
         outs[0][1],
         gamma_min=float(params.study.gamma_min),
         gamma_max=float(params.study.gamma_max),
+        on_bound=on_bound,
     )

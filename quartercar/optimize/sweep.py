@@ -19,6 +19,7 @@ from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.base import ResponseModel
 from quartercar.results import Result, text_table
+from quartercar.units import qz_columns, qz_units
 
 
 @dataclass(frozen=True, repr=False)
@@ -156,8 +157,13 @@ class SweepResult(Result):
             "roads": [r.name for r in self.roads],
             "has_friction": self.has_friction,
             "f01": self.f01,
+            "qz_weights": qz_columns(self.weights),
             "results": self.table(),
         }
+
+    def units(self) -> dict[str, str]:
+        """The units of :meth:`to_dict` and :meth:`table`; ``Qz_n``'s names its weight set."""
+        return {**super().units(), **qz_units(self.weights)}
 
     def plot(self, ax: Any = None, road: str | None = None) -> Any:
         """The sweep's figure; returns it.

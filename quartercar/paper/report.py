@@ -149,14 +149,15 @@ def results_csv(ps: PaperStudy) -> str:
     speed and gamma) with Qz of each weight set (``Qz_1``, ``Qz_2``, ...) and
     ``travel_ok``; the second line gives each column's unit (SI, speeds in
     km/h); column ``quick`` marks a reduced run."""
-    from quartercar.units import unit
+    from quartercar.units import qz_units, unit
 
     columns = [*_CSV_COLUMNS[:-2], *(f"Qz_{n}" for n in range(1, len(ps.study.weights) + 1))]
     columns += ["travel_ok", "quick"]
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
     writer.writeheader()
-    writer.writerow({k: unit(k) or "" for k in columns})
+    named = qz_units(ps.study.weights)  # Qz_n's unit names its weight set
+    writer.writerow({k: named.get(k) or unit(k) or "" for k in columns})
     for rec in _sigma_records(ps):
         row = {k: rec.get(k) for k in columns}
         row["friction"] = f"{rec['friction']:g}"
