@@ -29,13 +29,13 @@ _SIGMA = {
 }
 
 
-_SUBPLOT_KEYS = ("nrows", "ncols", "sharex", "sharey", "squeeze")
+_SUBPLOT_KEYS = ("nrows", "ncols", "sharex", "sharey", "squeeze", "width_ratios")
 
 
 def new_figure(**kwargs: Any) -> tuple[Any, Any]:
     """A figure and its axes, without pyplot's global state (safe headless).
 
-    ``nrows``, ``ncols``, ``sharex``, ``sharey`` and ``squeeze`` go to
+    ``nrows``, ``ncols``, ``sharex``, ``sharey``, ``squeeze`` and ``width_ratios`` go to
     ``Figure.subplots``; everything else to ``Figure``.
 
     Parameters

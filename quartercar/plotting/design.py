@@ -35,7 +35,7 @@ def plot_pareto(fronts: Sequence[ParetoFront], ax: Any = None) -> Any:
     if ax is None:
         from quartercar.plotting.base import new_figure
 
-        _, ax = new_figure(figsize=(6.5, 4.5))
+        _, ax = new_figure(figsize=(6.5, 4.8), layout="constrained")
     for n, front in enumerate(fronts):
         colour = _colour(n)
         label = f"{front.model}, road {front.road}, {front.speed_kmh:g} km/h"
@@ -85,7 +85,14 @@ def plot_pareto(fronts: Sequence[ParetoFront], ax: Any = None) -> Any:
     ax.set_ylabel(r"$\sigma_F$ [N]")
     ax.set_title("Comfort-safety trade-off over $\\gamma$ (dots: optima of $Q_z$)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    # below the axes: inside, it would hide a gamma label wherever the front puts one
+    ax.legend(
+        fontsize=8,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.13),
+        ncols=min(len(fronts), 2),
+        frameon=False,
+    )
     return ax
 
 

@@ -10,6 +10,7 @@ from figure_checks import renderer, texts_outside
 from quartercar.criteria import TRAVEL_FACTOR
 from quartercar.optimize import optimize, sweep
 from quartercar.parameters import Road
+from quartercar.plotting.base import figure_of
 from quartercar.response import LinearSpectral
 
 
@@ -51,4 +52,62 @@ def test_optimize_figure_legend_travel_line_and_title(swept) -> None:
         assert len(flat) == 1
     title = fig.get_suptitle()
     assert "paper case" in title and "m1 = 578 kg" in title and "k2 = 200000 N/m" in title
+    assert texts_outside(fig) == []
+
+
+def test_pareto_legend_hides_no_label(paper) -> None:
+    from quartercar.design.pareto import pareto_front
+    from quartercar.parameters.settings import Settings
+
+    # W_k weighting puts the gamma = 0.10 end at the top left, where a legend sat
+    model = LinearSpectral(paper, Settings(weighting="iso2631"))
+    fig = figure_of(pareto_front(model, Road.iso("C"), 60.0, 5).plot())
+    r = renderer(fig)
+    (ax,) = fig.axes
+    legend = ax.get_legend().get_window_extent(r)
+    labels = [t for t in ax.texts if t.get_text().startswith(r"$\gamma$")]
+    assert any("0.10" in t.get_text() for t in labels)
+    assert not any(legend.overlaps(t.get_window_extent(r)) for t in ax.texts)
+    assert not legend.overlaps(ax.get_window_extent(r))
+    assert texts_outside(fig) == []
+
+
+@pytest.fixture(scope="module")
+def heavy_design(tmp_path_factory):
+    """A heavy car (c1 beyond 1e4 N s/m) over nine cases."""
+    from quartercar.design.usage import design
+    from quartercar.parameters.loader import params_from_dict
+    from quartercar.parameters.usage import load_usage
+
+    params = params_from_dict(
+        {
+            "vehicle": {"m1": 1500.0, "m2": 120.0, "k1": 1e5, "k2": 4e5},
+            "nonlinear": {"spring_coeffs": [0.0, 0.0, 0.0, 0.0], "tyre_b3": 0.0},
+        }
+    )
+    lines = ['[design]\nvariables = ["c1"]\nweights = [0.5, 0.5]\ntravel_limit = 0.12\n']
+    for road in "BCD":
+        for v in (30, 60, 90):
+            lines.append(f'[[case]]\nroad = "{road}"\nspeed_kmh = {v}\nprobability = 0.1\n')
+    path = tmp_path_factory.mktemp("usage") / "usage.toml"
+    path.write_text("\n".join(lines))
+    return design("linear", params, load_usage(path))
+
+
+def test_design_figure_bars_from_zero_no_offset_no_overlap(heavy_design) -> None:
+    from figure_checks import overlapping_ticks
+
+    assert max(heavy_design.sections["c1"]["values"]) > 1e4  # an offset would be drawn
+    fig = heavy_design.plot()
+    renderer(fig)
+    cases = fig.axes[-1]
+    for ax in fig.axes:
+        assert ax.xaxis.get_offset_text().get_text() == ""
+        assert ax.yaxis.get_offset_text().get_text() == ""
+        assert overlapping_ticks(ax, "x") == [] and overlapping_ticks(ax, "y") == []
+    bars = cases.patches
+    assert len(bars) == len(heavy_design.cases)
+    assert cases.get_ylim()[0] == 0.0 and all(b.get_y() == 0.0 for b in bars)
+    for b, c in zip(bars, heavy_design.cases, strict=True):  # the cost of the compromise
+        assert b.get_height() == pytest.approx(max(c.own_Qz - c.Qz, 0.0), abs=1e-12)
     assert texts_outside(fig) == []
