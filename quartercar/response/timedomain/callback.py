@@ -9,8 +9,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from quartercar.fields import RUN_DEFAULTS
 from quartercar.errors import guarded
+from quartercar.fields import RUN_DEFAULTS
 from quartercar.parameters.core import Params, Road
 from quartercar.parameters.settings import Settings
 from quartercar.response.timedomain.run import (
