@@ -161,9 +161,10 @@ class SweepResult(Result):
             "results": self.table(),
         }
 
-    def units(self) -> dict[str, str]:
-        """The units of :meth:`to_dict` and :meth:`table`; ``Qz_n``'s names its weight set."""
-        return {**super().units(), **qz_units(self.weights)}
+    def csv_units(self) -> dict[str, str]:
+        """The CSV's units row: :meth:`units`, with ``Qz_n``'s naming its weight set
+        (the JSON says it in ``qz_weights``)."""
+        return {**self.units(), **qz_units(self.weights)}
 
     def plot(self, ax: Any = None, road: str | None = None) -> Any:
         """The sweep's figure; returns it.

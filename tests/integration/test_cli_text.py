@@ -82,4 +82,4 @@ def test_each_qz_column_names_its_weight_set(capsys, tmp_path) -> None:
     assert named["Qz_1"] == "% (w_k/w_b = 0.5/0.5)" and named["Qz_2"] == "% (w_k/w_b = 0.3/0.7)"
     data = json.loads((tmp_path / "sweep.json").read_text())
     assert data["qz_weights"] == {"Qz_1": [0.5, 0.5], "Qz_2": [0.3, 0.7]}
-    assert data["units"]["Qz_2"] == named["Qz_2"]
+    assert data["units"]["Qz_2"] == "%"  # a unit; the weight set is in qz_weights

@@ -61,8 +61,7 @@ def test_units_cover_the_table_from_the_one_table(case) -> None:
         units = result.units()
         columns = set(result.table()[0]) - {"road", "solver_status", "model"}
         assert columns <= set(units), columns - set(units)
-        named = {f"Qz_{n}": f"% (w_k/w_b = {w[0]:g}/{w[1]:g})" for n, w in enumerate(WEIGHTS, 1)}
-        assert all(units[k] == (named.get(k) or UNITS.get(k, "%")) for k in units)
+        assert all(units[k] == UNITS.get(k, "%") for k in units)
 
 
 def test_optima_iterate_as_the_optima_of_each_case(case) -> None:
