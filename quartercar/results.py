@@ -170,10 +170,6 @@ class Result:
         rows = self.table()
         return units_of([*self.to_dict(), *(rows[0] if rows else ())])
 
-    def csv_units(self) -> dict[str, str]:
-        """The units row of the result's CSV (default: :meth:`units`)."""
-        return self.units()
-
     def _summary_head(self) -> list[str]:
         """The summary's lines above the table (override)."""
         return [self.title or type(self).__name__]
@@ -311,7 +307,7 @@ def write_result(
         record = {**data, "files": [str(Path(out) / n) for n in names]}
         blobs = {
             names[0]: (json.dumps(to_jsonable(record), indent=2) + "\n").encode(),
-            names[1]: csv_with_units(result.table(), {**units, **result.csv_units()}),
+            names[1]: csv_with_units(result.table(), units),
         }
         if figure:
             from quartercar.plotting.base import figure_bytes

@@ -125,15 +125,6 @@ def unit(key: str) -> str | None:
     return None
 
 
-def qz_units(weights: Any) -> dict[str, str]:
-    """The units of the columns ``Qz_1``, ``Qz_2``, ... of a table of ``weights``,
-    each naming its weight set: ``{"Qz_1": "% (w_k/w_b = 0.5/0.5)", ...}``."""
-    return {
-        f"Qz_{n}": f"% (w_k/w_b = {float(w[0]):g}/{float(w[1]):g})"
-        for n, w in enumerate(weights, start=1)
-    }
-
-
 def qz_columns(weights: Any) -> dict[str, list[float]]:
     """The weight set ``[w_k, w_b]`` of each column ``Qz_n`` (the JSON's ``qz_weights``)."""
     return {f"Qz_{n}": [float(w[0]), float(w[1])] for n, w in enumerate(weights, start=1)}

@@ -19,7 +19,7 @@ from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.base import ResponseModel
 from quartercar.results import Result, text_table
-from quartercar.units import qz_columns, qz_units
+from quartercar.units import qz_columns
 
 
 @dataclass(frozen=True, repr=False)
@@ -160,11 +160,6 @@ class SweepResult(Result):
             "qz_weights": qz_columns(self.weights),
             "results": self.table(),
         }
-
-    def csv_units(self) -> dict[str, str]:
-        """The CSV's units row: :meth:`units`, with ``Qz_n``'s naming its weight set
-        (the JSON says it in ``qz_weights``)."""
-        return {**self.units(), **qz_units(self.weights)}
 
     def plot(self, ax: Any = None, road: str | None = None) -> Any:
         """The sweep's figure; returns it.

@@ -28,6 +28,7 @@ from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
 from quartercar.parameters.assumed import ASSUMED, assumed_in_use
 from quartercar.parameters.core import Params
 from quartercar.parameters.provenance import provenance
+from quartercar.units import qz_columns
 
 #: Every output :func:`write_outputs` can write; figures as .png and .pdf.
 OUTPUTS: tuple[str, ...] = (
@@ -118,6 +119,7 @@ def results_json(ps: PaperStudy) -> dict[str, Any]:
         "sigma": _sigma_records(ps),
         "optima": [e for v in ps.variants for e in _entries(ps, v.key)],
         "c1_eq16_17": _c1_equations(ps),
+        "qz_weights": qz_columns(ps.study.weights),
         "comparison": [
             {"topic": f.topic, "paper": f.paper, "run": f.run, "verdict": f.verdict}
             for f in comparison(ps)
@@ -149,15 +151,14 @@ def results_csv(ps: PaperStudy) -> str:
     speed and gamma) with Qz of each weight set (``Qz_1``, ``Qz_2``, ...) and
     ``travel_ok``; the second line gives each column's unit (SI, speeds in
     km/h); column ``quick`` marks a reduced run."""
-    from quartercar.units import qz_units, unit
+    from quartercar.units import unit
 
     columns = [*_CSV_COLUMNS[:-2], *(f"Qz_{n}" for n in range(1, len(ps.study.weights) + 1))]
     columns += ["travel_ok", "quick"]
     buf = io.StringIO()
     writer = csv.DictWriter(buf, fieldnames=columns, lineterminator="\n")
     writer.writeheader()
-    named = qz_units(ps.study.weights)  # Qz_n's unit names its weight set
-    writer.writerow({k: named.get(k) or unit(k) or "" for k in columns})
+    writer.writerow({k: unit(k) or "" for k in columns})
     for rec in _sigma_records(ps):
         row = {k: rec.get(k) for k in columns}
         row["friction"] = f"{rec['friction']:g}"

@@ -77,9 +77,8 @@ def test_each_qz_column_names_its_weight_set(capsys, tmp_path) -> None:
     argv = ["sweep", "--road", "C", "--speed", "60", "--params", str(p), "--out", str(tmp_path)]
     out, _ = _run(capsys, *argv)
     assert "Qz 0.5/0.5 %" in out and "Qz 0.3/0.7 %" in out
-    header, units = list(csv.reader((tmp_path / "sweep.csv").read_text().splitlines()))[:2]
-    named = dict(zip(header, units, strict=True))
-    assert named["Qz_1"] == "% (w_k/w_b = 0.5/0.5)" and named["Qz_2"] == "% (w_k/w_b = 0.3/0.7)"
+    header = next(csv.reader((tmp_path / "sweep.csv").read_text().splitlines()))
+    assert {"Qz_1", "Qz_2"} <= set(header)  # the JSON's keys, mapped by qz_weights
     data = json.loads((tmp_path / "sweep.json").read_text())
     assert data["qz_weights"] == {"Qz_1": [0.5, 0.5], "Qz_2": [0.3, 0.7]}
     assert data["units"]["Qz_2"] == "%"  # a unit; the weight set is in qz_weights

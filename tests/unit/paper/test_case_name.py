@@ -34,6 +34,8 @@ def test_results_json_holds_the_custom_parameters(custom_study) -> None:
     assert data["parameters"]["vehicle"] == to_jsonable(asdict(custom_study.params.vehicle))
     assert set(data["parameters"]) == {"vehicle", "study"}
     assert data["parameters"]["study"]["roads"][0]["name"] == "B"
+    weights = custom_study.study.weights
+    assert data["qz_weights"] == {f"Qz_{n}": list(w) for n, w in enumerate(weights, start=1)}
 
 
 def test_report_and_findings_do_not_call_it_the_paper_case(custom_study) -> None:
