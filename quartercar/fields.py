@@ -92,14 +92,14 @@ class Field:
     def expected(self) -> str:
         """The expected form, in words (for messages and docs)."""
         if self.kind == "number":
-            return _range_words(self, "a number")
+            return _number_words(self)
         if self.kind == "integer":
             return "a non-negative integer"
         if self.kind == "choice":
             return "one of " + ", ".join(self.choices)
         if self.kind == "numbers":
             n = f"{self.length} numbers" if self.length else "a list of numbers"
-            return _range_words(self, n, each=True)
+            return f"{n}, each {_number_words(self)}"
         if self.kind == "pairs":
             return "a list of pairs [w_k, w_b], each weight in [0, 1], summing to 1"
         if self.kind == "pair":
@@ -118,26 +118,22 @@ def entry_expected(f: Field) -> str:
     if f.kind in ("pairs", "pair"):
         return "numbers in [0, 1] (w_k and w_b, summing to 1)"
     if f.kind == "numbers":
-        one = Field(f.path, "number", f.unit, f.doc, f.low, f.high, f.positive)
-        return one.expected()
+        return _number_words(f)
     return f.expected()
 
 
-def _range_words(f: Field, what: str, each: bool = False) -> str:
-    """``a positive number from 1 to 1e4 kg``, ``a non-negative number [N]``, ..."""
+def _number_words(f: Field) -> str:
+    """One number of ``f`` in words: ``a positive number from 1 to 1e4 kg``,
+    ``a non-negative number [N]``, ``a number from -1e10 to 1e10 N/m^3``."""
     unit = "" if f.unit in ("-", "") else f.unit
     sign = "positive " if f.positive else ("non-negative " if f.low == 0 else "")
-    head = f"{what}, each " if each else "a "
-    noun = "number" if each or what == "a number" else what
     if f.low not in (None, 0) and f.high is not None:
-        tail = f" from {f.low:g} to {f.high:g}{' ' + unit if unit else ''}"
+        tail = f" from {f.low:g} to {f.high:g}" + (f" {unit}" if unit else "")
     elif f.high is not None:
-        tail = f" up to {f.high:g}{' ' + unit if unit else ''}"
+        tail = f" up to {f.high:g}" + (f" {unit}" if unit else "")
     else:
         tail = f" [{unit}]" if unit else ""
-    if each:
-        return f"{head}{sign}{tail.lstrip()}".rstrip() if tail else f"{head}{sign}number".rstrip()
-    return f"{head}{sign}{noun}{tail}"
+    return f"a {sign}number{tail}"
 
 
 def _f(
@@ -261,6 +257,13 @@ FIELDS: dict[str, Field] = {
             kind="table",
         ),
         _f(
+            "nonlinear.damper_table_positive",
+            "-",
+            "the direction the damper table file lists positive (rebound: the dyno layout)",
+            kind="choice",
+            choices=("compression", "rebound"),  # quartercar.parameters.tables.TABLE_POSITIVE
+        ),
+        _f(
             "nonlinear.damper_scale",
             "-",
             "factor on the damper table's force",
@@ -272,6 +275,26 @@ FIELDS: dict[str, Field] = {
             "a measured spring curve about the static equilibrium (replaces k1 and a2..a5)",
             kind="table",
         ),
+        # the whole vehicle's body (half and full car) and the driver's seat
+        _f("vehicle.wheelbase", "m", "wheelbase L = a + b", 0.0, 10.0, positive=True),
+        _f(
+            "vehicle.dynamic_index",
+            "-",
+            "dynamic index I_y / (M a b) (1 decouples the axles)",
+            0.1,
+            10.0,
+            positive=True,
+        ),
+        _f(
+            "seat.x",
+            "m",
+            "seat ahead of the centre of gravity (default: 1.05 m behind the front axle)",
+            -10.0,
+            10.0,
+            optional=True,
+        ),
+        _f("seat.y", "m", "seat left of the centre line", -2.0, 2.0),
+        _f("seat.h", "m", "seat above the roll and pitch axes", -1.0, 3.0),
         # a random road (ISO 8608)
         _f("road.class", "-", "ISO 8608 class", kind="choice", choices=tuple("ABCDEFGH")),
         _f("road.name", "-", "the road's name: its ISO class, or custom", kind="text"),
@@ -369,6 +392,13 @@ FIELDS: dict[str, Field] = {
         _f("case.sd0", "m^3/rad", "roughness S_d(Omega0) of the case's road", positive=True),
         _f("case.extra_mass", "kg", "payload on the sprung mass", 0.0),
         _f("case.probability", "-", "share of the vehicle's use (normalised)", 0.0),
+        _f(
+            "case.height_unit",
+            "-",
+            "unit of a case profile's heights (default: its header's, else m)",
+            kind="choice",
+            choices=("m", "mm"),  # quartercar.road.readers.HEIGHT_UNITS
+        ),
     )
 }
 

@@ -34,7 +34,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     with _executor(args) as executor, reporting(_progress(args), "sweep"):
         model = _model(args, params, executor, profile)
         result = sweep(model, roads=None if profile is None else [profile])
-    context = _context(params, result.model, result.friction, profile)
+    context = _context(params, result.model, profile)
     prov = _provenance(params, model)
     return _publish(args, result, "sweep", prov, extra=_assumed(params), context=context)
 
@@ -53,7 +53,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
             result = sweep(model, roads=None if profile is None else [profile])
         with reporting(_progress(args), "optima"):
             optima = optimize(model, result, study.weights, study.travel_limit)
-    context = _context(params, result.model, result.friction, profile)
+    context = _context(params, result.model, profile)
     prov = _provenance(params, model)
     return _publish(args, optima, "optimize", prov, extra=_assumed(params), context=context)
 
@@ -136,11 +136,19 @@ def _components(args: argparse.Namespace, params: Params) -> Params:
     """``params`` with the measured tables and damper scale of the flags."""
     changes: dict[str, Any] = {}
     flags = (("damper_table", "damper"), ("spring_table", "spring"))
+    positive = getattr(args, "damper_table_positive", None)
+    if positive is not None and not getattr(args, "damper_table", None):
+        raise ParameterError(
+            "--damper-table-positive says how the --damper-table file lists its signs: add "
+            "--damper-table FILE (in a parameter file: damper_table_positive beside "
+            "damper_table)"
+        )
     for key, kind in flags:
         if getattr(args, key, None):
             from quartercar.parameters.tables import read_table
 
-            changes[key] = read_table(getattr(args, key), kind)
+            sign = positive if kind == "damper" and positive else "compression"
+            changes[key] = read_table(getattr(args, key), kind, sign)
     if getattr(args, "damper_scale", None) is not None:
         changes["damper_scale"] = args.damper_scale
     keys = ("damper_table", "spring_table", "damper_scale")

@@ -15,7 +15,7 @@ from quartercar.parameters.core import Params
 from quartercar.results import Result, write_result
 
 
-def _context(params: Params, model: str, friction: float, profile: Any = None) -> list[str]:
+def _context(params: Params, model: str, profile: Any = None) -> list[str]:
     """The summary's lines on the inputs: the tyre and friction of the non-linear
     model, the road simulated (the random roads' length and seed, or the measured
     ``profile``'s name and length), the assumed values in use and the parameters'
@@ -29,7 +29,7 @@ def _context(params: Params, model: str, friction: float, profile: Any = None) -
     if model == "nonlinear":
         b1, b2, _ = params.nonlinear.tyre_coeffs(params.vehicle)
         lines.append(f"tyre b1 = {b1:.0f} N/m, b2 = {b2:.0f} N/m^2")
-        lines.append(f"dry friction F_T = {friction:g} N; {road}")
+        lines.append(f"dry friction F_T = {params.nonlinear.friction:g} N; {road}")
     elif profile is not None:
         lines.append(f"the linear model simulated on the {road}")
     assumed = assumed_in_use(params)

@@ -16,6 +16,7 @@ from typing import Any
 
 from quartercar.cli.args import build_parser
 from quartercar.fields import field_of, section_fields
+from quartercar.parameters.loader import FILE_KEYS
 
 __all__ = ["cli_reference", "field_docs"]
 
@@ -124,6 +125,8 @@ def _paper_value(path: str) -> str:
         return "(the study's roads)"
     if path == "study.roads":
         return " ".join(base.study.road_names)
+    if path == "nonlinear.damper_table_positive":  # how a file is read, not a parameter
+        return "compression"
     value = getattr(holder, key)
     if value is None:
         return "derived" if field_of(path).optional else "none"
@@ -160,7 +163,7 @@ def _toml_section() -> list[str]:
             "|---|---|---|---|---|",
         ]
         for f in section_fields(table):
-            if f.path == "road.name":
+            if f.key not in FILE_KEYS[table]:
                 continue
             cells = (f"`{f.key}`", f.unit, _paper_value(f.path), f.expected(), f.doc)
             lines.append("| " + " | ".join(c.replace("|", "/") for c in cells) + " |")

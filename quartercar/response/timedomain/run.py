@@ -25,6 +25,7 @@ from quartercar.parameters.settings import Settings, settings_or_default
 from quartercar.response.shock import crest_factor_note, shock_metrics
 from quartercar.response.timedomain.graph import (
     _LIN_PARAMS,
+    _MAXU,
     _MINFZ,
     _SUMS,
     _U,
@@ -78,6 +79,9 @@ class SimulationResult(Result):
         Duration of the statistics window [s] (settling excluded).
     trace : Trace or None
         The time histories, when asked for (``trace=True`` or ``decimate``).
+    peak_travel : float or None
+        Largest suspension deflection ``max |u1|`` [m] over the counted steps
+        (the simulated counterpart of ``6 sigma_uz``, against ``r_zg``).
     """
 
     sigma_a: float
@@ -94,6 +98,7 @@ class SimulationResult(Result):
     crest_factor: float | None = None
     window_s: float = 0.0
     trace: Trace | None = None
+    peak_travel: float | None = None
 
     @property
     def notes(self) -> list[str]:
@@ -168,23 +173,34 @@ MIN_STAT_PERIODS = 5.0
 LIFT_OFF_WARN = 0.05
 
 
-def _check_window(params: Params, window: float, speed: float, settle: float) -> None:
+def _check_window(params: Params, window: float, speed: float, profile: RoadProfile) -> None:
     """At least :data:`MIN_STAT_PERIODS` periods of f01 in the statistics window [s].
 
     Raises
     ------
     ParameterError
-        Naming the road length (``--length``) that would be long enough.
+        Naming what would make it long enough: the road length (``--length``)
+        of a random road; a longer profile or a lower speed for a measured one
+        (the window is the whole profile, so ``--length`` and ``--settle`` do
+        not change it).
     """
     v = params.vehicle
     f01 = float(natural_frequencies(v.m1, v.m2, v.k1, v.k2)[0]) / (2 * math.pi)
     need = MIN_STAT_PERIODS / f01
     if window < need:
-        raise ParameterError(
+        head = (
             f"the statistics window of {window:.3g} s is shorter than {MIN_STAT_PERIODS:g} "
-            f"periods of the lowest natural frequency (f01 = {f01:.4g} Hz, {need:.3g} s); "
-            f"expected a road length (--length) of at least {(need + settle) * speed:.4g} m "
-            f"at {ms_to_kmh(speed):g} km/h"
+            f"periods of the lowest natural frequency (f01 = {f01:.4g} Hz, {need:.3g} s)"
+        )
+        if profile.periodic:
+            raise ParameterError(
+                f"{head}; expected a road length (--length) of at least "
+                f"{need * speed:.4g} m at {ms_to_kmh(speed):g} km/h"
+            )
+        raise ParameterError(
+            f"{head} on the profile {profile.name!r} ({profile.length:.4g} m at "
+            f"{ms_to_kmh(speed):g} km/h); expected a profile of at least {need * speed:.4g} m, "
+            f"or a speed of at most {ms_to_kmh(profile.length / need):.3g} km/h"
         )
 
 
@@ -216,18 +232,18 @@ def _setup(
     c1kr = float(critical_damping(v.m1, v.m2, v.k1, v.k2))
     n_settle = round(settle / dt)
     run_length = profile.length
+    t0 = -n_settle * dt  # settling before the road's origin (a measured one's lead-in)
     if profile.periodic:
         n_counted = round(run_length / (speed * dt))
-        t0 = -n_settle * dt
-    else:
-        n_counted = round(run_length / (speed * dt)) - n_settle
-        t0 = 0.0
+    else:  # the whole profile, its last step ending inside it
+        n_counted = math.floor(run_length / (speed * dt) * (1 + 1e-12))
     if n_counted < 2:
         raise ParameterError(
-            f"the road {profile.name!r} is too short for the settling time {settle} s at "
-            f"{speed_kmh} km/h with dt = {dt} s: no steps left for the statistics"
+            f"the road {profile.name!r} ({run_length:.4g} m) is too short at {speed_kmh} km/h "
+            f"with dt = {dt} s: no steps for the statistics; expected a longer road or a "
+            "lower speed"
         )
-    _check_window(params, n_counted * dt, speed, settle if not profile.periodic else 0.0)
+    _check_window(params, n_counted * dt, speed, profile)
     steps = n_settle + n_counted
     if steps > MAX_STEPS:
         raise ParameterError(
@@ -239,6 +255,8 @@ def _setup(
     samples, n_chunks = _samples(profile, speed, dt, steps, t0)
     sampling_s = time.perf_counter() - t_start
     acc0 = np.zeros(_n_acc(weighting))
+    if not profile.periodic:  # at rest on the lead-in: the equilibrium raised by h(x_0)
+        acc0[0:2] = profile.first_height
     acc0[_U] = samples[0]
     acc0[_MINFZ] = np.inf
     q = np.array([dt, float(n_settle), float(steps)])
@@ -364,8 +382,15 @@ def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
     return acc, dacc
 
 
-def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
+def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float, float]:
+    """``(sigmas, lift-off fraction, minimum Fz [N], peak |u1| [m])`` of a final accumulator."""
     if not np.all(np.isfinite(acc[:_MINFZ])):
+        hint = _mm_hint(setup.profile)
+        if hint:  # a profile in mm read as m, not a step too large
+            raise SimulationDivergedError(
+                f"the simulation diverged (non-finite state) on the profile "
+                f"{setup.profile.name!r}: {hint}"
+            )
         raise SimulationDivergedError(
             f"the simulation diverged (non-finite state) with dt = {setup.dt:g} s; "
             f"try a smaller dt, e.g. dt = {setup.dt / 4:g} s"
@@ -374,7 +399,20 @@ def _finish(setup: _Setup, acc: np.ndarray) -> tuple[np.ndarray, float, float]:
     s = acc[_SUMS]
     mean = s[0:6:2] / n
     var = np.maximum(s[1:6:2] / n - mean**2, 0.0)
-    return np.sqrt(var), float(s[6] / n), float(acc[_MINFZ])
+    return np.sqrt(var), float(s[6] / n), float(acc[_MINFZ]), float(acc[_MAXU])
+
+
+def _mm_hint(profile: RoadProfile | None) -> str | None:
+    """The readers' "heights look like mm" hint for a measured profile, else None."""
+    if profile is None or profile.periodic:
+        return None
+    from quartercar.road.readers import mm_hint, uniform_samples
+
+    try:
+        x, h, _ = uniform_samples(profile)
+    except ParameterError:  # a profile not on a uniform grid: no hint
+        return None
+    return mm_hint(x, h)
 
 
 def _sigma_derivative(setup: _Setup, acc: np.ndarray, dacc: np.ndarray) -> np.ndarray:
@@ -459,7 +497,7 @@ def simulate(
         acc, a, rows = run_trace(setup, c1, keep, step)
         shock = shock_metrics(a, setup.dt) if np.all(np.isfinite(a)) else None
         history = None if rows is None else make_trace(setup, rows, step)
-    sig, lift, minfz = _finish(setup, acc)
+    sig, lift, minfz, peak = _finish(setup, acc)
     if lift > LIFT_OFF_WARN:
         warnings.warn(
             f"the tyre leaves the road {lift:.1%} of the time (more than "
@@ -475,6 +513,7 @@ def simulate(
         sigma_uz=float(sig[2]),
         lift_off_fraction=lift,
         min_tyre_force=minfz,
+        peak_travel=peak,
         steps=setup.steps,
         dt=setup.dt,
         wall_s=time.perf_counter() - t_start,
