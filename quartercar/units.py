@@ -143,6 +143,11 @@ def unit(key: str) -> str | None:
     return None
 
 
+def qz_columns(weights: Any) -> dict[str, list[float]]:
+    """The weight set ``[w_k, w_b]`` of each column ``Qz_n`` (the JSON's ``qz_weights``)."""
+    return {f"Qz_{n}": [float(w[0]), float(w[1])] for n, w in enumerate(weights, start=1)}
+
+
 def units_of(keys: Any) -> dict[str, str]:
     """The units of those ``keys`` that have one (:func:`unit`)."""
     return {k: u for k in keys if (u := unit(k)) is not None}

@@ -17,7 +17,7 @@ from typing import Any, NoReturn
 
 from quartercar import __version__
 from quartercar.errors import ParameterError
-from quartercar.fields import check, entry_expected, field_of
+from quartercar.fields import RUN_DEFAULTS, check, entry_expected, field_of
 
 #: The flags that set a field, by their argparse destination: the field's path.
 #: The one place where a path (in an error, in the provenance) maps to a flag.
@@ -196,7 +196,8 @@ def _profile_flags(p: argparse.ArgumentParser, replaces: str = "--road") -> None
         "--profile",
         metavar="FILE",
         help=f"measured road profile (CSV of distance [m], height; or OpenCRG .crg) "
-        f"instead of {replaces}; the linear model is then simulated",
+        f"instead of {replaces}; the --model runs in the time domain (with --model linear, "
+        "the linear model is simulated: a profile has no spectrum to use)",
     )
     _height_unit(p)
 
@@ -221,7 +222,9 @@ def _output_flags(p: argparse.ArgumentParser) -> None:
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--params", metavar="FILE", help="TOML parameter file (default: paper case)")
     _output_flags(p)
-    p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    p.add_argument(
+        "--quiet", action="store_true", help='no progress or "compiling ..." line on stderr'
+    )
 
 
 def _cases(p: argparse.ArgumentParser, model: bool = True) -> None:
@@ -346,15 +349,16 @@ def _add_simulate(sub: Any) -> None:
         "--speed",
         type=_flag_type("speed"),
         metavar="KMH",
-        default=60.0,
-        help="vehicle speed in km/h (default 60)",
+        default=RUN_DEFAULTS["run.speed_kmh"],
+        help=f"vehicle speed in km/h (default {RUN_DEFAULTS['run.speed_kmh']:g})",
     )
     sm.add_argument(
         "--gamma",
         type=_field_type("--gamma", "run.gamma"),
         metavar="G",
         default=None,
-        help="relative damping c1/c1kr (default 0.3; not with a damper table)",
+        help=f"relative damping c1/c1kr (default {RUN_DEFAULTS['run.gamma']:g}; "
+        "not with a damper table)",
     )
     _profile_flags(sm, "--road and --seed")
     sm.add_argument(
@@ -367,7 +371,17 @@ def _add_simulate(sub: Any) -> None:
     sm.add_argument(
         "--out",
         metavar="DIR",
-        help="also write trace.csv, simulate.json and trace.png (the first seconds) into DIR",
+        help="also write trace.csv, simulate.json and trace.png (the first 5 s, or --window) "
+        "into DIR",
+    )
+    sm.add_argument(
+        "--window",
+        type=float,
+        nargs=2,
+        metavar=("START", "END"),
+        default=None,
+        help="time span in s that trace.png shows, e.g. around an event (default: the first "
+        "5 s; needs --out)",
     )
     sm.add_argument(
         "--decimate",

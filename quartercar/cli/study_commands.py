@@ -13,6 +13,7 @@ from quartercar.cli.inputs import (
     _model,
     _nonlinear_factory,
     _profile,
+    _progress,
     _provenance,
     _settings,
     _single_case,
@@ -21,13 +22,8 @@ from quartercar.cli.inputs import (
 )
 from quartercar.cli.output import _publish, _resumed
 from quartercar.errors import ParameterError
-from quartercar.io import Progress, reporting
+from quartercar.io import reporting
 from quartercar.parameters.assumed import assumed_in_use
-
-
-def _progress(args: argparse.Namespace) -> Progress:
-    """The progress line on stderr: on a terminal, unless ``--quiet``."""
-    return Progress(enabled=False if args.quiet else None)
 
 
 def _random_road_only(args: argparse.Namespace, why: str) -> None:
@@ -88,7 +84,8 @@ def cmd_friction(args: argparse.Namespace) -> int:
             executor=executor,
             checkpoint=kept,
         )
-    context = [f"roads of {study.roads[0].length:g} m"]
+    road = study.roads[0] if profile is None else profile
+    context = [f"{'measured profile ' + road.name if profile else 'roads'} of {road.length:g} m"]
     prov = _provenance(params, settings=_settings(args))
     extra = {"assumed": assumed_in_use(params)}
     status = _publish(args, fs, "friction_sweep", prov, extra=extra, context=context)

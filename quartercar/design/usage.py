@@ -34,6 +34,7 @@ from quartercar.design.usage_problem import (
     simulated_case,
 )
 from quartercar.errors import ParameterError, QuartercarWarning, SolverError
+from quartercar.io import report
 from quartercar.optimize.nlp import IpoptSettings, run_ipopt
 from quartercar.parameters.core import Params
 from quartercar.parameters.usage import UsageProfile
@@ -215,7 +216,12 @@ class DesignResult(Result):
         return [{k: v for k, v in c.to_dict().items() if k != "own_design"} for c in self.cases]
 
     def _summary_head(self) -> list[str]:
-        design = ", ".join(f"{k} = {v:.6g}" for k, v in self.design.items())
+        units = self.units()
+
+        def named(values: dict[str, float]) -> str:  # "c1 = 2822.6 N s/m"
+            return ", ".join(f"{k} = {v:.6g}{_unit_text(units.get(k))}" for k, v in values.items())
+
+        design = named(self.design)
         crit = f"c1kr = {self.c1kr:.1f} N s/m of the empty vehicle"
         if self.c_equivalent is None:
             gamma = f"gamma = {self.gamma:.4f} ({crit})"
@@ -227,8 +233,7 @@ class DesignResult(Result):
         head = [
             f"{self.model} model: {design}; {gamma}",
             f"J = {self.objective:.4f} % ({self.solver_status}); {self.grid['kind']} best "
-            f"J = {self.grid['objective']:.4f} % at "
-            + ", ".join(f"{k} = {v:.6g}" for k, v in self.grid["design"].items()),
+            f"J = {self.grid['objective']:.4f} % at " + named(self.grid["design"]),
         ]
         m = self.multipliers
         if m["travel"]:
@@ -248,7 +253,8 @@ class DesignResult(Result):
              "-" if c.own_Qz is None else c.own_Qz]
             for c in self.cases
         ]  # fmt: skip
-        heads = ["road", "km/h", "+kg", "p", "sigma_a", "sigma_F", "sigma_uz", "Qz %", "travel"]
+        heads = ["road", "km/h", "+kg", "p", "sigma_a m/s^2", "sigma_F N", "sigma_uz m", "Qz %"]
+        heads.append("travel")
         if simulated:
             events = ["peak travel mm", "peak <= r_zg", "lift-off (simulated)", "min Fz N"]
         else:
@@ -265,10 +271,28 @@ class DesignResult(Result):
         return plot_design(self, ax)
 
 
+#: Probabilities below this are printed as ``< 1e-9``: a Gaussian tail's digits
+#: there say nothing (the model's own error is far larger).
+PROBABILITY_FLOOR = 1e-9
+
+
+def probability_text(p: float | None) -> str:
+    """A probability for the text summary: ``< 1e-9`` below :data:`PROBABILITY_FLOOR`,
+    else three significant digits (``-`` for None)."""
+    if p is None:
+        return "-"
+    return "< 1e-9" if p < PROBABILITY_FLOOR else f"{p:.3g}"
+
+
+def _unit_text(unit: str | None) -> str:
+    """`` N s/m`` after a value, nothing for a dimensionless one."""
+    return "" if unit in (None, "", "-") else f" {unit}"
+
+
 def _events(case: CaseDesign, simulated: bool) -> list[Any]:
     """The lift-off and travel cells of a case's row: simulated, or the Gaussian estimate."""
     if not simulated:
-        return [case.lift_off_probability]
+        return [probability_text(case.lift_off_probability)]
     return [1000.0 * case.peak_travel, case.peak_travel_ok, case.lift_off_fraction,
             case.min_tyre_force]  # fmt: skip
 
@@ -423,8 +447,10 @@ def design(
         params, usage = model.params, params
     elif usage is None:
         raise ParameterError("design(name, params, usage) needs the usage profile")
+    report(0, 3, "the model of each case and the cross-check grid")
     problem = UsageProblem(model, params, usage)
     kind, points, j, q, g = _cross_check(problem, grid_points, seed)
+    report(1, 3, "Ipopt from the best grid points")
     ok = problem.feasible(g)
     viol = np.max(g / problem.bounds_g(problem.probabilities)[:, None], axis=0)
     k = _best(j, ok, viol)
@@ -449,7 +475,9 @@ def design(
     assert best is not None
     jx, x, sol, status = best
     ev = problem.evaluate(x)
+    report(2, 3, "each case's own optimum")
     cases = _cases(problem, ev, points, q, g, settings, x)
+    report(3, 3, "done")
     grid = {
         "kind": kind,
         "points": int(points.shape[0]),

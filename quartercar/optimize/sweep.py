@@ -19,6 +19,7 @@ from quartercar.parallel import Pending
 from quartercar.parameters.core import Params, Road, Study
 from quartercar.response.base import ResponseModel
 from quartercar.results import Result, text_table
+from quartercar.units import qz_columns
 
 
 @dataclass(frozen=True, repr=False)
@@ -49,6 +50,9 @@ class SweepResult(Result):
         The study's weight sets ``(w_k, w_b)``: :meth:`table` gives Qz of each.
     travel_limit : float or None
         The study's ``r_zg`` [m]: :meth:`table` gives ``travel_ok`` with it.
+    vehicle : str
+        The case and its masses and stiffnesses in words (the figure's title;
+        not in :meth:`to_dict`, whose provenance holds every value).
 
     Examples
     --------
@@ -69,6 +73,8 @@ class SweepResult(Result):
     weighting: str = "none"
     weights: tuple[tuple[float, float], ...] = ()
     travel_limit: float | None = None
+    vehicle: str = ""
+    _hidden: ClassVar[tuple[str, ...]] = ("vehicle",)
 
     @property
     def c1(self) -> np.ndarray:
@@ -151,6 +157,7 @@ class SweepResult(Result):
             "roads": [r.name for r in self.roads],
             "has_friction": self.has_friction,
             "f01": self.f01,
+            "qz_weights": qz_columns(self.weights),
             "results": self.table(),
         }
 
@@ -256,6 +263,18 @@ def model_lines(omega01: float, c1kr: float, weighting: str) -> list[str]:
 
 def _gammas(study: Study) -> np.ndarray:
     return np.asarray(study.gammas, dtype=float)
+
+
+def vehicle_label(params: Params) -> str:
+    """``"paper case: m1 = 578 kg, m2 = 69.5 kg, k1 = 40000 N/m, k2 = 200000 N/m"``:
+    the vehicle of ``params`` in words (what figures' titles name)."""
+    from quartercar.parameters.assumed import case_name
+
+    v = params.vehicle
+    return (
+        f"{case_name(params)}: m1 = {v.m1:g} kg, m2 = {v.m2:g} kg, "
+        f"k1 = {v.k1:g} N/m, k2 = {v.k2:g} N/m"
+    )
 
 
 def sweep(
@@ -365,4 +384,5 @@ def _sweep_result(
         weighting=model.weighting,
         weights=tuple((float(w[0]), float(w[1])) for w in study.weights),
         travel_limit=float(study.travel_limit),
+        vehicle=vehicle_label(model.params),
     )

@@ -16,12 +16,20 @@ from quartercar import __version__
 from quartercar.criteria import feasibility_pattern
 from quartercar.errors import ParameterError
 from quartercar.io import Checkpoint, Progress, signal_policy, to_jsonable, write_files
-from quartercar.paper.findings import _c1_equations, _entries, _fmt_range, _set_name, comparison
+from quartercar.paper.findings import (
+    NOT_APPLICABLE,
+    _c1_equations,
+    _entries,
+    _fmt_range,
+    _set_name,
+    comparison,
+)
 from quartercar.paper.study import VARIANT_KEYS, PaperStudy, run_study
 from quartercar.parallel import is_local
 from quartercar.parameters.assumed import ASSUMED, assumed_in_use
 from quartercar.parameters.core import Params
 from quartercar.parameters.provenance import provenance
+from quartercar.units import qz_columns
 
 #: Every output :func:`write_outputs` can write; figures as .png and .pdf.
 OUTPUTS: tuple[str, ...] = (
@@ -112,6 +120,7 @@ def results_json(ps: PaperStudy) -> dict[str, Any]:
         "sigma": _sigma_records(ps),
         "optima": [e for v in ps.variants for e in _entries(ps, v.key)],
         "c1_eq16_17": _c1_equations(ps),
+        "qz_weights": qz_columns(ps.study.weights),
         "comparison": [
             {"topic": f.topic, "paper": f.paper, "run": f.run, "verdict": f.verdict}
             for f in comparison(ps)
@@ -263,6 +272,8 @@ def _md_comparison(ps: PaperStudy) -> list[str]:
     """Lines of one section of ``report.md``."""
     lines: list[str] = []
     lines += ["## Comparison with the paper", ""]
+    if not ps.is_paper_case:
+        return lines + [f"The comparison with the paper is {NOT_APPLICABLE}.", ""]
     lines += [
         "Each point sets a finding the paper reports (docs/model.md) beside this "
         "run's numbers; the verdict is computed from them.",
@@ -599,6 +610,8 @@ def summary_text(ps: PaperStudy, files: Sequence[Path]) -> str:
         )
     for f in comparison(ps):
         lines.append(f"{f.verdict:>11}: {f.topic}")
+    if not ps.is_paper_case:
+        lines.append(f"comparison with the paper: {NOT_APPLICABLE}")
     t = sum(v["sweep"] + v["optimize"] for v in ps.timings.values())
     lines.append(f"computed in {t:.1f} s; wrote {len(files)} files:")
     lines += [f"  {f}" for f in files]
