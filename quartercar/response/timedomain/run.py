@@ -37,6 +37,7 @@ from quartercar.response.timedomain.graph import (
     _n_acc,
     _tangent_chunk,
 )
+from quartercar.response.timedomain.lanes import lane_accumulators
 from quartercar.response.timedomain.trace import Trace, make_trace, run_trace
 from quartercar.results import NoFigureError, Result
 from quartercar.road.profiles import RoadProfile, random_profile
@@ -548,9 +549,11 @@ def _one_d(name: str, values: Any) -> np.ndarray:
 def _sweep_runs(runs: list[tuple[_Setup, float]]) -> np.ndarray:
     """Sigma's ``(n, 3)`` of the runs ``(setup, c1)``, each step-checked first."""
     out = np.empty((len(runs), 3))
-    for i, (setup, c1) in enumerate(runs):
+    for setup, c1 in runs:
         _check_dt(setup, c1)
-        out[i] = _finish(setup, _run(setup, c1))[0]
+    accs = lane_accumulators(runs)  # vector lanes; None: the scalar chunk here
+    for i, (setup, c1) in enumerate(runs):
+        out[i] = _finish(setup, _run(setup, c1) if accs is None else accs[i])[0]
     return out
 
 

@@ -1,0 +1,465 @@
+"""Laned chunks: one compiled step advances ``L`` trajectories at once.
+
+Every run of a sweep shares the road and the step; only ``c1`` (or a
+parameter such as the damper scale) differs. This module writes, from the
+same CasADi SX block as the scalar chunk
+(:func:`quartercar.response.timedomain.graph._block`), C in which every
+operation of the block's algorithm is a loop over :data:`LANES` lanes
+(structure of arrays ``w[work][lane]``, the lane loop innermost under
+``#pragma omp simd``), compiled once with ``-O3 -march=native
+-fopenmp-simd -ffp-contract=off -fno-math-errno`` (no ``-ffast-math``: NaN
+and Inf behave as in the scalar chunk, so the divergence checks fire) and
+cached beside the scalar libraries. The whole run is one C call (the loop
+over steps is in C), through :mod:`ctypes`.
+
+``exp`` and ``tanh`` are the vectorisable ones of
+:mod:`quartercar.response.timedomain.vmath` (a few ulp from libm, IEEE
+special values kept); ``fmin``/``fmax`` keep C99's NaN rule. With
+``-ffp-contract=off`` no multiply-add is fused, so every other operation
+rounds exactly as in the scalar chunk, in the same order: the laned
+accumulator differs from the scalar one only through the last-bit
+differences of ``exp`` (tested to 1e-12 relative on the sigma's).
+
+Portability
+-----------
+The library's name holds, besides the block's serialisation and the CasADi
+version, the *instruction-set signature* (:func:`isa_signature`: the target
+options ``gcc -march=native`` resolves to on this CPU, hashed), and the
+library returns that signature (``qc_lanes_isa``), which is checked on
+loading: a cache directory shared by machines of different CPUs never runs a
+library built for another one. Where no vector unit of at least 256 bits
+fits (:func:`lane_width` is None), no compiler exists or the build fails,
+:func:`laned` returns None and the callers keep the scalar chunk.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import math
+import os
+import subprocess
+import tempfile
+import warnings
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from quartercar.errors import QuartercarWarning
+from quartercar.response.timedomain.compile import (
+    _checksum_file,
+    _digest,
+    _verified,
+    cache_dir,
+    find_compiler,
+)
+from quartercar.response.timedomain.graph import _block, _n_acc
+from quartercar.response.timedomain.vmath import VMATH_C
+
+#: Lanes per call (doubles per operation). 8 won the benchmark row
+#: ``lanes`` of ``benchmarks/run.py`` on an AVX-512 Xeon (see docs/speed.md).
+LANES = 8
+
+#: C compiler flags of the laned libraries (no -ffast-math: NaN/Inf checks must hold).
+LANE_CFLAGS: tuple[str, ...] = (
+    "-O3",
+    "-march=native",
+    "-fopenmp-simd",
+    "-ffp-contract=off",
+    "-fno-math-errno",
+    "-fPIC",
+    "-shared",
+)
+
+#: Steps per SX block of a laned plain chunk (the loop over steps is in C).
+LANE_STEPS_PER_BLOCK = 1
+
+#: Bump when the generated C changes.
+_FORMAT = "1"
+
+
+def _op_table() -> dict[int, str]:
+    """C expression per CasADi operation code (``{a}``, ``{b}``: the operands)."""
+    ops = {
+        "ADD": "{a} + {b}",
+        "SUB": "{a} - {b}",
+        "MUL": "{a} * {b}",
+        "DIV": "{a} / {b}",
+        "NEG": "-{a}",
+        "TWICE": "2.0 * {a}",
+        "SQ": "{a} * {a}",
+        "INV": "1.0 / {a}",
+        "ASSIGN": "{a}",
+        "EXP": "qc_exp({a})",
+        "EXPM1": "qc_expm1({a})",
+        "TANH": "qc_tanh({a})",
+        "SQRT": "sqrt({a})",
+        "FABS": "fabs({a})",
+        "COPYSIGN": "copysign({a}, {b})",
+        "FMIN": "qc_fmin({a}, {b})",
+        "FMAX": "qc_fmax({a}, {b})",
+        "LT": "(double)({a} < {b})",
+        "LE": "(double)({a} <= {b})",
+        "EQ": "(double)({a} == {b})",
+        "NE": "(double)({a} != {b})",
+        "NOT": "(double)(!{a})",
+        "AND": "(double)({a} && {b})",
+        "OR": "(double)({a} || {b})",
+        "IF_ELSE_ZERO": "({a} ? {b} : 0.0)",
+        "SIGN": "({a} < 0 ? -1.0 : ({a} > 0 ? 1.0 : {a}))",
+    }
+    return {getattr(ca, f"OP_{k}"): v for k, v in ops.items() if hasattr(ca, f"OP_{k}")}
+
+
+_OPS = _op_table()
+
+_OP_NAMES = {getattr(ca, n): n for n in dir(ca) if n.startswith("OP_")}
+
+
+class UnsupportedOperationError(ValueError):
+    """An SX operation the lane emitter has no vector C for."""
+
+
+def _c_double(value: float) -> str:
+    if math.isnan(value):
+        return "NAN"
+    if math.isinf(value):
+        return "INFINITY" if value > 0 else "(-INFINITY)"
+    return value.hex()
+
+
+def emit(fn: ca.Function, n_carried: int, road: int, lanes: int, road_per_lane: bool) -> str:
+    """C source of ``qc_lanes_run``: ``fn`` stepped block after block over ``lanes`` lanes.
+
+    Parameters
+    ----------
+    fn : casadi.Function
+        An SX Function whose first ``n_carried`` inputs are carried: output
+        ``k`` is the next value of input ``k``.
+    road : int
+        Index of the road input (``4 x steps`` per block, read block after
+        block from one array).
+    lanes : int
+        Lanes ``L``.
+    road_per_lane : bool
+        The road array holds one column per lane (``[n_steps * 4][L]``)
+        rather than one shared (``[n_steps * 4]``).
+
+    Returns
+    -------
+    str
+        C defining ``void qc_lanes_run(long n_blocks, double **carry,
+        double **next, const double *road, const double **args)`` (``carry``,
+        ``next``: ``n_carried`` arrays ``[nnz][L]``; ``args``: one array
+        ``[nnz][L]`` per input, entries for carried and road inputs unused)
+        and ``const char *qc_lanes_isa(void)``.
+
+    Raises
+    ------
+    UnsupportedOperationError
+        For an operation without vector C, naming it.
+    """
+    if not fn.is_a("SXFunction"):
+        raise ValueError(f"emit needs an SX Function, got {fn.class_name()}")
+    road_nnz = fn.nnz_in(road)
+    body = []
+    for k in range(fn.n_instructions()):
+        op = fn.instruction_id(k)
+        ins, outs = fn.instruction_input(k), fn.instruction_output(k)
+        if op == ca.OP_INPUT:
+            i, nz = ins
+            if i < n_carried:
+                src = f"carry[{i}][{nz} * L + l]"
+            elif i == road:
+                src = f"rd[{nz} * L + l]" if road_per_lane else f"rd[{nz}]"
+            else:
+                src = f"args[{i}][{nz} * L + l]"
+            expr, dst = src, f"w[{outs[0]}][l]"
+        elif op == ca.OP_OUTPUT:
+            o, nz = outs
+            if o >= n_carried:
+                raise ValueError(
+                    f"output {o} of {fn.name()!r} is not carried (n_carried {n_carried})"
+                )
+            expr, dst = f"w[{ins[0]}][l]", f"next[{o}][{nz} * L + l]"
+        elif op == ca.OP_CONST:
+            expr, dst = _c_double(fn.instruction_constant(k)), f"w[{outs[0]}][l]"
+        elif op in _OPS:
+            a = f"w[{ins[0]}][l]"
+            b = f"w[{ins[1]}][l]" if len(ins) > 1 else a
+            expr = _OPS[op].format(a=a, b=b)
+            dst = f"w[{outs[0]}][l]"
+        else:
+            name = _OP_NAMES.get(op, str(op))
+            raise UnsupportedOperationError(
+                f"the lane emitter has no vector C for the CasADi operation {name} "
+                f"(instruction {k} of {fn.name()!r}); expected one of "
+                f"{', '.join(sorted(_OP_NAMES[o][3:] for o in _OPS))}"
+            )
+        body.append(f"        LANE({dst} = {expr});")
+    n_w = max(fn.sz_w(), 1)
+    road_step = f"{road_nnz} * L" if road_per_lane else f"{road_nnz}"
+    copies = "\n".join(
+        f"        memcpy(next[{i}], carry[{i}], sizeof(double) * L * {fn.nnz_in(i)});"
+        for i in range(n_carried)
+    )
+    return f"""{VMATH_C}
+#define L {lanes}
+#define LANE(stmt) _Pragma("omp simd") for (int l = 0; l < L; ++l) {{ stmt; }}
+
+const char *qc_lanes_isa(void) {{ return QC_ISA; }}
+
+void qc_lanes_run(long n_blocks, double **carry, double **next, const double *road,
+                  const double **args) {{
+    double w[{n_w}][L] __attribute__((aligned(64)));
+    for (long blk = 0; blk < n_blocks; ++blk) {{
+        const double *rd = road + blk * {road_step};
+{chr(10).join(body)}
+        double **tmp = carry; carry = next; next = tmp;
+    }}
+    if (n_blocks % 2) {{  /* the last block wrote the caller's carry arrays */
+{copies}
+    }}
+}}
+"""
+
+
+@cache
+def isa_signature() -> str:
+    """The instruction set the laned libraries are built for on this CPU ("" if unknown).
+
+    The target options the C compiler resolves ``-march=native`` to (``-march``,
+    ``-mtune`` and every enabled ``-m`` flag), hashed: two CPUs with the same
+    signature run each other's libraries.
+    """
+    cc = find_compiler()
+    if cc is None:
+        return ""
+    try:
+        out = subprocess.run(
+            [cc, "-march=native", "-Q", "--help=target"],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=60,
+        ).stdout
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    keep = []
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) >= 2 and parts[0].startswith("-m") and parts[1] != "[disabled]":
+            keep.append(" ".join(parts[:2]))
+    return hashlib.sha256("\n".join(sorted(keep)).encode()).hexdigest()[:16] if keep else ""
+
+
+@cache
+def _target_flags() -> frozenset[str]:
+    """The enabled ``-m`` flags of ``-march=native`` (empty without a compiler)."""
+    cc = find_compiler()
+    if cc is None:
+        return frozenset()
+    try:
+        out = subprocess.run(
+            [cc, "-march=native", "-Q", "--help=target"],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=60,
+        ).stdout
+    except (OSError, subprocess.SubprocessError):
+        return frozenset()
+    return frozenset(
+        p[0] for p in (line.split() for line in out.splitlines()) if p[1:2] == ["[enabled]"]
+    )
+
+
+def lane_width() -> int | None:
+    """Doubles per vector register of this CPU (8 AVX-512, 4 AVX), None if narrower."""
+    flags = _target_flags()
+    if "-mavx512f" in flags:
+        return 8
+    if "-mavx" in flags or "-mavx2" in flags:
+        return 4
+    return None
+
+
+@dataclass(frozen=True, eq=False)
+class LanedChunk:
+    """A loaded laned library: ``fn`` stepped over :attr:`lanes` lanes per call."""
+
+    lib: ctypes.CDLL
+    lanes: int
+    n_in: int
+    n_carried: int
+    road: int
+    road_per_lane: bool
+    nnz_in: tuple[int, ...]
+    steps_per_block: int
+    path: Path
+
+    def run(self, carried: list[np.ndarray], road: np.ndarray, args: dict[int, np.ndarray]):
+        """Step the lanes over every block of ``road``; returns the carried arrays.
+
+        ``carried[k]`` and ``args[i]``: ``(nnz, L)`` C-ordered; ``road``:
+        ``(n_steps, 4)`` shared, or ``(n_steps, 4, L)`` per lane.
+        """
+        L = self.lanes
+        cur = [np.ascontiguousarray(c, dtype=float).copy() for c in carried]
+        nxt = [np.empty_like(c) for c in cur]
+        road = np.ascontiguousarray(road, dtype=float)
+        n_blocks = road.shape[0] // self.steps_per_block
+        dp = ctypes.POINTER(ctypes.c_double)
+        keep = [
+            np.ascontiguousarray(args.get(i, np.zeros((1, L))), dtype=float)
+            for i in range(self.n_in)
+        ]
+        for i, a in enumerate(keep):
+            if i in args and a.shape != (self.nnz_in[i], L):
+                raise ValueError(
+                    f"lane input {i} must have shape {(self.nnz_in[i], L)}, got {a.shape}"
+                )
+        carry_p = (dp * len(cur))(*(c.ctypes.data_as(dp) for c in cur))
+        next_p = (dp * len(nxt))(*(c.ctypes.data_as(dp) for c in nxt))
+        args_p = (dp * self.n_in)(*(a.ctypes.data_as(dp) for a in keep))
+        self.lib.qc_lanes_run(
+            ctypes.c_long(n_blocks), carry_p, next_p, road.ctypes.data_as(dp), args_p
+        )
+        return cur
+
+
+def _build(source: str, cc: str, lib: Path, isa: str) -> None:
+    """Compile ``source`` into ``lib`` (atomically, with its checksum beside it)."""
+    with tempfile.TemporaryDirectory(dir=lib.parent, prefix=".build-lanes-") as tmp:
+        src = Path(tmp) / "lanes.c"
+        src.write_text(source)
+        out = Path(tmp) / lib.name
+        subprocess.run(
+            [cc, *LANE_CFLAGS, f'-DQC_ISA="{isa}"', str(src), "-o", str(out), "-lm"],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        sha = Path(tmp) / (lib.name + ".sha256")
+        sha.write_text(f"{_digest(out)}  {lib.name}\n")
+        os.replace(sha, _checksum_file(lib))
+        os.replace(out, lib)
+
+
+def _key(fn: ca.Function, cc: str, isa: str, lanes: int, road_per_lane: bool) -> str:
+    h = hashlib.sha256()
+    parts = (_FORMAT, ca.__version__, cc, isa, " ".join(LANE_CFLAGS), str(lanes))
+    for part in (*parts, str(road_per_lane), fn.serialize()):
+        h.update(part.encode())
+        h.update(b"\0")
+    return h.hexdigest()[:20]
+
+
+_LOADED: dict[str, LanedChunk] = {}
+
+
+def load_laned(
+    fn: ca.Function, n_carried: int, road: int, steps: int, lanes: int, road_per_lane: bool
+) -> LanedChunk | None:
+    """The laned library of ``fn`` (built and cached on first use), or None.
+
+    None (with a :class:`QuartercarWarning` if a build failed) when this CPU
+    has no instruction-set signature or no compiler exists; a cached library
+    whose embedded signature is not this CPU's is rebuilt, never run.
+    """
+    cc = find_compiler()
+    isa = isa_signature()
+    if cc is None or not isa:
+        return None
+    key = _key(fn, cc, isa, lanes, road_per_lane)
+    if key in _LOADED:
+        return _LOADED[key]
+    lib = cache_dir() / f"{fn.name()}-lanes{lanes}-{key}.so"
+    if lib.exists() and not _verified(lib):
+        lib.unlink(missing_ok=True)
+    for attempt in range(2):
+        if not lib.exists():
+            try:
+                _build(emit(fn, n_carried, road, lanes, road_per_lane), cc, lib, isa)
+            except (OSError, subprocess.CalledProcessError) as exc:
+                detail = getattr(exc, "stderr", None) or str(exc)
+                warnings.warn(
+                    f"compiling the laned {fn.name()!r} failed ({str(detail).strip()[:300]}); "
+                    "the scalar chunk runs instead",
+                    QuartercarWarning,
+                    stacklevel=2,
+                )
+                return None
+        handle = ctypes.CDLL(str(lib))
+        handle.qc_lanes_isa.restype = ctypes.c_char_p
+        if handle.qc_lanes_isa().decode() == isa:
+            break
+        if attempt:
+            return None
+        warnings.warn(
+            f"the cached library {lib.name} was built for another instruction set; rebuilding it",
+            QuartercarWarning,
+            stacklevel=2,
+        )
+        lib.unlink(missing_ok=True)
+        lib = lib.with_name(lib.stem + "-r.so")  # a fresh name: dlopen caches by path
+    handle.qc_lanes_run.restype = None
+    nnz = tuple(fn.nnz_in(i) for i in range(fn.n_in()))
+    out = LanedChunk(handle, lanes, fn.n_in(), n_carried, road, road_per_lane, nnz, steps, lib)
+    _LOADED[key] = out
+    return out
+
+
+@cache
+def _plain_block(model: str, weighting: str) -> ca.Function:
+    """The SX block ``(acc, U, c1, p, q) -> acc`` of one step (the scalar chunk's step)."""
+    a, syms, _ = _block(model, weighting, LANE_STEPS_PER_BLOCK)
+    return ca.Function(f"qc_{model}_{weighting}_lane_block", syms, [a])
+
+
+def laned(model: str, weighting: str, lanes: int | None = None) -> LanedChunk | None:
+    """The laned plain chunk of a structure, or None where it does not fit (scalar then)."""
+    if lane_width() is None:
+        return None
+    fn = _plain_block(model, weighting)
+    return load_laned(fn, 1, 1, LANE_STEPS_PER_BLOCK, lanes or LANES, False)
+
+
+def lane_accumulators(runs: list[tuple[Any, float]]) -> list[np.ndarray] | None:
+    """Final accumulators of the runs ``(setup, c1)``, :data:`LANES` at a time, or None.
+
+    Runs sharing a setup's road samples and structure go into lane groups
+    (``c1`` and the parameter vector per lane, the last group padded with
+    its last run); None when the laned chunk does not fit here (the caller
+    runs the scalar chunk).
+    """
+    if not runs:
+        return []
+    setup0 = runs[0][0]
+    if any(
+        s.U is not setup0.U or s.model != setup0.model or s.weighting != setup0.weighting
+        for s, _ in runs
+    ):
+        return None
+    chunk = laned(setup0.model, setup0.weighting)
+    if chunk is None:
+        return None
+    L = chunk.lanes
+    n_acc = _n_acc(setup0.weighting)
+    out: list[np.ndarray] = []
+    for start in range(0, len(runs), L):
+        group = runs[start : start + L]
+        group = group + [group[-1]] * (L - len(group))
+        acc = np.stack([s.acc0 for s, _ in group], axis=1)
+        args = {
+            2: np.array([[c1 for _, c1 in group]]),
+            3: np.stack([s.p for s, _ in group], axis=1),
+            4: np.stack([s.q for s, _ in group], axis=1),
+        }
+        (res,) = chunk.run([acc.reshape(n_acc, L)], setup0.U, args)
+        out.extend(res[:, j].copy() for j in range(min(L, len(runs) - start)))
+    return out
