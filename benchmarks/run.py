@@ -14,15 +14,20 @@ shared). Rows (``--rows NAME[,NAME]`` runs some, ``--list`` names them):
   shock metrics against the same with the full trace;
 * ``sweep``: the 26-gamma non-linear sweep (road B, 30 km/h, 2 km) with 1 and
   2 jobs;
+* ``lanes``: the laned chunk (one compiled step advancing ``L`` runs of a
+  sweep at once) at 4 and 8 lanes, and the 26-gamma sweep in lanes, one core,
+  in steps per second against plain scalar C (``benchmarks/baseline.c`` at
+  ``-O3 -march=native``), run alternately;
 * ``command``: that sweep as a whole command (process start included,
   compile-free) against a plain C pipeline doing the same
   (``benchmarks/baseline.c``, built here with ``cc -O3``);
 * ``paper``: ``quartercar paper`` wall time (compiled code cached) against
   the plain C time of its 624 simulations (3 roads x 4 speeds x 26 gamma,
-  with and without friction; one core);
+  with and without friction; one core; ``baseline.c`` at ``-O3 -march=native``);
 * ``compile``: compile times of the plain, tangent and jet chunks in an empty
   cache (the jet chunk is compiled only when first used: sensitivities and
-  the asymmetric damper);
+  the asymmetric damper), and of every chunk ``quartercar paper`` needs (the
+  laned plain chunk and the tangent chunk of the NLPs);
 * ``derivatives``: the cost of a tangent and a jet run against a plain one;
 * ``dt``: the time-step convergence behind the default dt (2 ms -> 1 ms);
 * ``dask``: a 9984-simulation sweep (26 gamma x 12 cases x 32 seeds, roads
@@ -39,7 +44,8 @@ shared). Rows (``--rows NAME[,NAME]`` runs some, ``--list`` names them):
 
 ``--quick`` takes one run per timing, 4 seeds for ``dask`` and the quick
 paper study. The closing note sets each row beside the figure measured with
-this script on the code before issue 12 (:data:`BEFORE`).
+this script on the code before issue 12 (:data:`BEFORE`). The header names
+the CPU, its vector flags and the load average (the machine may be shared).
 """
 
 from __future__ import annotations
@@ -82,6 +88,26 @@ BEFORE: dict[str, str] = {
 
 #: The quartercar command line, run with this interpreter (and its PYTHONPATH).
 CLI = [sys.executable, "-m", "quartercar.cli"]
+
+
+def machine_header() -> str:
+    """The CPU model, its vector flags and the load average (the machine may be shared)."""
+    model, flags = "unknown CPU", set()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name":
+                model = value.strip()
+            elif key.strip() in ("flags", "Features"):
+                flags = set(value.split())
+    except OSError:
+        pass
+    vector = [f for f in ("sse2", "avx", "avx2", "fma", "avx512f", "asimd", "sve") if f in flags]
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "-"
+    return (
+        f"CPU: {model}, {os.cpu_count()} cores; vector flags: {' '.join(vector) or '-'}; "
+        f"load average {load}"
+    )
 
 
 def row(name: str, value: str, note: str = "") -> None:
@@ -210,13 +236,80 @@ def nonlinear_sweep() -> None:
     row("26-gamma non-linear sweep, 2 jobs", f"{two:.3f} s", f"({one / two:.2f}x the 1-job speed)")
 
 
+def _plain_c_steps(binary: Path) -> Callable[[], float]:
+    """A call running the plain C sweep and returning its steps per second (its own clock)."""
+
+    def call() -> float:
+        err = subprocess.run([str(binary)], check=True, capture_output=True, text=True).stderr
+        return float(err.split(",")[-1].split()[0]) * 1e6  # "... , X M steps/s"
+
+    return call
+
+
+def lane_sweep() -> None:
+    """The laned chunk at 4 and 8 lanes, and the 26-gamma sweep in lanes against plain C."""
+    import numpy as np
+
+    from quartercar.parameters import Road, paper_case
+    from quartercar.response.timedomain import lanes, run, simulate_sweep
+
+    params = paper_case()
+    if lanes.lane_width() is None:
+        row("laned chunk", "-", "(no vector unit of 256 bits or no compiler: scalar chunk)")
+        return
+    setup = run._setup(params, Road.iso("B", seed=3), 30.0, "nonlinear", None)
+    gammas = params.study.gammas
+    steps = setup.U.shape[0] * len(gammas)
+    chunks = {n: lanes.laned(setup.model, setup.weighting, n) for n in (4, 8)}
+
+    def in_lanes(n: int) -> Callable[[], object]:
+        def call() -> None:
+            for i in range(0, len(gammas), n):
+                g = list(gammas[i : i + n]) + [gammas[-1]] * (n - len(gammas[i : i + n]))
+                args = {
+                    2: np.array([[run._c1(setup, x) for x in g]]),
+                    3: np.repeat(setup.p[:, None], n, axis=1),
+                    4: np.repeat(setup.q[:, None], n, axis=1),
+                }
+                chunks[n].run([np.repeat(setup.acc0[:, None], n, axis=1)], setup.U, args)
+
+        return call
+
+    four, eight = best_pair(in_lanes(4), in_lanes(8))
+    row(
+        "laned chunk, 26 gamma, 4 / 8 lanes",
+        f"{steps / four / 1e6:.1f} / {steps / eight / 1e6:.1f} M steps/s",
+        f"(road shared; LANES = {lanes.LANES})",
+    )
+    seeds = iter(range(4000, 4100))  # a new road every call, as in the plain C pipeline
+    with tempfile.TemporaryDirectory() as tmp:
+        binary = _baseline(tmp)
+        if binary is None:
+            return
+        simulate_sweep(params, Road.iso("B", seed=1), 30.0, gammas)  # load the library
+        plain_rate = _plain_c_steps(binary)
+        ours, plain = [], []
+        for _ in range(REPEAT):
+            t0 = time.perf_counter()
+            simulate_sweep(params, Road.iso("B", seed=next(seeds)), 30.0, gammas)
+            ours.append(steps / (time.perf_counter() - t0))
+            plain.append(plain_rate())
+    row(
+        "26-gamma non-linear sweep, one core, steps/s / scalar C",
+        f"{max(ours) / max(plain):.2f} x",
+        f"({max(ours) / 1e6:.1f} vs {max(plain) / 1e6:.1f} M steps/s, road generation "
+        "included; baseline.c -O3 -march=native; target >= 2)",
+    )
+
+
 def _baseline(tmp: str) -> Path | None:
     """The plain C pipeline built in ``tmp`` (None without a C compiler)."""
     cc = shutil.which(os.environ.get("CC") or "gcc")
     if not cc:
         return None
     binary = Path(tmp) / "baseline"
-    subprocess.run([cc, "-O3", "-o", str(binary), str(HERE / "baseline.c"), "-lm"], check=True)
+    cmd = [cc, "-O3", "-march=native", "-o", str(binary), str(HERE / "baseline.c"), "-lm"]
+    subprocess.run(cmd, check=True)
     return binary
 
 
@@ -372,9 +465,32 @@ def compile_times() -> None:
     row(
         "compile, empty cache (plain + tangent + jet)",
         f"{sum(secs.values()):.1f} s",
-        f"({secs['plain']:.1f} + {secs['tangent']:.1f} + {secs['jet']:.1f} s, once; the jet "
-        "only when sensitivities or the asymmetric damper first need it)",
+        f"({secs['plain']:.1f} + {secs['tangent']:.1f} + {secs['jet']:.1f} s, once; plain is "
+        "the laned chunk where it fits; the jet only when sensitivities or the asymmetric "
+        "damper first need it)",
     )
+    with tempfile.TemporaryDirectory() as tmp:  # what `quartercar paper` builds
+        env = {**os.environ, "QUARTERCAR_CACHE_DIR": str(Path(tmp) / "cache")}
+        t0 = time.perf_counter()
+        subprocess.run(
+            [*CLI, "paper", "--quick", "--jobs", "1", "--quiet", "--out", str(Path(tmp) / "o")],
+            env=env,
+            check=True,
+            capture_output=True,
+        )
+        libs = sorted(p.name.split("-")[0] for p in (Path(tmp) / "cache").glob("*.so"))
+        paper_s = time.perf_counter() - t0
+    print(f"  (the quick paper built {', '.join(libs)} in {paper_s:.1f} s)", file=sys.stderr)
+    wanted = {
+        "qc_nonlinear_viscous_none_lane_block": "plain",
+        "qc_nonlinear_viscous_rk4_tangent": "tangent",
+    }
+    if set(libs) <= set(wanted):
+        total = sum(secs[wanted[name]] for name in libs)
+        note = f"({' + '.join(libs)}; target <= 10 s)"
+    else:
+        total, note = float("nan"), f"(paper builds {libs}: extend this row)"
+    row("cold compile, every chunk quartercar paper needs", f"{total:.1f} s", note)
 
 
 def derivative_costs() -> None:
@@ -569,6 +685,7 @@ BENCHES: dict[str, Callable[[], None]] = {
     "steps": nonlinear_steps,
     "structures": structures,
     "sweep": nonlinear_sweep,
+    "lanes": lane_sweep,
     "command": whole_command,
     "compile": compile_times,
     "derivatives": derivative_costs,
@@ -599,6 +716,7 @@ def main(argv: list[str] | None = None) -> None:
     if unknown:
         ap.error(f"unknown rows {', '.join(unknown)}; --list names them")
     print("running benchmarks ...", file=sys.stderr)
+    print(machine_header())
     for name in names:
         BENCHES[name]()
     width = max(len(r[0]) for r in ROWS)

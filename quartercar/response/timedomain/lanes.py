@@ -75,6 +75,23 @@ LANE_CFLAGS: tuple[str, ...] = (
     "-shared",
 )
 
+#: Added for gcc: a cap on the alias queries of its value numbering, which
+#: otherwise take most of the compile time of this store-heavy code (the
+#: generated code runs as fast; the compile takes a third of the time).
+GCC_TUNING: tuple[str, ...] = ("--param=sccvn-max-alias-queries-per-access=50",)
+
+
+@cache
+def _cflags(cc: str) -> tuple[str, ...]:
+    """:data:`LANE_CFLAGS`, with :data:`GCC_TUNING` when ``cc`` is gcc."""
+    try:
+        version = subprocess.run([cc, "--version"], capture_output=True, text=True, timeout=60)
+    except (OSError, subprocess.SubprocessError):
+        return LANE_CFLAGS
+    gcc = "Free Software Foundation" in version.stdout and "clang" not in version.stdout
+    return LANE_CFLAGS + (GCC_TUNING if gcc else ())
+
+
 #: Steps per SX block of a laned plain chunk (the loop over steps is in C).
 LANE_STEPS_PER_BLOCK = 1
 
@@ -229,6 +246,25 @@ void qc_lanes_run(long n_blocks, double **carry, double **next, const double *ro
 
 
 @cache
+def _target_options() -> tuple[tuple[str, str], ...]:
+    """``(option, value)`` of every ``-m`` target option ``-march=native`` resolves to."""
+    cc = find_compiler()
+    if cc is None:
+        return ()
+    try:
+        out = subprocess.run(
+            [cc, "-march=native", "-Q", "--help=target"],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=60,
+        ).stdout
+    except (OSError, subprocess.SubprocessError):
+        return ()
+    parts = (line.split() for line in out.splitlines())
+    return tuple((p[0], p[1]) for p in parts if len(p) >= 2 and p[0].startswith("-m"))
+
+
 def isa_signature() -> str:
     """The instruction set the laned libraries are built for on this CPU ("" if unknown).
 
@@ -236,46 +272,13 @@ def isa_signature() -> str:
     ``-mtune`` and every enabled ``-m`` flag), hashed: two CPUs with the same
     signature run each other's libraries.
     """
-    cc = find_compiler()
-    if cc is None:
-        return ""
-    try:
-        out = subprocess.run(
-            [cc, "-march=native", "-Q", "--help=target"],
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=60,
-        ).stdout
-    except (OSError, subprocess.SubprocessError):
-        return ""
-    keep = []
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) >= 2 and parts[0].startswith("-m") and parts[1] != "[disabled]":
-            keep.append(" ".join(parts[:2]))
-    return hashlib.sha256("\n".join(sorted(keep)).encode()).hexdigest()[:16] if keep else ""
+    keep = sorted(f"{k} {v}" for k, v in _target_options() if v != "[disabled]")
+    return hashlib.sha256("\n".join(keep).encode()).hexdigest()[:16] if keep else ""
 
 
-@cache
 def _target_flags() -> frozenset[str]:
     """The enabled ``-m`` flags of ``-march=native`` (empty without a compiler)."""
-    cc = find_compiler()
-    if cc is None:
-        return frozenset()
-    try:
-        out = subprocess.run(
-            [cc, "-march=native", "-Q", "--help=target"],
-            capture_output=True,
-            text=True,
-            check=True,
-            timeout=60,
-        ).stdout
-    except (OSError, subprocess.SubprocessError):
-        return frozenset()
-    return frozenset(
-        p[0] for p in (line.split() for line in out.splitlines()) if p[1:2] == ["[enabled]"]
-    )
+    return frozenset(k for k, v in _target_options() if v == "[enabled]")
 
 
 def lane_width() -> int | None:
@@ -339,7 +342,7 @@ def _build(source: str, cc: str, lib: Path, isa: str) -> None:
         src.write_text(source)
         out = Path(tmp) / lib.name
         subprocess.run(
-            [cc, *LANE_CFLAGS, f'-DQC_ISA="{isa}"', str(src), "-o", str(out), "-lm"],
+            [cc, *_cflags(cc), f'-DQC_ISA="{isa}"', str(src), "-o", str(out), "-lm"],
             check=True,
             capture_output=True,
             text=True,
@@ -352,7 +355,7 @@ def _build(source: str, cc: str, lib: Path, isa: str) -> None:
 
 def _key(fn: ca.Function, cc: str, isa: str, lanes: int, road_per_lane: bool) -> str:
     h = hashlib.sha256()
-    parts = (_FORMAT, ca.__version__, cc, isa, " ".join(LANE_CFLAGS), str(lanes))
+    parts = (_FORMAT, ca.__version__, cc, isa, " ".join(_cflags(cc)), str(lanes))
     for part in (*parts, str(road_per_lane), fn.serialize()):
         h.update(part.encode())
         h.update(b"\0")
@@ -463,3 +466,15 @@ def lane_accumulators(runs: list[tuple[Any, float]]) -> list[np.ndarray] | None:
         (res,) = chunk.run([acc.reshape(n_acc, L)], setup0.U, args)
         out.extend(res[:, j].copy() for j in range(min(L, len(runs) - start)))
     return out
+
+
+def lane_pieces(values: np.ndarray, pieces: int) -> list[np.ndarray]:
+    """``values`` in at most ``pieces`` consecutive pieces of whole lane groups.
+
+    Every piece but the last holds a multiple of :data:`LANES` values, so
+    that splitting a sweep among workers pads no more lane groups than the
+    whole sweep would.
+    """
+    groups = -(-len(values) // LANES)
+    bounds = np.array_split(np.arange(groups), max(1, min(pieces, groups)))
+    return [values[b[0] * LANES : (b[-1] + 1) * LANES] for b in bounds if b.size]

@@ -63,6 +63,7 @@ from quartercar.parameters.settings import Settings, settings_or_default
 from quartercar.response.base import SENSITIVITY_PARAMS
 from quartercar.response.timedomain.callback import simulated_sigma_function
 from quartercar.response.timedomain.jet import JetDirection, SigmaJet
+from quartercar.response.timedomain.lanes import lane_pieces
 from quartercar.response.timedomain.run import simulate_sweep
 from quartercar.road.profiles import profile_derivative
 from quartercar.units import kmh_to_ms
@@ -204,7 +205,7 @@ class SimulatedModel:
         # identical numbers either way)
         workers = _workers(self.executor)
         pieces = max(1, min(len(g), -(-4 * workers // len(cases)))) if workers > 1 else 1
-        chunks = np.array_split(g, pieces)
+        chunks = lane_pieces(g, pieces)  # whole lane groups per piece
         work = [(r, v, c) for r, v in cases for c in chunks]
         n_tasks = min(len(work), TASKS_PER_WORKER * workers)
         batches = [work[a[0] : a[-1] + 1] for a in np.array_split(np.arange(len(work)), n_tasks)]

@@ -220,8 +220,18 @@ def test_no_vector_unit_falls_back_to_the_scalar_chunk(paper, monkeypatch) -> No
 
 def test_no_compiler_falls_back_to_the_scalar_chunk(monkeypatch) -> None:
     monkeypatch.setattr(lanes, "find_compiler", lambda: None)
-    lanes.isa_signature.cache_clear()
+    lanes._target_options.cache_clear()
     try:
+        assert lanes.isa_signature() == "" and lanes.lane_width() is None
         assert lanes.load_laned(_all_ops_function(), 2, 2, 1, 4, False) is None
     finally:
-        lanes.isa_signature.cache_clear()
+        lanes._target_options.cache_clear()
+
+
+def test_lane_pieces_split_at_whole_lane_groups() -> None:
+    values = np.arange(26.0)
+    for pieces in (1, 2, 3, 8, 40):
+        out = lanes.lane_pieces(values, pieces)
+        assert len(out) <= pieces
+        np.testing.assert_array_equal(np.concatenate(out), values)
+        assert all(len(c) % lanes.LANES == 0 for c in out[:-1])
