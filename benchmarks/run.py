@@ -483,6 +483,7 @@ def compile_times() -> None:
     print(f"  (the quick paper built {', '.join(libs)} in {paper_s:.1f} s)", file=sys.stderr)
     wanted = {
         "qc_nonlinear_viscous_none_lane_block": "plain",
+        "qc_nonlinear_viscous_none_lane_tangent": "tangent",
         "qc_nonlinear_viscous_rk4_tangent": "tangent",
     }
     if set(libs) <= set(wanted):

@@ -10,7 +10,10 @@ operation of the block's algorithm is a loop over :data:`LANES` lanes
 -fopenmp-simd -ffp-contract=off -fno-math-errno`` (no ``-ffast-math``: NaN
 and Inf behave as in the scalar chunk, so the divergence checks fire) and
 cached beside the scalar libraries. The whole run is one C call (the loop
-over steps is in C), through :mod:`ctypes`.
+over steps is in C), through :mod:`ctypes`. Two laned chunks exist: the
+plain one (:func:`lane_accumulators`, the sweeps) and the tangent one
+(:func:`lane_tangents`, the accumulator and its tangent along ``c1``, as the
+scalar tangent chunk).
 
 ``exp`` and ``tanh`` are the vectorisable ones of
 :mod:`quartercar.response.timedomain.vmath` (a few ulp from libm, IEEE
@@ -440,32 +443,42 @@ def lane_accumulators(runs: list[tuple[Any, float]]) -> list[np.ndarray] | None:
     its last run); None when the laned chunk does not fit here (the caller
     runs the scalar chunk).
     """
-    if not runs:
-        return []
-    setup0 = runs[0][0]
-    if any(
-        s.U is not setup0.U or s.model != setup0.model or s.weighting != setup0.weighting
-        for s, _ in runs
-    ):
+    if not runs or not _one_structure(runs):
         return None
+    setup0 = runs[0][0]
     chunk = laned(setup0.model, setup0.weighting)
     if chunk is None:
         return None
-    L = chunk.lanes
-    n_acc = _n_acc(setup0.weighting)
     out: list[np.ndarray] = []
-    for start in range(0, len(runs), L):
-        group = runs[start : start + L]
-        group = group + [group[-1]] * (L - len(group))
+    for group, used in _groups(runs, chunk.lanes):
         acc = np.stack([s.acc0 for s, _ in group], axis=1)
-        args = {
-            2: np.array([[c1 for _, c1 in group]]),
-            3: np.stack([s.p for s, _ in group], axis=1),
-            4: np.stack([s.q for s, _ in group], axis=1),
-        }
-        (res,) = chunk.run([acc.reshape(n_acc, L)], setup0.U, args)
-        out.extend(res[:, j].copy() for j in range(min(L, len(runs) - start)))
+        (res,) = chunk.run([acc], setup0.U, _lane_args(group, 2))
+        out.extend(res[:, j].copy() for j in range(used))
     return out
+
+
+def _one_structure(runs: list[tuple[Any, float]]) -> bool:
+    """Whether the runs share their road samples, model structure and weighting."""
+    s0 = runs[0][0]
+    return all(s.U is s0.U and s.model == s0.model and s.weighting == s0.weighting for s, _ in runs)
+
+
+def _groups(runs: list[tuple[Any, float]], lanes: int) -> list[tuple[list, int]]:
+    """The runs in groups of ``lanes``, the last padded with its last run; ``(group, used)``."""
+    out = []
+    for start in range(0, len(runs), lanes):
+        group = runs[start : start + lanes]
+        out.append((group + [group[-1]] * (lanes - len(group)), len(group)))
+    return out
+
+
+def _lane_args(group: list[tuple[Any, float]], first: int) -> dict[int, np.ndarray]:
+    """``c1``, ``p`` and ``q`` per lane, as inputs ``first``, ``first + 1``, ``first + 2``."""
+    return {
+        first: np.array([[c1 for _, c1 in group]]),
+        first + 1: np.stack([s.p for s, _ in group], axis=1),
+        first + 2: np.stack([s.q for s, _ in group], axis=1),
+    }
 
 
 def lane_pieces(values: np.ndarray, pieces: int) -> list[np.ndarray]:
@@ -478,3 +491,37 @@ def lane_pieces(values: np.ndarray, pieces: int) -> list[np.ndarray]:
     groups = -(-len(values) // LANES)
     bounds = np.array_split(np.arange(groups), max(1, min(pieces, groups)))
     return [values[b[0] * LANES : (b[-1] + 1) * LANES] for b in bounds if b.size]
+
+
+@cache
+def _tangent_block(model: str, weighting: str) -> ca.Function:
+    """One step of the tangent chunk: ``(acc, dacc, U, c1, p, q) -> (acc, dacc)``.
+
+    ``dacc`` is the tangent of the accumulator along ``c1`` (the scalar
+    tangent chunk's Jacobian-vector product, for one step).
+    """
+    a, (acc, cols, c1, p, q), _ = _block(model, weighting, LANE_STEPS_PER_BLOCK)
+    dacc = ca.SX.sym("dacc", _n_acc(weighting))
+    da = ca.jtimes(a, ca.vertcat(acc, c1), ca.vertcat(dacc, 1.0))
+    return ca.Function(f"qc_{model}_{weighting}_lane_tangent", [acc, dacc, cols, c1, p, q], [a, da])
+
+
+def lane_tangents(runs: list[tuple[Any, float]]) -> list[tuple[np.ndarray, np.ndarray]] | None:
+    """Final accumulators and their tangents along ``c1`` of the runs ``(setup, c1)``, or None.
+
+    As :func:`lane_accumulators`, with the laned tangent chunk.
+    """
+    if not runs or lane_width() is None or not _one_structure(runs):
+        return None
+    setup0 = runs[0][0]
+    fn = _tangent_block(setup0.model, setup0.weighting)
+    chunk = load_laned(fn, 2, 2, LANE_STEPS_PER_BLOCK, LANES, False)
+    if chunk is None:
+        return None
+    out = []
+    for group, used in _groups(runs, chunk.lanes):
+        acc = np.stack([s.acc0 for s, _ in group], axis=1)
+        args = _lane_args(group, 3)
+        res, dres = chunk.run([acc, np.zeros_like(acc)], setup0.U, args)
+        out.extend((res[:, j].copy(), dres[:, j].copy()) for j in range(used))
+    return out
