@@ -391,7 +391,7 @@ def load_laned(
         if not lib.exists():
             try:
                 _build(emit(fn, n_carried, road, lanes, road_per_lane), cc, lib, isa)
-            except (OSError, subprocess.CalledProcessError) as exc:
+            except (OSError, subprocess.CalledProcessError, UnsupportedOperationError) as exc:
                 detail = getattr(exc, "stderr", None) or str(exc)
                 warnings.warn(
                     f"compiling the laned {fn.name()!r} failed ({str(detail).strip()[:300]}); "

@@ -119,10 +119,13 @@ def test_emitter_refuses_an_unknown_operation() -> None:
         lanes.emit(fn, 1, 1, 4, False)
 
 
-def test_the_chunks_use_only_supported_operations() -> None:
-    for model in ("nonlinear", "nonlinear_viscous", "linear"):
-        for weighting in ("none", "iso2631"):
-            lanes.emit(lanes._plain_block(model, weighting), 1, 1, 8, False)  # no raise
+@pytest.mark.parametrize(
+    "model", ["nonlinear", "nonlinear_viscous", "linear", "nonlinear_d16", "nonlinear_d16_s16"]
+)
+def test_the_chunks_use_only_supported_operations(model) -> None:
+    for weighting in ("none", "iso2631"):
+        lanes.emit(lanes._plain_block(model, weighting), 1, 1, 8, False)  # no raise
+        lanes.emit(lanes._tangent_block(model, weighting), 2, 2, 8, False)
 
 
 def _scalar(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -258,3 +261,22 @@ def test_lane_pieces_split_at_whole_lane_groups() -> None:
         assert len(out) <= pieces
         np.testing.assert_array_equal(np.concatenate(out), values)
         assert all(len(c) % lanes.LANES == 0 for c in out[:-1])
+
+
+@needs_lanes
+@pytest.mark.slow
+def test_laned_damper_scale_sweep_equals_scalar(paper, monkeypatch) -> None:
+    """Lanes that differ in the parameter vector (the damper-table scale)."""
+    from quartercar.parameters.tables import MeasuredTable
+    from quartercar.response.timedomain import damper_scale_sweep
+
+    v = np.linspace(-1.5, 1.5, 7)
+    table = MeasuredTable("damper", tuple(v), tuple(1500.0 * v + 300.0 * v**3))
+    tabled = paper.updated({"nonlinear.damper_table": table})
+    road = Road.iso("C", length=300.0, seed=4)
+    scales = np.linspace(0.5, 1.5, 10)
+    laned = damper_scale_sweep(tabled, road, 60.0, scales)
+    _scalar(monkeypatch)
+    scalar = damper_scale_sweep(tabled, road, 60.0, scales)
+    np.testing.assert_allclose(laned, scalar, rtol=1e-12, atol=0)
+    assert np.ptp(laned[:, 0]) > 0  # the lanes really differ
