@@ -434,6 +434,7 @@ def solve_ivp_baseline() -> None:
 
 
 _COMPILE_SCRIPT = """
+import resource
 import time
 from quartercar import paper_case, Road
 from quartercar.response.timedomain.jet import SigmaJet
@@ -445,9 +446,10 @@ for label, call in (
     ("tangent", lambda: simulate(params, road, 30.0, 0.3, gradient=True)),
     ("jet", lambda: SigmaJet(params, road, 30.0).evaluate(0.3)),
 ):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), resource.getrusage(resource.RUSAGE_CHILDREN).ru_utime
     call()
-    print(label, time.perf_counter() - t0)
+    c1 = resource.getrusage(resource.RUSAGE_CHILDREN).ru_utime
+    print(label, time.perf_counter() - t0, c1 - c0)
 """
 
 
@@ -461,7 +463,8 @@ def compile_times() -> None:
             capture_output=True,
             text=True,
         ).stdout.split()
-    secs = dict(zip(out[::2], (float(x) for x in out[1::2]), strict=True))
+    secs = {out[i]: float(out[i + 1]) for i in range(0, len(out), 3)}
+    cpu = {out[i]: float(out[i + 2]) for i in range(0, len(out), 3)}  # the compilers
     row(
         "compile, empty cache (plain + tangent + jet)",
         f"{sum(secs.values()):.1f} s",
@@ -488,7 +491,8 @@ def compile_times() -> None:
     }
     if set(libs) <= set(wanted):
         total = sum(secs[wanted[name]] for name in libs)
-        note = f"({' + '.join(libs)}; target <= 10 s)"
+        busy = sum(cpu[wanted[name]] for name in libs)
+        note = f"({' + '.join(libs)}; {busy:.1f} s of compiler CPU time; target <= 10 s)"
     else:
         total, note = float("nan"), f"(paper builds {libs}: extend this row)"
     row("cold compile, every chunk quartercar paper needs", f"{total:.1f} s", note)

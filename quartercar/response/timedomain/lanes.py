@@ -13,7 +13,8 @@ cached beside the scalar libraries. The whole run is one C call (the loop
 over steps is in C), through :mod:`ctypes`. Two laned chunks exist: the
 plain one (:func:`lane_accumulators`, the sweeps) and the tangent one
 (:func:`lane_tangents`, the accumulator and its tangent along ``c1``, as the
-scalar tangent chunk).
+scalar tangent chunk, for several independent runs: a single one is faster
+in the scalar tangent chunk).
 
 ``exp`` and ``tanh`` are the vectorisable ones of
 :mod:`quartercar.response.timedomain.vmath` (a few ulp from libm, IEEE

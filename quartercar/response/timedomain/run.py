@@ -37,7 +37,7 @@ from quartercar.response.timedomain.graph import (
     _n_acc,
     _tangent_chunk,
 )
-from quartercar.response.timedomain.lanes import lane_accumulators, lane_tangents
+from quartercar.response.timedomain.lanes import lane_accumulators
 from quartercar.response.timedomain.trace import Trace, make_trace, run_trace
 from quartercar.results import NoFigureError, Result
 from quartercar.road.profiles import RoadProfile, random_profile
@@ -357,9 +357,6 @@ def _run(setup: _Setup, c1: float) -> np.ndarray:
 
 def _run_forward(setup: _Setup, c1: float) -> tuple[np.ndarray, np.ndarray]:
     """Final accumulator and its derivative with respect to ``c1`` (forward mode)."""
-    laned = lane_tangents([(setup, c1)])  # vector lanes; None: the scalar tangent chunk
-    if laned is not None:
-        return laned[0]
     chunk = _tangent_chunk(setup.model, setup.weighting)
     carried = [setup.acc0, np.zeros(setup.acc0.size)]
     fixed = {3: np.array([c1]), 4: setup.p, 5: setup.q}

@@ -130,7 +130,6 @@ def test_the_chunks_use_only_supported_operations(model) -> None:
 
 def _scalar(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(run, "lane_accumulators", lambda runs: None)
-    monkeypatch.setattr(run, "lane_tangents", lambda runs: None)
 
 
 @needs_lanes
@@ -155,25 +154,21 @@ def test_laned_sweep_equals_the_scalar_chunk(paper, monkeypatch) -> None:
 
 
 @needs_lanes
-def test_laned_tangent_run_equals_the_scalar_tangent_chunk(paper, monkeypatch) -> None:
-    """d sigma / d gamma (and sigma) of the laned tangent run: the scalar tangent
+def test_laned_tangent_runs_equal_the_scalar_tangent_chunk(paper) -> None:
+    """d sigma / d gamma (and sigma) of laned tangent runs: the scalar tangent
     chunk's to 1e-12 relative (the bound of the sweep test: same operations,
-    same order, only exp's last bit differs), one run and a lane group."""
-    from quartercar.response import simulate
-
+    same order, only exp's last bit differs)."""
     road = Road.iso("C", length=300.0, seed=5)
-    laned = simulate(paper, road, 60.0, 0.2, gradient=True)
     setup = run._setup(paper, road, 60.0, "nonlinear", None)
     runs = [(setup, run._c1(setup, g)) for g in (0.1, 0.2, 0.45)]
     group = lanes.lane_tangents(runs)
-    _scalar(monkeypatch)
-    scalar = simulate(paper, road, 60.0, 0.2, gradient=True)
-    np.testing.assert_allclose(laned.gradient, scalar.gradient, rtol=1e-12, atol=0)
-    np.testing.assert_allclose(laned.sigmas, scalar.sigmas, rtol=1e-12, atol=0)
+    assert group is not None
     for (acc, dacc), (s, c1) in zip(group, runs, strict=True):
-        want = run._sigma_derivative(s, *run._run_forward(s, c1))
+        want_acc, want_dacc = run._run_forward(s, c1)  # the scalar tangent chunk
         got = run._sigma_derivative(s, acc, dacc)
-        np.testing.assert_allclose(got, want, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(got, run._sigma_derivative(s, want_acc, want_dacc), rtol=1e-12)
+        np.testing.assert_allclose(run._finish(s, acc)[0], run._finish(s, want_acc)[0], rtol=1e-12)
+        assert np.all(np.abs(got) > 0)
 
 
 @needs_lanes
