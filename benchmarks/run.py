@@ -352,18 +352,20 @@ def paper() -> None:
                 [*CLI, "paper", *quick, "--out", tmp], capture_output=True, text=True, check=False
             )
 
-        wall = best(once, 1 if QUICK else 2)
         binary = _baseline(tmp)
-        plain = 0.0
-        if binary is not None and not QUICK:
-            sd0 = {"B": 4e-6, "C": 16e-6, "D": 64e-6}
-            for cls in study.roads:
+
+        def plain_c() -> None:
+            """The paper's 624 simulations in plain C, one after the other (one core)."""
+            for road in study.roads:
                 for v in study.speeds_kmh:
                     for ft in (params.nonlinear.friction, 0.0):
-                        args = [str(binary), str(v), str(sd0[cls]), str(ft)]
-                        t0 = time.perf_counter()
+                        args = [str(binary), str(v), str(road.sd0), str(ft)]
                         subprocess.run(args, check=True, capture_output=True)
-                        plain += time.perf_counter() - t0
+
+        if binary is not None and not QUICK:
+            wall, plain = best_pair(once, plain_c, 2)  # alternately: the load hits both
+        else:
+            wall, plain = best(once, 1 if QUICK else 2), 0.0
     if proc is None or proc.returncode != 0:
         row("quartercar paper", f"{wall:.1f} s", f"(failed: {proc.stderr.strip()[-80:]})")
         return
@@ -371,8 +373,8 @@ def paper() -> None:
         "(quick study)"
         if QUICK
         else (
-            f"(2 cores, compiled code cached; plain C, 1 core: {plain:.1f} s for the "
-            f"624 simulations, {wall / plain:.2f}x)"
+            f"(2 cores, compiled code cached; plain C -O3 -march=native, 1 core: {plain:.1f} s "
+            f"for the 624 simulations; {wall / plain:.2f}x, target <= 0.5)"
             if plain
             else "(2 cores, compiled code cached)"
         )
