@@ -275,3 +275,25 @@ def test_laned_damper_scale_sweep_equals_scalar(paper, monkeypatch) -> None:
     scalar = damper_scale_sweep(tabled, road, 60.0, scales)
     np.testing.assert_allclose(laned, scalar, rtol=1e-12, atol=0)
     assert np.ptp(laned[:, 0]) > 0  # the lanes really differ
+
+
+@needs_lanes
+@pytest.mark.slow
+def test_per_lane_roads_equal_scalar_runs_on_each_road(paper) -> None:
+    """Lanes that differ in their road columns (realisations), as scalar runs."""
+    setups = [
+        run._setup(paper, Road.iso("C", length=300.0, seed=s), 60.0, "nonlinear", None)
+        for s in (1, 2, 3)
+    ]
+    fn = lanes._plain_block(setups[0].model, "none")
+    L = 4
+    chunk = lanes.load_laned(fn, 1, 1, lanes.LANE_STEPS_PER_BLOCK, L, True)
+    assert chunk is not None
+    group = [(s, run._c1(s, 0.25)) for s in setups] + [(setups[-1], run._c1(setups[-1], 0.25))]
+    road = np.stack([s.U for s, _ in group], axis=2)  # (n_steps, 4, L)
+    acc = np.stack([s.acc0 for s, _ in group], axis=1)
+    (res,) = chunk.run([acc], road, lanes._lane_args(group, 2))
+    for j, (s, c1) in enumerate(group[:3]):
+        np.testing.assert_allclose(
+            run._finish(s, res[:, j])[0], run._finish(s, run._run(s, c1))[0], rtol=1e-12, atol=0
+        )
