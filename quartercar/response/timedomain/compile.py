@@ -246,8 +246,16 @@ def _build(fn: ca.Function, cc: str, lib: Path, derivatives: bool) -> None:
             capture_output=True,
             text=True,
         )
-        # the checksum first: a library in place always has its checksum beside it
-        sha = Path(tmp) / (lib.name + ".sha256")
-        sha.write_text(f"{_digest(out)}  {lib.name}\n")
-        os.replace(sha, _checksum_file(lib))
-        os.replace(out, lib)
+        install(out, lib)
+
+
+def install(built: Path, lib: Path) -> None:
+    """Move the library ``built`` (in a build directory beside ``lib``) to ``lib``.
+
+    Its sha256 is written and moved first, each by an atomic rename: a
+    library in place always has its checksum beside it.
+    """
+    sha = built.with_name(lib.name + ".sha256")
+    sha.write_text(f"{_digest(built)}  {lib.name}\n")
+    os.replace(sha, _checksum_file(lib))
+    os.replace(built, lib)

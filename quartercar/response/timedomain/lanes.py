@@ -41,7 +41,6 @@ from __future__ import annotations
 import ctypes
 import hashlib
 import math
-import os
 import subprocess
 import tempfile
 import warnings
@@ -55,11 +54,10 @@ import numpy as np
 
 from quartercar.errors import QuartercarWarning
 from quartercar.response.timedomain.compile import (
-    _checksum_file,
-    _digest,
     _verified,
     cache_dir,
     find_compiler,
+    install,
 )
 from quartercar.response.timedomain.graph import _block, _n_acc
 from quartercar.response.timedomain.vmath import VMATH_C
@@ -309,17 +307,31 @@ class LanedChunk:
     steps_per_block: int
     path: Path
 
-    def run(self, carried: list[np.ndarray], road: np.ndarray, args: dict[int, np.ndarray]):
+    def run(
+        self, carried: list[np.ndarray], road: np.ndarray, args: dict[int, np.ndarray]
+    ) -> list[np.ndarray]:
         """Step the lanes over every block of ``road``; returns the carried arrays.
 
         ``carried[k]`` and ``args[i]``: ``(nnz, L)`` C-ordered; ``road``:
-        ``(n_steps, 4)`` shared, or ``(n_steps, 4, L)`` per lane.
+        ``(n_steps, 4)`` shared, or ``(n_steps, 4, L)`` per lane. Shapes are
+        checked (the C reads them without bounds).
         """
         L = self.lanes
         cur = [np.ascontiguousarray(c, dtype=float).copy() for c in carried]
         nxt = [np.empty_like(c) for c in cur]
         road = np.ascontiguousarray(road, dtype=float)
         n_blocks = road.shape[0] // self.steps_per_block
+        per_block = self.nnz_in[self.road] * (L if self.road_per_lane else 1)
+        if road.size != n_blocks * per_block or len(cur) != self.n_carried:
+            raise ValueError(
+                f"lane road of shape {road.shape} or carried count {len(cur)} "
+                f"does not fit blocks of {per_block} samples, {self.n_carried} carried"
+            )
+        for k, c in enumerate(cur):
+            if c.shape != (self.nnz_in[k], L):
+                raise ValueError(
+                    f"carried {k} must have shape {(self.nnz_in[k], L)}, got {c.shape}"
+                )
         dp = ctypes.POINTER(ctypes.c_double)
         keep = [
             np.ascontiguousarray(args.get(i, np.zeros((1, L))), dtype=float)
@@ -351,10 +363,7 @@ def _build(source: str, cc: str, lib: Path, isa: str) -> None:
             capture_output=True,
             text=True,
         )
-        sha = Path(tmp) / (lib.name + ".sha256")
-        sha.write_text(f"{_digest(out)}  {lib.name}\n")
-        os.replace(sha, _checksum_file(lib))
-        os.replace(out, lib)
+        install(out, lib)
 
 
 def _key(fn: ca.Function, cc: str, isa: str, lanes: int, road_per_lane: bool) -> str:

@@ -13,7 +13,7 @@ import pytest
 
 from quartercar.parameters import Road
 from quartercar.response.timedomain import lanes, run, simulate_sweep
-from quartercar.response.timedomain.compile import find_compiler
+from quartercar.response.timedomain.compile import _checksum_file, _digest, find_compiler
 from quartercar.response.timedomain.vmath import EXP_ULP, TANH_ULP, VMATH_TEST_C
 
 needs_cc = pytest.mark.skipif(find_compiler() is None, reason="no C compiler")
@@ -110,6 +110,10 @@ def test_emitter_matches_casadi_on_every_operation(tmp_path, monkeypatch) -> Non
         np.testing.assert_allclose(got[k], want, rtol=4e-16, atol=0)
         np.testing.assert_array_equal(np.isnan(got[k]), np.isnan(want))
     assert len(used - {ca.OP_INPUT, ca.OP_OUTPUT, ca.OP_CONST}) >= 25
+    with pytest.raises(ValueError, match="carried 0"):  # the C reads without bounds
+        chunk.run([x[:2], np.zeros((27, L))], road, {})
+    with pytest.raises(ValueError, match="lane road"):
+        chunk.run([x, np.zeros((27, L))], road[:, :1], {})
 
 
 def test_emitter_refuses_an_unknown_operation() -> None:
@@ -224,7 +228,7 @@ def test_cache_key_holds_the_instruction_set(tmp_path, monkeypatch) -> None:
     planted = tmp_path / "b" / mine.path.name
     planted.parent.mkdir(mode=0o700)
     planted.write_bytes(foreign.path.read_bytes())
-    lanes._checksum_file(planted).write_text(f"{lanes._digest(planted)}  {planted.name}\n")
+    _checksum_file(planted).write_text(f"{_digest(planted)}  {planted.name}\n")
     with pytest.warns(lanes.QuartercarWarning, match="another instruction set"):
         again = lanes.load_laned(fn, 2, 2, 1, 4, False)
     assert again is not None
