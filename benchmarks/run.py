@@ -17,7 +17,8 @@ shared). Rows (``--rows NAME[,NAME]`` runs some, ``--list`` names them):
 * ``lanes``: the laned chunk (one compiled step advancing ``L`` runs of a
   sweep at once) at 4 and 8 lanes, and the 26-gamma sweep in lanes, one core,
   in steps per second against plain scalar C (``benchmarks/baseline.c`` at
-  ``-O3 -march=native``), run alternately;
+  ``-O3 -march=native``), run alternately, and the sweeps of 8 road
+  realisations (the confidence study's) against 8 plain C sweeps;
 * ``command``: that sweep as a whole command (process start included,
   compile-free) against a plain C pipeline doing the same
   (``benchmarks/baseline.c``, built here with ``cc -O3``);
@@ -294,11 +295,23 @@ def lane_sweep() -> None:
             simulate_sweep(params, Road.iso("B", seed=next(seeds)), 30.0, gammas)
             ours.append(steps / (time.perf_counter() - t0))
             plain.append(plain_rate())
+        row(
+            "26-gamma non-linear sweep, one core, steps/s / scalar C",
+            f"{max(ours) / max(plain):.2f} x",
+            f"({max(ours) / 1e6:.1f} vs {max(plain) / 1e6:.1f} M steps/s, road generation "
+            "included; baseline.c -O3 -march=native; target >= 2)",
+        )
+        ours_s, plain_s = best_pair(
+            lambda: [simulate_sweep(params, Road.iso("B", seed=next(seeds)), 30.0, gammas)
+                     for _ in range(8)],
+            lambda: [plain_rate() for _ in range(8)],
+            1 if QUICK else 2,
+        )  # fmt: skip
     row(
-        "26-gamma non-linear sweep, one core, steps/s / scalar C",
-        f"{max(ours) / max(plain):.2f} x",
-        f"({max(ours) / 1e6:.1f} vs {max(plain) / 1e6:.1f} M steps/s, road generation "
-        "included; baseline.c -O3 -march=native; target >= 2)",
+        "confidence, 8 realisations x 26 gamma, one core / scalar C",
+        f"{ours_s / plain_s:.2f} x",
+        f"({ours_s:.2f} vs {plain_s:.2f} s: the sweeps of 8 road realisations, lanes in gamma; "
+        "target <= 0.5)",
     )
 
 
