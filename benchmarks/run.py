@@ -289,17 +289,25 @@ def lane_sweep() -> None:
             return
         simulate_sweep(params, Road.iso("B", seed=1), 30.0, gammas)  # load the library
         plain_rate = _plain_c_steps(binary)
-        ours, plain = [], []
+        ours, plain, scalar = [], [], []
         for _ in range(REPEAT):
             t0 = time.perf_counter()
             simulate_sweep(params, Road.iso("B", seed=next(seeds)), 30.0, gammas)
             ours.append(steps / (time.perf_counter() - t0))
             plain.append(plain_rate())
+            laned, run.lane_accumulators = run.lane_accumulators, lambda runs: None
+            try:  # the scalar chunk, as before the lanes
+                t0 = time.perf_counter()
+                simulate_sweep(params, Road.iso("B", seed=next(seeds)), 30.0, gammas)
+                scalar.append(steps / (time.perf_counter() - t0))
+            finally:
+                run.lane_accumulators = laned
         row(
             "26-gamma non-linear sweep, one core, steps/s / scalar C",
             f"{max(ours) / max(plain):.2f} x",
             f"({max(ours) / 1e6:.1f} vs {max(plain) / 1e6:.1f} M steps/s, road generation "
-            "included; baseline.c -O3 -march=native; target >= 2)",
+            f"included; baseline.c -O3 -march=native; target >= 2; the scalar chunk: "
+            f"{max(scalar) / 1e6:.1f} M steps/s, {max(scalar) / max(plain):.2f} x)",
         )
         ours_s, plain_s = best_pair(
             lambda: [simulate_sweep(params, Road.iso("B", seed=next(seeds)), 30.0, gammas)
