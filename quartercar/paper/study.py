@@ -326,7 +326,7 @@ def run_study(
                 t0 = time.perf_counter()
                 part = pending[(var.key, i)].result()
                 _keep(checkpoint, var, i, part, done_before)
-                part = replace(part, model=var.model, friction=var.friction)
+                part = replace(part, model=var.model, friction=var.friction_n)
                 t_sweep += time.perf_counter() - t0
                 done += 1
                 parts.append(part)

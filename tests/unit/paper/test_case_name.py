@@ -61,3 +61,10 @@ def test_figure_footer_names_the_case(custom_study) -> None:
     texts = " ".join(t.get_text() for t in fig.texts)
     plt.close(fig)
     assert "custom case" in texts and "paper case" not in texts
+
+
+def test_the_linear_variants_optima_have_no_friction(custom_study) -> None:
+    """F_T is 0 for the linear model (not None), so every optimum renders."""
+    for o in custom_study.optima["linear"]:
+        assert o.friction == 0.0 and not o.has_friction
+        assert o.to_dict()["has_friction"] is False
