@@ -579,6 +579,7 @@ def _add_design(sub: Any) -> None:
     )
     _damper_table_positive(p)
     _simulation_flags(p, jobs=False)
+    _fresh_flag(p)
     _common(p)
 
 

@@ -228,6 +228,14 @@ def _checkpoint(args: argparse.Namespace, params: Params) -> Any:
     for key in ("source", "source_sha256"):
         record.pop(key, None)
     flags = {k: v for k, v in sorted(vars(args).items()) if k not in _NO_NUMBERS}
+    for flag in ("usage", "damper_table", "spring_table"):  # the files' content, not names
+        path = getattr(args, flag, None)
+        if path:
+            try:
+                with open(path, "rb") as fh:
+                    flags[f"{flag}_sha256"] = hashlib.sha256(fh.read()).hexdigest()
+            except OSError:
+                pass  # the command's own reading of the file names the error
     profile = getattr(args, "profile", None)
     if profile:
         try:

@@ -11,13 +11,14 @@ def cmd_design(args: argparse.Namespace) -> int:
 
     from quartercar.cli.commands import _components
     from quartercar.cli.inputs import (
+        _checkpoint,
         _load,
         _progress,
         _provenance,
         _refuse_time_domain_flags,
         _settings,
     )
-    from quartercar.cli.output import _publish
+    from quartercar.cli.output import _publish, _resumed
     from quartercar.design.usage import design
     from quartercar.parameters.usage import load_usage
     from quartercar.response.factory import make_model
@@ -31,6 +32,11 @@ def cmd_design(args: argparse.Namespace) -> int:
     prov = _provenance(params, settings=settings, name=args.model)
     from quartercar.io import reporting
 
+    kept = _checkpoint(args, params)
     with reporting(_progress(args), "design"):
-        result = design(factory, params, usage)
-    return _publish(args, result, "design", prov)
+        result = design(factory, params, usage, checkpoint=kept)
+    status = _publish(args, result, "design", prov)
+    _resumed(kept, "sweeps")
+    if kept is not None:
+        kept.clear()
+    return status

@@ -409,6 +409,7 @@ def design(
     grid_points: int = 11,
     settings: IpoptSettings = IpoptSettings(),
     seed: int = 0,
+    checkpoint: Any = None,
 ) -> DesignResult:
     """The one design that maximises ``J = sum p_i Qz_i`` over a usage profile.
 
@@ -429,6 +430,9 @@ def design(
     settings : IpoptSettings
     seed : int
         Seed of the multistart sample (three or more variables).
+    checkpoint : quartercar.io.Checkpoint, optional
+        Keeps each sweep of the normalisation and of the cross-check grid as it
+        finishes, and takes those it holds (a rerun after an interrupt).
 
     Raises
     ------
@@ -448,7 +452,7 @@ def design(
     elif usage is None:
         raise ParameterError("design(name, params, usage) needs the usage profile")
     report(0, 3, "the model of each case and the cross-check grid")
-    problem = UsageProblem(model, params, usage)
+    problem = UsageProblem(model, params, usage, checkpoint)
     kind, points, j, q, g = _cross_check(problem, grid_points, seed)
     report(1, 3, "Ipopt from the best grid points")
     ok = problem.feasible(g)

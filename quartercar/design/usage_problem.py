@@ -173,9 +173,12 @@ class UsageProblem:
         ``Phi^-1(1 - p_max)`` of the lift-off constraint.
     """
 
-    def __init__(self, model: ModelSpec, params: Params, usage: UsageProfile) -> None:
+    def __init__(
+        self, model: ModelSpec, params: Params, usage: UsageProfile, checkpoint: Any = None
+    ) -> None:
         if not isinstance(usage, UsageProfile):
             raise ParameterError("usage must be a UsageProfile (see load_usage)")
+        self.checkpoint = checkpoint
         factory = _factory(model)
         self._factory = factory
         base_model = factory(params)
@@ -286,7 +289,8 @@ class UsageProblem:
         """Sigma's of every case on the base design's gamma grid."""
         out = np.empty((len(self.cases), len(self.gammas), 3))
         for i, cs in enumerate(self.cases):
-            out[i] = self._damping_sweep(cs, cs.model, self.damping_grid)
+            out[i] = self._kept(f"normalisation-{i}", lambda cs=cs: self._damping_sweep(
+                cs, cs.model, self.damping_grid))  # fmt: skip
         if not np.all(np.isfinite(out)):
             raise ParameterError("the normalisation sweep gave non-finite sigma's")
         return out
@@ -468,13 +472,29 @@ class UsageProblem:
         others = [(k, n) for k, n in enumerate(self.names) if n != self.damping]
         keys = [tuple(row) for row in pts[:, [k for k, _ in others]]]
         out = np.empty((len(self.cases), pts.shape[0], 3))
-        for key in dict.fromkeys(keys):
+        for j, key in enumerate(dict.fromkeys(keys)):
             sel = np.array([k == key for k in keys])
             for i, cs in enumerate(self.cases):
                 changes = {n: v for (_, n), v in zip(others, key, strict=True)}
-                model = self._factory(_with_values(cs.params, changes))
-                out[i, sel] = self._damping_sweep(cs, model, pts[sel, k_d])
+
+                def run(cs=cs, changes=changes, sel=sel) -> np.ndarray:
+                    model = self._factory(_with_values(cs.params, changes))
+                    return self._damping_sweep(cs, model, pts[sel, k_d])
+
+                out[i, sel] = self._kept(f"grid-{j}-case-{i}", run)
         return out
+
+    def _kept(self, name: str, run: Any) -> np.ndarray:
+        """``run()``'s sigma's, or the ones this problem's checkpoint kept under
+        ``name`` (then not run again); a new result is kept at once."""
+        if self.checkpoint is None:
+            return run()
+        kept = self.checkpoint.load(name)
+        if kept is not None:
+            return kept["sigma"]
+        sigma = np.asarray(run(), dtype=float)
+        self.checkpoint.save(name, {"sigma": sigma})
+        return sigma
 
 
 #: Variables besides damper_scale that enter a model whose damper is a table.

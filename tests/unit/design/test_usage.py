@@ -520,3 +520,23 @@ def _j_from_sigma(prob, sigma):
 def _with_nonlinear(params, nonlinear):
     """``params`` whose vehicle has the non-linear characteristics ``nonlinear``."""
     return replace(params, vehicle=params.vehicle.with_nonlinear(nonlinear))
+
+
+def test_a_design_resumes_from_its_checkpoint(paper, tmp_path) -> None:
+    """Every sweep of the design is kept as it finishes; a rerun of the same inputs
+    takes them all and gives the same design, to the last bit."""
+    from quartercar.io import Checkpoint
+
+    params = _short(paper, length=150.0, step=0.1)
+    usage = _profile([("C", 60.0, 0.0, 0.5), ("C", 90.0, 100.0, 0.5)])
+    inputs = {"test": "design resume"}
+    first = Checkpoint(tmp_path, inputs)
+    a = design("nonlinear", params, usage, checkpoint=first)
+    assert first.asked >= 2 and first.resumed == 0
+    again = Checkpoint(tmp_path, inputs)
+    b = design("nonlinear", params, usage, checkpoint=again)
+    assert again.resumed == again.asked == first.asked  # nothing simulated again
+    assert a.design == b.design and a.objective == b.objective
+    fresh = Checkpoint(tmp_path, inputs, fresh=True)
+    design("nonlinear", params, usage, checkpoint=fresh)
+    assert fresh.resumed == 0
