@@ -59,12 +59,16 @@ def _publish(
     *,
     extra: dict[str, Any] | None = None,
     context: Sequence[str] = (),
+    checkpoint: Any = None,
+    pieces: str = "sweeps",
 ) -> int:
     """Write ``result`` into ``--out`` (:func:`quartercar.results.write_result`) and
     print its JSON (``--json``) or its summary; returns the exit code 0.
 
     ``provenance`` is the record of the run's inputs
     (:func:`quartercar.cli.inputs._provenance`, or a file's for ``classify``).
+    A long study's ``checkpoint`` is reported (how many ``pieces`` it gave) and
+    removed once the files are written.
     """
     rendered = write_result(
         result,
@@ -75,6 +79,9 @@ def _publish(
         context=context,
     )
     sys.stdout.write((rendered.json() if args.json else rendered.text) + "\n")
+    if checkpoint is not None:
+        _resumed(checkpoint, pieces)
+        checkpoint.clear()
     return 0
 
 

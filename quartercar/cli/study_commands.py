@@ -20,7 +20,7 @@ from quartercar.cli.inputs import (
     _study,
     _weight_pair,
 )
-from quartercar.cli.output import _publish, _resumed
+from quartercar.cli.output import _publish
 from quartercar.errors import ParameterError
 from quartercar.io import reporting
 from quartercar.parameters.assumed import assumed_in_use
@@ -88,11 +88,10 @@ def cmd_friction(args: argparse.Namespace) -> int:
     context = [f"{'measured profile ' + road.name if profile else 'roads'} of {road.length:g} m"]
     prov = _provenance(params, settings=_settings(args))
     extra = {"assumed": assumed_in_use(params)}
-    status = _publish(args, fs, "friction_sweep", prov, extra=extra, context=context)
-    _resumed(kept, "friction values")
-    if kept is not None:
-        kept.clear()
-    return status
+    return _publish(
+        args, fs, "friction_sweep", prov, extra=extra, context=context,
+        checkpoint=kept, pieces="friction values",
+    )  # fmt: skip
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
@@ -144,11 +143,9 @@ def cmd_confidence(args: argparse.Namespace) -> int:
         )
     prov = _provenance(params, settings=_settings(args))
     extra = {"assumed": assumed_in_use(params)}
-    status = _publish(args, spread, "confidence", prov, extra=extra)
-    _resumed(kept, "realisations")
-    if kept is not None:
-        kept.clear()
-    return status
+    return _publish(
+        args, spread, "confidence", prov, extra=extra, checkpoint=kept, pieces="realisations"
+    )
 
 
 def cmd_asymmetric(args: argparse.Namespace) -> int:
@@ -175,10 +172,8 @@ def cmd_asymmetric(args: argparse.Namespace) -> int:
             travel_limit=study.travel_limit, normalisation_mode=args.normalisation,
             settings=settings, grid=grid,
         )  # fmt: skip
-    prov = _provenance(params, settings=_settings(args))
+    prov = _provenance(params, settings=settings)
     extra = {"assumed": assumed_in_use(params)}
-    status = _publish(args, opt, "asymmetric", prov, extra=extra)
-    _resumed(kept, "r columns of the grid")
-    if kept is not None:
-        kept.clear()
-    return status
+    return _publish(
+        args, opt, "asymmetric", prov, extra=extra, checkpoint=kept, pieces="r columns of the grid"
+    )

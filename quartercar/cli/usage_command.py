@@ -18,7 +18,7 @@ def cmd_design(args: argparse.Namespace) -> int:
         _refuse_time_domain_flags,
         _settings,
     )
-    from quartercar.cli.output import _publish, _resumed
+    from quartercar.cli.output import _publish
     from quartercar.design.usage import design
     from quartercar.parameters.usage import load_usage
     from quartercar.response.factory import make_model
@@ -35,8 +35,4 @@ def cmd_design(args: argparse.Namespace) -> int:
     kept = _checkpoint(args, params)
     with reporting(_progress(args), "design"):
         result = design(factory, params, usage, checkpoint=kept)
-    status = _publish(args, result, "design", prov)
-    _resumed(kept, "sweeps")
-    if kept is not None:
-        kept.clear()
-    return status
+    return _publish(args, result, "design", prov, checkpoint=kept)
