@@ -36,7 +36,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         result = sweep(model, roads=None if profile is None else [profile])
     context = _context(params, result.model, profile)
     prov = _provenance(params, model)
-    return _publish(args, result, "sweep", prov, extra=_assumed(params), context=context)
+    extra = _assumed(params, profile)
+    return _publish(args, result, "sweep", prov, extra=extra, context=context)
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
@@ -55,12 +56,14 @@ def cmd_optimize(args: argparse.Namespace) -> int:
             optima = optimize(model, result, study.weights, study.travel_limit)
     context = _context(params, result.model, profile)
     prov = _provenance(params, model)
-    return _publish(args, optima, "optimize", prov, extra=_assumed(params), context=context)
+    extra = _assumed(params, profile)
+    return _publish(args, optima, "optimize", prov, extra=extra, context=context)
 
 
-def _assumed(params: Params) -> dict[str, Any]:
-    """``assumed``: the assumed values in use, for the JSON."""
-    return {"assumed": assumed_in_use(params)}
+def _assumed(params: Params, profile: Any = None) -> dict[str, Any]:
+    """``assumed``: the assumed values in use, for the JSON (on a measured
+    ``profile`` the ISO classes' levels are not)."""
+    return {"assumed": assumed_in_use(params, measured_road=profile is not None)}
 
 
 def cmd_paper(args: argparse.Namespace) -> int:

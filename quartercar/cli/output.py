@@ -32,7 +32,7 @@ def _context(params: Params, model: str, profile: Any = None) -> list[str]:
         lines.append(f"dry friction F_T = {params.nonlinear.friction:g} N; {road}")
     elif profile is not None:
         lines.append(f"the linear model simulated on the {road}")
-    assumed = assumed_in_use(params)
+    assumed = assumed_in_use(params, measured_road=profile is not None)
     if assumed:
         lines.append("assumed values in use (docs/model.md): " + ", ".join(assumed))
     lines.append(_source_line(params))

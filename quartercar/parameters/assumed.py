@@ -76,13 +76,16 @@ def case_name(params: Params) -> str:
     return "paper case" if is_paper_case(params) else "custom case"
 
 
-def assumed_in_use(params: Params) -> list[str]:
+def assumed_in_use(params: Params, measured_road: bool = False) -> list[str]:
     """The assumed paper-case values (docs/model.md) that ``params`` uses.
 
     Parameters
     ----------
     params : Params
         The parameters of a run.
+    measured_road : bool
+        The run is on a measured profile: the ISO classes' assumed levels are
+        then not in use.
     """
     base = paper_case()
     used = []
@@ -92,7 +95,7 @@ def assumed_in_use(params: Params) -> list[str]:
             used.append(key)
             continue
         if table == "road":
-            if any(r.name in ISO_CLASSES for r in params.study.roads):
+            if not measured_road and any(r.name in ISO_CLASSES for r in params.study.roads):
                 used.append(key)
             continue
         if table == "nonlinear" and name == "damper":

@@ -98,3 +98,14 @@ def test_settle_flag_sets_the_lead_in_and_keeps_the_whole_profile(capsys) -> Non
     # the lead-in is flat at rest: its length does not change the statistics
     other = _json(capsys, ["simulate", *FLAGS[:5], "60", "--settle", "5"])
     assert other["sigma_a"] == pytest.approx(data["sigma_a"], rel=1e-6)
+
+
+def test_a_measured_road_does_not_use_the_assumed_iso_levels(capsys) -> None:
+    """On a profile the ISO classes' assumed S_d(Omega0) are not in use; on a
+    random road they are."""
+    on_profile = _json(capsys, ["sweep", "--model", "linear", *FLAGS])
+    assert "road.sd0" not in on_profile["assumed"]
+    on_iso = _json(capsys, ["sweep", "--model", "linear", "--road", "C", "--speed", "60"])
+    assert "road.sd0" in on_iso["assumed"]
+    text = main(["sweep", "--model", "linear", *FLAGS]) == 0 and capsys.readouterr().out
+    assert "road.sd0" not in text
