@@ -42,16 +42,7 @@ __all__ = ["TRACE_COLUMNS", "Trace", "trace_csv"]
 
 #: Columns of ``trace.csv`` and of :meth:`Trace.table`: the :class:`Trace`
 #: attributes, their units in :data:`quartercar.units.UNITS` (the CSV's second row).
-TRACE_COLUMNS: tuple[str, ...] = (
-    "t",
-    "zeta",
-    "z1",
-    "z2",
-    "travel",
-    "suspension_velocity",
-    "body_acceleration",
-    "tyre_force",
-)
+TRACE_COLUMNS: tuple[str, ...] = ("t", *TRACE_ROWS)
 
 
 _A_ROW = TRACE_ROWS.index("body_acceleration")
