@@ -100,3 +100,16 @@ def test_only_roads_of_waviness_two() -> None:
     with pytest.raises(ParameterError, match="waviness") as info:
         shaped_corner(V, Road.iso("C", waviness=2.5), SPEED)
     assert info.value.path == "road.waviness"
+
+
+def test_the_shaped_road_stays_close_to_the_spectral_model(ss) -> None:
+    """The first-order road velocity keeps the spectral model's variance of the
+    road velocity, not its shape: the passive sigma's differ by a few % (docs/headroom.md
+    gives them), sigma_F the most (the tyre damping sees the high frequencies)."""
+    from quartercar.response.spectral import spectral_sigmas
+
+    gamma = C1 / critical_damping(V.m1, V.m2, V.k1, V.k2)
+    spec = spectral_sigmas(V, ROAD, SPEED, [gamma])[0]
+    shaped = np.sqrt(_variances(ss, np.zeros(5))[:3])
+    rel = np.abs(shaped / spec - 1)
+    assert rel[0] < 0.03 and rel[1] < 0.06 and rel[2] < 0.01, rel
