@@ -295,6 +295,25 @@ FIELDS: dict[str, Field] = {
         ),
         _f("seat.y", "m", "seat left of the centre line", -2.0, 2.0),
         _f("seat.h", "m", "seat above the roll and pitch axes", -1.0, 3.0),
+        # two-track roads: the coherence of the left and right tracks
+        _f(
+            "coherence.omega_p",
+            "rad/m",
+            "Omega_p of the coherence model (inf: identical tracks)",
+            positive=True,
+            allow_inf=True,
+        ),
+        _f("coherence.p", "-", "exponent p of the coherence model (0: identical tracks)", 0.0),
+        _f("coherence.a", "-", "exponent a on the track width", positive=True),
+        _f("coherence.name", "-", "the coherence model's name", kind="text"),
+        _f(
+            "coherence.track_width",
+            "m",
+            "distance between the wheel tracks",
+            0.1,
+            5.0,
+            positive=True,
+        ),
         # a random road (ISO 8608)
         _f("road.class", "-", "ISO 8608 class", kind="choice", choices=tuple("ABCDEFGH")),
         _f("road.name", "-", "the road's name: its ISO class, or custom", kind="text"),
