@@ -65,6 +65,11 @@ class Field:
     optional : bool
         None is a value (the quantity is then derived from others, as its
         dataclass documents).
+    fold_case : bool
+        The choices are read in either case and kept upper-case (ISO classes).
+    entry : str
+        What one entry of a list of choices is, in words (``an ISO 8608 class``),
+        for the message of a repeatable flag.
     """
 
     path: str
@@ -78,6 +83,8 @@ class Field:
     choices: tuple[str, ...] = ()
     length: int | None = None
     optional: bool = False
+    fold_case: bool = False
+    entry: str = ""
 
     @property
     def table(self) -> str:
@@ -113,8 +120,8 @@ class Field:
 
 def entry_expected(f: Field) -> str:
     """The expected form of one entry of a list field (one use of a repeatable flag)."""
-    if f.kind == "texts" and f.choices == tuple("ABCDEFGH"):
-        return "an ISO 8608 class " + ", ".join(f.choices)
+    if f.kind == "texts" and f.entry:
+        return f"{f.entry} {', '.join(f.choices)}"
     if f.kind in ("pairs", "pair"):
         return "numbers in [0, 1] (w_k and w_b, summing to 1)"
     if f.kind == "numbers":
@@ -136,6 +143,10 @@ def _number_words(f: Field) -> str:
     return f"a {sign}number{tail}"
 
 
+#: The ISO 8608 road classes' letters.
+ISO_LETTERS: tuple[str, ...] = tuple("ABCDEFGH")
+
+
 def _f(
     path: str,
     unit: str,
@@ -149,9 +160,14 @@ def _f(
     choices: tuple[str, ...] = (),
     length: int | None = None,
     optional: bool = False,
+    fold_case: bool = False,
+    entry: str = "",
 ) -> Field:
     """A :class:`Field` (a number unless ``kind`` says otherwise)."""
-    return Field(path, kind, unit, doc, low, high, positive, allow_inf, choices, length, optional)
+    return Field(
+        path, kind, unit, doc, low, high, positive, allow_inf, choices, length, optional,
+        fold_case, entry,
+    )  # fmt: skip
 
 
 #: The defaults of a run's quantities that no dataclass holds, the one place each lives:
@@ -315,7 +331,7 @@ FIELDS: dict[str, Field] = {
             positive=True,
         ),
         # a random road (ISO 8608)
-        _f("road.class", "-", "ISO 8608 class", kind="choice", choices=tuple("ABCDEFGH")),
+        _f("road.class", "-", "ISO 8608 class", kind="choice", choices=ISO_LETTERS, fold_case=True),
         _f("road.name", "-", "the road's name: its ISO class, or custom", kind="text"),
         _f(
             "road.sd0",
@@ -358,7 +374,9 @@ FIELDS: dict[str, Field] = {
             "-",
             "ISO classes of the roads studied",
             kind="texts",
-            choices=tuple("ABCDEFGH"),
+            choices=ISO_LETTERS,
+            fold_case=True,
+            entry="an ISO 8608 class",
         ),
         _f("study.gamma_min", "-", "lowest relative damping of the grid", positive=True),
         _f(
@@ -487,7 +505,7 @@ def check(path: str, value: Any) -> Any:
             raise _fail(f, value)
         return value
     if f.kind == "choice":
-        text = value.upper() if isinstance(value, str) and f.choices == tuple("ABCDEFGH") else value
+        text = value.upper() if isinstance(value, str) and f.fold_case else value
         if text not in f.choices:
             raise _fail(f, value)
         return text
@@ -517,10 +535,11 @@ def check(path: str, value: Any) -> Any:
 
 
 def check_choice(f: Field, value: Any) -> str:
-    """One entry of a ``texts`` field (an ISO class is upper-cased)."""
-    if not isinstance(value, str) or (f.choices and value.upper() not in f.choices):
+    """One entry of a ``texts`` field (upper-cased where the field folds case)."""
+    text = value.upper() if isinstance(value, str) and f.fold_case else value
+    if not isinstance(text, str) or (f.choices and text not in f.choices):
         raise _fail(f, value, f"must hold {', '.join(f.choices) or 'texts'}")
-    return value.upper() if f.choices == tuple("ABCDEFGH") else value
+    return text
 
 
 #: Largest allowed ``|w_k + w_b - 1|`` of a weight set.

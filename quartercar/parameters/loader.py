@@ -51,7 +51,6 @@ FILE_KEYS: dict[str, list[str]] = {
         ("study", Study),
     )
 }
-_TABLES = FILE_KEYS
 
 
 def load_params(path: str | Path) -> Params:
@@ -106,16 +105,16 @@ def params_from_dict(
         raise ParameterError(f"{source}: expected tables [vehicle], [nonlinear], [road], [study]")
     values: dict[str, dict[str, Any]] = {}
     for table, tab in data.items():
-        if table not in _TABLES:
+        if table not in FILE_KEYS:
             raise ParameterError(
-                f"{source}: unknown table [{table}]{suggest(table, list(_TABLES))}; "
-                f"expected one of {', '.join('[' + t + ']' for t in _TABLES)}"
+                f"{source}: unknown table [{table}]{suggest(table, list(FILE_KEYS))}; "
+                f"expected one of {', '.join('[' + t + ']' for t in FILE_KEYS)}"
             )
         if not isinstance(tab, dict):
             raise ParameterError(f"{source}: {table} must be a table [{table}]")
         for key in tab:
-            if key not in _TABLES[table]:
-                raise file.unknown(table, key, _TABLES[table])
+            if key not in FILE_KEYS[table]:
+                raise file.unknown(table, key, FILE_KEYS[table])
         values[table] = _checked(file, table, tab, base_dir)
     try:
         return _build(values, data)

@@ -30,7 +30,7 @@ import numpy as np
 from quartercar.errors import ParameterError
 from quartercar.fields import check, check_fields
 from quartercar.parameters.core import Road
-from quartercar.road.profiles import harmonics
+from quartercar.road.profiles import POINTS_PER_WAVELENGTH, harmonics
 
 __all__ = ["CLASS_COHERENCE", "PRESETS", "Coherence", "two_track_heights"]
 
@@ -123,7 +123,8 @@ def two_track_heights(
     The left track is the sum of the road's harmonics with random phases of
     its seed; the right one mixes in an independent track (phases of
     ``seed_right``, default the road's seed + 1) as the module docstring says.
-    The samples are ``POINTS`` per shortest wavelength over the road's length.
+    The samples are :data:`~quartercar.road.profiles.POINTS_PER_WAVELENGTH` per
+    shortest wavelength over the road's length.
 
     Parameters
     ----------
@@ -145,7 +146,7 @@ def two_track_heights(
     coh = coherence(om, track_width, road.waviness)
     left_c = amp * np.exp(1j * phase_l)
     right_c = coh * left_c + np.sqrt(np.clip(1.0 - coh**2, 0.0, None)) * amp * np.exp(1j * phase_i)
-    n = 8 * om.size  # points: a few per shortest wavelength
+    n = POINTS_PER_WAVELENGTH * om.size
     x = np.arange(n) * road.length / n
 
     def heights(c: np.ndarray) -> np.ndarray:
